@@ -1,0 +1,205 @@
+//! The command line: clap types for every subcommand, and what each one does.
+
+mod check;
+mod run;
+
+use std::fmt;
+use std::io;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use crate::core::{Integrator, VerletStart};
+use crate::export::Format;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "ruch",
+    version,
+    about = "Watch Euler, Euler-Cromer and Störmer-Verlet integrate Newton's equation side by side",
+    after_help = "Lessons are named by a built-in id (see `ruch lessons`) or by a path to a .toml file."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// List the built-in lessons: id, title and summary.
+    Lessons,
+    /// Validate lesson files, one line per file; exit 1 if any is invalid.
+    Check {
+        /// Lesson files (or built-in ids) to check.
+        #[arg(required = true, value_name = "FILE")]
+        files: Vec<String>,
+    },
+    /// Run a lesson without a screen and print its trajectory and energy to stdout.
+    #[command(allow_negative_numbers = true)]
+    Run(RunArgs),
+    /// Print a completion script for a shell.
+    Completions {
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+}
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// A built-in lesson id or a path to a lesson file.
+    pub lesson: String,
+    /// Which integrator to run; `all` runs the three in lockstep.
+    #[arg(long, value_enum, default_value_t = IntegratorChoice::All)]
+    pub integrator: IntegratorChoice,
+    /// Time step in seconds (default: the lesson's).
+    #[arg(long, value_name = "S", value_parser = positive_seconds)]
+    pub dt: Option<f64>,
+    /// Number of steps to run.
+    #[arg(long, value_name = "N", conflicts_with = "duration", value_parser = step_count)]
+    pub steps: Option<u64>,
+    /// Simulated seconds to run (default: the lesson's duration).
+    #[arg(long, value_name = "S", value_parser = positive_seconds)]
+    pub duration: Option<f64>,
+    /// Print every K-th step (the last step is always printed).
+    #[arg(long, value_name = "K", default_value_t = 1, value_parser = sampling_interval)]
+    pub every: u64,
+    /// How Verlet takes its first step.
+    #[arg(long, value_enum, default_value_t = VerletStartArg::Taylor)]
+    pub verlet_start: VerletStartArg,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = FormatArg::Csv)]
+    pub format: FormatArg,
+}
+
+/// The most steps one run may take.
+pub const MAX_STEPS: u64 = 1_000_000_000_000;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum IntegratorChoice {
+    Euler,
+    EulerCromer,
+    Verlet,
+    All,
+}
+
+impl IntegratorChoice {
+    pub fn integrators(self, start: VerletStart) -> Vec<Integrator> {
+        let all = Integrator::all(start);
+        match self {
+            Self::Euler => vec![all[0]],
+            Self::EulerCromer => vec![all[1]],
+            Self::Verlet => vec![all[2]],
+            Self::All => all.to_vec(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum VerletStartArg {
+    /// r₁ = r₀ + v₀·dt + a₀·dt²/2 (second order).
+    Taylor,
+    /// r₁ from one Euler-Cromer step, as in the source article (first order).
+    Euler,
+}
+
+impl From<VerletStartArg> for VerletStart {
+    fn from(arg: VerletStartArg) -> Self {
+        match arg {
+            VerletStartArg::Taylor => VerletStart::Taylor,
+            VerletStartArg::Euler => VerletStart::Euler,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FormatArg {
+    Csv,
+    Json,
+}
+
+impl From<FormatArg> for Format {
+    fn from(arg: FormatArg) -> Self {
+        match arg {
+            FormatArg::Csv => Format::Csv,
+            FormatArg::Json => Format::Json,
+        }
+    }
+}
+
+fn step_count(text: &str) -> Result<u64, String> {
+    match text.parse::<u64>() {
+        Ok(n) if n <= MAX_STEPS => Ok(n),
+        _ => Err(format!(
+            "expected a whole number of steps from 0 to {MAX_STEPS}"
+        )),
+    }
+}
+
+fn sampling_interval(text: &str) -> Result<u64, String> {
+    match text.parse::<u64>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err("expected a whole number of steps >= 1".into()),
+    }
+}
+
+fn positive_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        _ => Err("expected a finite number of seconds > 0".into()),
+    }
+}
+
+/// Why a command failed; each kind has its exit code.
+#[derive(Debug)]
+pub enum Error {
+    /// Bad input: a lesson file or a value (exit 1).
+    Invalid(String),
+    /// Some integrators diverged (exit 3); the run itself completed.
+    Diverged(Vec<String>),
+    /// Writing the output failed.
+    Io(io::Error),
+}
+
+impl Error {
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Self::Invalid(_) | Self::Io(_) => 1,
+            Self::Diverged(_) => 3,
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Invalid(message) => f.write_str(message),
+            Self::Diverged(lines) => f.write_str(&lines.join("; ")),
+            Self::Io(e) => write!(f, "cannot write the output: {e}"),
+        }
+    }
+}
+
+impl From<io::Error> for Error {
+    fn from(e: io::Error) -> Self {
+        Self::Io(e)
+    }
+}
+
+impl From<crate::lesson::LessonError> for Error {
+    fn from(e: crate::lesson::LessonError) -> Self {
+        Self::Invalid(e.to_string())
+    }
+}
+
+/// Carries out a subcommand, writing its output to `out`.
+pub fn execute(command: Command, out: &mut impl io::Write) -> Result<(), Error> {
+    match command {
+        Command::Lessons => check::list(out),
+        Command::Check { files } => check::check(&files, out),
+        Command::Run(args) => run::run(&args, out),
+        Command::Completions { shell } => {
+            use clap::CommandFactory;
+            clap_complete::generate(shell, &mut Cli::command(), "ruch", out);
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,59 @@
+//! `ruch lessons` and `ruch check`.
+
+use std::io::Write;
+
+use super::Error;
+use crate::lesson::{BUILTIN, Lesson, builtin};
+
+pub(super) fn list(out: &mut impl Write) -> Result<(), Error> {
+    let lessons: Vec<Lesson> = BUILTIN.iter().filter_map(|(id, _)| builtin(id)).collect();
+    let id_width = lessons
+        .iter()
+        .map(|l| l.id.chars().count())
+        .max()
+        .unwrap_or(0);
+    let title_width = lessons
+        .iter()
+        .map(|l| l.title.chars().count())
+        .max()
+        .unwrap_or(0);
+    for l in &lessons {
+        writeln!(
+            out,
+            "{:id_width$}  {:title_width$}  {}",
+            l.id, l.title, l.summary
+        )?;
+    }
+    Ok(())
+}
+
+pub(super) fn check(files: &[String], out: &mut impl Write) -> Result<(), Error> {
+    let mut invalid = 0;
+    for file in files {
+        match Lesson::find(file) {
+            Ok(l) => {
+                let plural =
+                    |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+                writeln!(
+                    out,
+                    "{file}: ok: lesson {:?}, {}-D, {}, {}",
+                    l.id,
+                    l.dimensions,
+                    plural(l.bodies.len(), "body").replace("bodys", "bodies"),
+                    plural(l.springs.len(), "spring")
+                )?;
+            }
+            Err(e) => {
+                invalid += 1;
+                writeln!(out, "{e}")?;
+            }
+        }
+    }
+    match invalid {
+        0 => Ok(()),
+        n => Err(Error::Invalid(format!(
+            "{n} of {} lesson files are invalid",
+            files.len()
+        ))),
+    }
+}

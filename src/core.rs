@@ -1,0 +1,19 @@
+//! The integrator core: bodies, force terms, the three integrators and the energy bookkeeping.
+//!
+//! No I/O and no UI live here, and nothing in the step loop allocates. Everything is generic over
+//! the dimension `D` (1, 2 or 3), fixed once where a lesson becomes a [`Scene`](crate::scene::Scene).
+
+pub mod energy;
+pub mod exact;
+pub mod forces;
+pub mod integrator;
+pub mod state;
+
+pub use energy::EnergySample;
+pub use exact::{Exact, Oscillator};
+pub use forces::{ForceTerm, Forces, Spring, Tether};
+pub use integrator::{Integrator, VerletStart};
+pub use state::{Bodies, State};
+
+/// A position, velocity or force in `D` dimensions.
+pub type Vector<const D: usize> = nalgebra::SVector<f64, D>;

@@ -1,0 +1,134 @@
+//! Closed-form solutions for the scenes that have one.
+
+use super::Vector;
+
+/// The exact motion of a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Exact<const D: usize> {
+    /// Every movable body follows r(t) = r_0 + v_0·t + g·t²/2.
+    FreeFall {
+        gravity: Vector<D>,
+        position: Vec<Vector<D>>,
+        velocity: Vec<Vector<D>>,
+        fixed: Vec<bool>,
+    },
+    /// One body on a linear spring to a fixed anchor; every other body stays where it is.
+    Harmonic {
+        oscillator: Oscillator<D>,
+        position: Vec<Vector<D>>,
+    },
+}
+
+impl<const D: usize> Exact<D> {
+    /// Position and velocity of `body` at time `t`.
+    pub fn state(&self, body: usize, t: f64) -> (Vector<D>, Vector<D>) {
+        match self {
+            Self::FreeFall {
+                gravity,
+                position,
+                velocity,
+                fixed,
+            } => {
+                if fixed[body] {
+                    (position[body], Vector::zeros())
+                } else {
+                    let (r0, v0) = (position[body], velocity[body]);
+                    (r0 + v0 * t + gravity * (t * t / 2.0), v0 + gravity * t)
+                }
+            }
+            Self::Harmonic {
+                oscillator,
+                position,
+            } => {
+                if body == oscillator.body {
+                    oscillator.state(t)
+                } else {
+                    (position[body], Vector::zeros())
+                }
+            }
+        }
+    }
+}
+
+/// m·ÿ = −k·y − c·ẏ for the displacement y = r − r_eq from the equilibrium, written as
+/// ÿ + γ·ẏ + ω²·y = 0 with ω² = k/m and γ = c/m; every regime of damping.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Oscillator<const D: usize> {
+    pub body: usize,
+    pub equilibrium: Vector<D>,
+    pub omega: f64,
+    pub gamma: f64,
+    pub displacement: Vector<D>,
+    pub velocity: Vector<D>,
+}
+
+impl<const D: usize> Oscillator<D> {
+    /// Position and velocity at time `t`.
+    pub fn state(&self, t: f64) -> (Vector<D>, Vector<D>) {
+        // y(t) = e^{−βt}·(y₀·C(t) + (ẏ₀ + β·y₀)·S(t)), β = γ/2, with C and S the cos/sin,
+        // 1/t or cosh/sinh pair of the under-, critically or over-damped case.
+        let beta = self.gamma / 2.0;
+        let discriminant = self.omega * self.omega - beta * beta;
+        let (c, s, dc, ds) = if discriminant > 0.0 {
+            let w = discriminant.sqrt();
+            let (sin, cos) = (w * t).sin_cos();
+            (cos, sin / w, -w * sin, cos)
+        } else if discriminant == 0.0 {
+            (1.0, t, 0.0, 1.0)
+        } else {
+            let w = (-discriminant).sqrt();
+            let (sinh, cosh) = ((w * t).sinh(), (w * t).cosh());
+            (cosh, sinh / w, w * sinh, cosh)
+        };
+        let decay = (-beta * t).exp();
+        let y0 = self.displacement;
+        let b = self.velocity + y0 * beta;
+        let y = (y0 * c + b * s) * decay;
+        let dy = (y0 * dc + b * ds) * decay - y * beta;
+        (self.equilibrium + y, dy)
+    }
+
+    /// The period of the undamped motion, 2π/ω.
+    pub fn period(&self) -> f64 {
+        std::f64::consts::TAU / self.omega
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn oscillator(omega: f64, gamma: f64) -> Oscillator<1> {
+        Oscillator {
+            body: 0,
+            equilibrium: nalgebra::Vector1::new(0.5),
+            omega,
+            gamma,
+            displacement: nalgebra::Vector1::new(1.0),
+            velocity: nalgebra::Vector1::new(-0.3),
+        }
+    }
+
+    /// Every regime satisfies the initial conditions and ÿ + γẏ + ω²y = 0 (by central differences).
+    #[test]
+    fn every_damping_regime_solves_the_equation() {
+        for (omega, gamma) in [(2.0, 0.0), (2.0, 0.4), (2.0, 4.0), (2.0, 9.0)] {
+            let o = oscillator(omega, gamma);
+            let (r0, v0) = o.state(0.0);
+            assert!((r0.x - 1.5).abs() < 1e-15 && (v0.x + 0.3).abs() < 1e-15);
+            let h = 1e-4;
+            for t in [0.3, 1.0, 2.7] {
+                let y = |t| o.state(t).0.x - 0.5;
+                let (_, v) = o.state(t);
+                let acc = (y(t + h) - 2.0 * y(t) + y(t - h)) / (h * h);
+                let speed = (y(t + h) - y(t - h)) / (2.0 * h);
+                assert!((speed - v.x).abs() < 1e-7, "ẏ at ω={omega} γ={gamma}");
+                let residual = acc + gamma * v.x + omega * omega * y(t);
+                assert!(
+                    residual.abs() < 1e-5,
+                    "residual {residual} at ω={omega} γ={gamma}"
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,152 @@
+//! The three integrators, side by side.
+//!
+//! Every step starts from a state whose forces F_n = F(r_n, v_n) are already known (they were
+//! evaluated at the end of the previous step), so each method costs one force evaluation per step.
+
+use std::fmt;
+
+use super::{Bodies, Forces, State, Vector};
+
+/// An explicit method for m·r̈ = F(r, ṙ). Write a = F/m for the acceleration at step n.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Integrator {
+    /// Explicit Euler: v_{n+1} = v_n + a_n·dt; r_{n+1} = r_n + v_n·dt (the old velocity).
+    /// First order; on an oscillator its energy grows by (1 + (ω·dt)²) every step.
+    Euler,
+    /// Euler-Cromer (semi-implicit Euler): v_{n+1} = v_n + a_n·dt; r_{n+1} = r_n + v_{n+1}·dt.
+    /// First order, but symplectic: its energy error stays bounded while ω·dt < 2.
+    EulerCromer,
+    /// Störmer-Verlet: r_{n+1} = 2r_n − r_{n−1} + a_n·dt², second order and symplectic.
+    ///
+    /// It is computed in the algebraically identical velocity form
+    /// u_{n+1/2} = u_{n−1/2} + a_n·dt; r_{n+1} = r_n + u_{n+1/2}·dt, with u_{n+1/2} = (r_{n+1} − r_n)/dt,
+    /// which never subtracts two nearly equal positions and so keeps its digits at tiny dt.
+    /// The reported velocity v_n = (r_{n+1} − r_{n−1})/(2dt) = u_{n−1/2} + a_n·dt/2 belongs to the
+    /// same instant as r_n.
+    ///
+    /// Velocity-dependent forces (drag, spring damping) at step n+1 see the prediction
+    /// v̂_{n+1} = u_{n+1/2} + a_n·dt/2, which differs from v_{n+1} by O(dt²): the method stays second
+    /// order, and stays explicit.
+    Verlet(VerletStart),
+}
+
+/// How Verlet, a two-step method, obtains r_1.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum VerletStart {
+    /// r_1 = r_0 + v_0·dt + a_0·dt²/2: the Taylor step, which keeps the method second order.
+    #[default]
+    Taylor,
+    /// r_1 from one Euler-Cromer step, as the source article's listing does. The error of
+    /// a_0·dt²/2 in r_1 is a velocity error of a_0·dt/2 carried forever: the method becomes first order.
+    Euler,
+}
+
+impl Integrator {
+    /// The three methods, in the order they are shown everywhere.
+    pub fn all(start: VerletStart) -> [Integrator; 3] {
+        [Self::Euler, Self::EulerCromer, Self::Verlet(start)]
+    }
+
+    /// The name used on the command line and in exported files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Euler => "euler",
+            Self::EulerCromer => "euler-cromer",
+            Self::Verlet(_) => "verlet",
+        }
+    }
+
+    /// The name shown to people.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Euler => "Euler",
+            Self::EulerCromer => "Euler-Cromer",
+            Self::Verlet(_) => "Verlet",
+        }
+    }
+
+    /// The state at step 0: r_0, v_0, the forces there and, for Verlet, u_{−1/2} chosen so that
+    /// the first step produces the configured r_1.
+    pub fn start<const D: usize>(
+        self,
+        bodies: &Bodies,
+        forces: &Forces<D>,
+        position: Vec<Vector<D>>,
+        velocity: Vec<Vector<D>>,
+        dt: f64,
+    ) -> State<D> {
+        let mut state = State::new(position, velocity);
+        state.dissipated_power =
+            forces.accumulate(bodies, &state.position, &state.velocity, &mut state.force);
+        if let Self::Verlet(start) = self {
+            // u_{1/2} = u_{−1/2} + a_0·dt must be v_0 + a_0·dt/2 (Taylor) or v_0 + a_0·dt (Euler).
+            let back = match start {
+                VerletStart::Taylor => dt / 2.0,
+                VerletStart::Euler => 0.0,
+            };
+            state.half_step_velocity = state
+                .velocity
+                .iter()
+                .zip(&state.force)
+                .zip(&bodies.inverse_mass)
+                .map(|((v, f), w)| v - f * (w * back))
+                .collect();
+        }
+        state
+    }
+
+    /// Advances `state` from step n to n+1 and evaluates the forces there.
+    pub fn step<const D: usize>(
+        self,
+        bodies: &Bodies,
+        forces: &Forces<D>,
+        state: &mut State<D>,
+        dt: f64,
+    ) {
+        let State {
+            position: r,
+            velocity: v,
+            half_step_velocity: u,
+            force: f,
+            ..
+        } = state;
+        let w = &bodies.inverse_mass;
+        match self {
+            Self::Euler => {
+                for i in 0..r.len() {
+                    r[i] += v[i] * dt;
+                    v[i] += f[i] * (w[i] * dt);
+                }
+            }
+            Self::EulerCromer => {
+                for i in 0..r.len() {
+                    v[i] += f[i] * (w[i] * dt);
+                    r[i] += v[i] * dt;
+                }
+            }
+            Self::Verlet(_) => {
+                for i in 0..r.len() {
+                    let a = f[i] * w[i];
+                    u[i] += a * dt;
+                    r[i] += u[i] * dt;
+                    v[i] = u[i] + a * (dt / 2.0); // v̂_{n+1}, the prediction the forces see
+                }
+            }
+        }
+        let power = forces.accumulate(bodies, r, v, f);
+        if let Self::Verlet(_) = self {
+            for i in 0..r.len() {
+                v[i] = u[i] + f[i] * (w[i] * dt / 2.0); // v_{n+1} = u_{n+1/2} + a_{n+1}·dt/2
+            }
+        }
+        state.dissipated += (state.dissipated_power + power) * (dt / 2.0);
+        state.dissipated_power = power;
+        state.step += 1;
+    }
+}
+
+impl fmt::Display for Integrator {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.label())
+    }
+}

@@ -1,0 +1,77 @@
+//! Bodies (what a scene fixes) and the state one integrator advances, stored as structures of arrays.
+
+use super::Vector;
+
+/// The bodies' constant properties: masses, and the inverse masses the step loop multiplies by.
+///
+/// A fixed body has inverse mass 0, so no force ever moves it: fixity costs no branch in the loop.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bodies {
+    pub mass: Vec<f64>,
+    pub inverse_mass: Vec<f64>,
+}
+
+impl Bodies {
+    /// `mass[i]` for movable bodies; `None` marks a fixed one.
+    pub fn new(mass: impl IntoIterator<Item = Option<f64>>) -> Self {
+        let (mass, inverse_mass) = mass
+            .into_iter()
+            .map(|m| m.map_or((0.0, 0.0), |m| (m, 1.0 / m)))
+            .unzip();
+        Self { mass, inverse_mass }
+    }
+
+    pub fn len(&self) -> usize {
+        self.mass.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.mass.is_empty()
+    }
+
+    pub fn is_fixed(&self, body: usize) -> bool {
+        self.inverse_mass[body] == 0.0
+    }
+}
+
+/// What one integrator carries from step to step.
+#[derive(Clone, Debug)]
+pub struct State<const D: usize> {
+    /// r_n.
+    pub position: Vec<Vector<D>>,
+    /// v_n, at the same instant as the position (for Verlet, the central difference).
+    pub velocity: Vec<Vector<D>>,
+    /// Verlet's u_{n−1/2} = (r_n − r_{n−1})/dt; empty for the other integrators.
+    pub(crate) half_step_velocity: Vec<Vector<D>>,
+    /// F(r_n, v_n): evaluated once per step, at the end of the previous one.
+    pub(crate) force: Vec<Vector<D>>,
+    /// n.
+    pub step: u64,
+    /// Work done so far by the dissipative forces (trapezoidal rule on their power).
+    pub dissipated: f64,
+    /// Power of the dissipative forces at step n, kept for the trapezoidal rule.
+    pub(crate) dissipated_power: f64,
+}
+
+impl<const D: usize> State<D> {
+    pub(crate) fn new(position: Vec<Vector<D>>, velocity: Vec<Vector<D>>) -> Self {
+        let force = vec![Vector::zeros(); position.len()];
+        Self {
+            position,
+            velocity,
+            half_step_velocity: Vec::new(),
+            force,
+            step: 0,
+            dissipated: 0.0,
+            dissipated_power: 0.0,
+        }
+    }
+
+    /// Whether every position and velocity is a finite number.
+    pub fn is_finite(&self) -> bool {
+        self.position
+            .iter()
+            .chain(&self.velocity)
+            .all(|x| x.iter().all(|c| c.is_finite()))
+    }
+}

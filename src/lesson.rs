@@ -1,0 +1,250 @@
+//! Lesson files: the TOML schema, its validation (every error names file, line and column), the
+//! built-in lessons, and the step from a lesson to a [`Scene`].
+
+mod builtin;
+mod schema;
+mod validate;
+
+use std::fmt;
+use std::path::Path;
+
+use serde::Deserialize;
+
+use crate::core::{Bodies, Exact, ForceTerm, Forces, Oscillator, Spring, Vector};
+use crate::scene::Scene;
+
+pub use builtin::{BUILTIN, builtin};
+
+/// Lesson files larger than this are refused before they are read.
+pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
+/// The most bodies a lesson may have, counting those its chains generate.
+pub const MAX_BODIES: usize = 1_000_000;
+
+/// A validated lesson, its vectors padded to three components whatever its dimension.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lesson {
+    pub id: String,
+    pub title: String,
+    pub summary: String,
+    pub text: String,
+    /// The file it came from, or `builtin:ID`.
+    pub origin: String,
+    pub dimensions: usize,
+    pub dt: f64,
+    pub duration: f64,
+    pub gravity: [f64; 3],
+    pub drag: f64,
+    pub view: View,
+    pub exact: Option<ExactFit>,
+    pub bodies: Vec<BodyDef>,
+    pub springs: Vec<SpringDef>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyDef {
+    pub name: String,
+    /// `None` for a fixed body.
+    pub mass: Option<f64>,
+    pub position: [f64; 3],
+    pub velocity: [f64; 3],
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpringDef {
+    pub a: usize,
+    pub b: usize,
+    pub stiffness: f64,
+    pub rest_length: f64,
+    pub damping: f64,
+}
+
+/// What the trajectory canvas plots.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum View {
+    /// y against x.
+    Xy,
+    /// v against x.
+    Phase,
+    /// x against t.
+    Xt,
+}
+
+/// The closed-form solution a lesson asks to be compared against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ExactKind {
+    FreeFall,
+    Harmonic,
+}
+
+/// An exact solution that validation found to fit the scene.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ExactFit {
+    FreeFall,
+    /// `body` hangs on spring `spring` from a fixed anchor.
+    Harmonic {
+        body: usize,
+        spring: usize,
+    },
+}
+
+/// What is wrong with a lesson, and where.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LessonError {
+    pub origin: String,
+    /// 1-based line and column, where the error has a place in the file.
+    pub location: Option<(usize, usize)>,
+    pub message: String,
+}
+
+impl fmt::Display for LessonError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.location {
+            Some((line, column)) => write!(f, "{}:{line}:{column}: {}", self.origin, self.message),
+            None => write!(f, "{}: {}", self.origin, self.message),
+        }
+    }
+}
+
+impl std::error::Error for LessonError {}
+
+impl Lesson {
+    /// Parses and validates lesson text; `origin` names it in errors.
+    pub fn parse(source: &str, origin: &str) -> Result<Self, LessonError> {
+        validate::lesson(source, origin)
+    }
+
+    /// Reads and validates a lesson file.
+    pub fn from_file(path: &Path) -> Result<Self, LessonError> {
+        let origin = path.display().to_string();
+        let fail = |message: String| LessonError {
+            origin: origin.clone(),
+            location: None,
+            message,
+        };
+        let size = std::fs::metadata(path)
+            .map_err(|e| fail(format!("cannot read: {e}")))?
+            .len();
+        if size > MAX_FILE_BYTES {
+            return Err(fail(format!(
+                "the file is {size} bytes; lesson files may be at most {MAX_FILE_BYTES} bytes (16 MiB)"
+            )));
+        }
+        let source =
+            std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read: {e}")))?;
+        Self::parse(&source, &origin)
+    }
+
+    /// A built-in lesson by id, or else a lesson file by path.
+    pub fn find(name: &str) -> Result<Self, LessonError> {
+        if let Some(lesson) = builtin(name) {
+            return Ok(lesson);
+        }
+        let path = Path::new(name);
+        if path.exists() || name.ends_with(".toml") || name.contains(std::path::MAIN_SEPARATOR) {
+            return Self::from_file(path);
+        }
+        let ids: Vec<&str> = BUILTIN.iter().map(|(id, _)| *id).collect();
+        Err(LessonError {
+            origin: name.to_owned(),
+            location: None,
+            message: format!(
+                "no built-in lesson has this id and no file has this name; built-in lessons: {}",
+                ids.join(", ")
+            ),
+        })
+    }
+
+    pub fn steps(&self) -> u64 {
+        (self.duration / self.dt).round() as u64
+    }
+
+    pub fn movable_bodies(&self) -> usize {
+        self.bodies.iter().filter(|b| b.mass.is_some()).count()
+    }
+
+    /// The scene in `D` dimensions; `D` must be [`Lesson::dimensions`].
+    pub fn scene<const D: usize>(&self) -> Scene<D> {
+        assert_eq!(
+            D, self.dimensions,
+            "a lesson becomes a scene in its own dimension"
+        );
+        let vector = |v: &[f64; 3]| Vector::<D>::from_fn(|i, _| v[i]);
+        let bodies = Bodies::new(self.bodies.iter().map(|b| b.mass));
+        let position: Vec<_> = self.bodies.iter().map(|b| vector(&b.position)).collect();
+        let velocity: Vec<_> = self.bodies.iter().map(|b| vector(&b.velocity)).collect();
+        let springs = self
+            .springs
+            .iter()
+            .map(|s| Spring {
+                a: s.a,
+                b: s.b,
+                stiffness: s.stiffness,
+                rest_length: s.rest_length,
+                damping: s.damping,
+            })
+            .collect();
+        let gravity = vector(&self.gravity);
+        let forces = Forces::new([
+            ForceTerm::Gravity(gravity),
+            ForceTerm::Drag(self.drag),
+            ForceTerm::Springs(springs),
+        ]);
+        let exact = self.exact.map(|fit| match fit {
+            ExactFit::FreeFall => Exact::FreeFall {
+                gravity,
+                position: position.clone(),
+                velocity: velocity.clone(),
+                fixed: (0..bodies.len()).map(|i| bodies.is_fixed(i)).collect(),
+            },
+            ExactFit::Harmonic { body, spring } => {
+                let s = &self.springs[spring];
+                let anchor = if s.a == body { s.b } else { s.a };
+                let mass = bodies.mass[body];
+                let equilibrium = position[anchor] + gravity * (mass / s.stiffness);
+                Exact::Harmonic {
+                    oscillator: Oscillator {
+                        body,
+                        equilibrium,
+                        omega: (s.stiffness / mass).sqrt(),
+                        gamma: (s.damping + self.drag) / mass,
+                        displacement: position[body] - equilibrium,
+                        velocity: velocity[body],
+                    },
+                    position: position.clone(),
+                }
+            }
+        });
+        Scene {
+            names: self.bodies.iter().map(|b| b.name.clone()).collect(),
+            bodies,
+            position,
+            velocity,
+            forces,
+            exact,
+        }
+    }
+}
+
+/// Runs `$body` with `const $d: usize` bound to the lesson's dimension: the one place where the
+/// dimension stops being data and becomes a type.
+#[macro_export]
+macro_rules! with_dimension {
+    ($dimensions:expr, $d:ident => $body:expr) => {
+        match $dimensions {
+            1 => {
+                const $d: usize = 1;
+                $body
+            }
+            2 => {
+                const $d: usize = 2;
+                $body
+            }
+            _ => {
+                const $d: usize = 3;
+                $body
+            }
+        }
+    };
+}

@@ -1,0 +1,20 @@
+//! The lessons shipped inside the binary, so that ruch runs from any directory.
+
+use super::Lesson;
+
+/// Id and source of every built-in lesson, in the order they are listed.
+pub const BUILTIN: &[(&str, &str)] = &[
+    ("free-fall", include_str!("../../lessons/free-fall.toml")),
+    ("oscillator", include_str!("../../lessons/oscillator.toml")),
+    (
+        "spring-chain",
+        include_str!("../../lessons/spring-chain.toml"),
+    ),
+];
+
+/// The built-in lesson with this id.
+pub fn builtin(id: &str) -> Option<Lesson> {
+    let (id, source) = BUILTIN.iter().find(|(known, _)| *known == id)?;
+    // The built-ins are validated by the tests; a broken one is a bug in ruch, not in the input.
+    Some(Lesson::parse(source, &format!("builtin:{id}")).expect("built-in lessons are valid"))
+}

@@ -1,0 +1,71 @@
+//! The lesson file as written: TOML tables mapped one to one, with the span of every value that
+//! validation may have to point at.
+
+use serde::Deserialize;
+use toml::Spanned;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LessonFile {
+    pub lesson: Meta,
+    pub sim: Spanned<Sim>,
+    #[serde(default)]
+    pub body: Vec<Spanned<Body>>,
+    #[serde(default)]
+    pub spring: Vec<Spanned<Spring>>,
+    #[serde(default)]
+    pub chain: Vec<Spanned<Chain>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct Meta {
+    pub id: Spanned<String>,
+    pub title: Spanned<String>,
+    pub summary: Spanned<String>,
+    #[serde(default)]
+    pub text: String,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct Sim {
+    pub dimensions: Spanned<i64>,
+    pub dt: Spanned<f64>,
+    pub duration: Option<Spanned<f64>>,
+    pub gravity: Option<Spanned<Vec<f64>>>,
+    pub drag: Option<Spanned<f64>>,
+    pub view: Option<Spanned<super::View>>,
+    pub exact: Option<Spanned<super::ExactKind>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct Body {
+    pub name: Spanned<String>,
+    pub mass: Option<Spanned<f64>>,
+    pub position: Spanned<Vec<f64>>,
+    pub velocity: Option<Spanned<Vec<f64>>>,
+    #[serde(default)]
+    pub fixed: bool,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct Spring {
+    pub between: Spanned<Vec<Spanned<String>>>,
+    pub stiffness: Spanned<f64>,
+    pub rest_length: Option<Spanned<f64>>,
+    pub damping: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct Chain {
+    pub from: Spanned<String>,
+    pub to: Spanned<String>,
+    pub count: Spanned<i64>,
+    pub mass: Spanned<f64>,
+    pub stiffness: Spanned<f64>,
+    pub damping: Option<Spanned<f64>>,
+}

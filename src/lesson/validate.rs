@@ -1,0 +1,522 @@
+//! From the file as written to a [`Lesson`]: every check, each error pointing at its value.
+
+use std::collections::HashMap;
+use std::ops::Range;
+
+use toml::Spanned;
+
+use super::schema::LessonFile;
+use super::{BodyDef, ExactFit, ExactKind, Lesson, LessonError, MAX_BODIES, SpringDef, View};
+
+/// Builds errors that point into one source text.
+struct Source<'a> {
+    text: &'a str,
+    origin: &'a str,
+}
+
+impl Source<'_> {
+    fn error(&self, span: Range<usize>, message: impl Into<String>) -> LessonError {
+        let offset = span.start.min(self.text.len());
+        let before = &self.text[..self.text.floor_char_boundary(offset)];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        LessonError {
+            origin: self.origin.to_owned(),
+            location: Some((line, column)),
+            message: message.into(),
+        }
+    }
+
+    fn at<T>(&self, value: &Spanned<T>, message: impl Into<String>) -> LessonError {
+        self.error(value.span(), message)
+    }
+
+    /// A finite number that satisfies `ok`, which `rule` describes ("> 0", ">= 0").
+    fn number(
+        &self,
+        value: &Spanned<f64>,
+        what: &str,
+        rule: &str,
+        ok: fn(f64) -> bool,
+    ) -> Result<f64, LessonError> {
+        let x = *value.get_ref();
+        if x.is_finite() && ok(x) {
+            Ok(x)
+        } else {
+            Err(self.at(
+                value,
+                format!("{what} must be a finite number {rule} (it is {x})"),
+            ))
+        }
+    }
+
+    fn positive(&self, value: &Spanned<f64>, what: &str) -> Result<f64, LessonError> {
+        self.number(value, what, "> 0", |x| x > 0.0)
+    }
+
+    fn non_negative(&self, value: Option<&Spanned<f64>>, what: &str) -> Result<f64, LessonError> {
+        value.map_or(Ok(0.0), |v| self.number(v, what, ">= 0", |x| x >= 0.0))
+    }
+
+    /// A vector of exactly `dimensions` finite numbers, padded to three.
+    fn vector(
+        &self,
+        value: &Spanned<Vec<f64>>,
+        what: &str,
+        dimensions: usize,
+    ) -> Result<[f64; 3], LessonError> {
+        let v = value.get_ref();
+        if v.len() != dimensions {
+            let s = if dimensions == 1 { "" } else { "s" };
+            return Err(self.at(
+                value,
+                format!(
+                    "{what} needs {dimensions} number{s} (the lesson is {dimensions}-D), it has {}",
+                    v.len()
+                ),
+            ));
+        }
+        if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+            return Err(self.at(
+                value,
+                format!("{what} must hold finite numbers (it holds {x})"),
+            ));
+        }
+        let mut padded = [0.0; 3];
+        padded[..dimensions].copy_from_slice(v);
+        Ok(padded)
+    }
+}
+
+pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
+    let src = Source { text, origin };
+    let file: LessonFile = toml::from_str(text).map_err(|e| match e.span() {
+        Some(span) => src.error(span, e.message().trim_end()),
+        None => LessonError {
+            origin: origin.to_owned(),
+            location: None,
+            message: e.message().trim_end().to_owned(),
+        },
+    })?;
+    let meta = &file.lesson;
+    let id = meta.id.get_ref();
+    if id.is_empty()
+        || !id
+            .bytes()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == b'-')
+    {
+        return Err(src.at(
+            &meta.id,
+            format!("lesson id {id:?} may use only a-z, 0-9 and '-'"),
+        ));
+    }
+    for (field, name) in [(&meta.title, "title"), (&meta.summary, "summary")] {
+        if field.get_ref().trim().is_empty() {
+            return Err(src.at(field, format!("the lesson {name} must not be empty")));
+        }
+    }
+
+    let sim = file.sim.get_ref();
+    let dimensions = match *sim.dimensions.get_ref() {
+        d @ 1..=3 => d as usize,
+        d => {
+            return Err(src.at(
+                &sim.dimensions,
+                format!("dimensions must be 1, 2 or 3 (it is {d})"),
+            ));
+        }
+    };
+    let dt = src.positive(&sim.dt, "dt")?;
+    let duration = match &sim.duration {
+        Some(d) => src.positive(d, "duration")?,
+        None => 10.0,
+    };
+    if duration / dt > 1e12 {
+        return Err(src.at(
+            &sim.dt,
+            format!(
+                "duration / dt is {:.3e} steps; at most 1e12 are allowed",
+                duration / dt
+            ),
+        ));
+    }
+    let gravity = match &sim.gravity {
+        Some(g) => src.vector(g, "gravity", dimensions)?,
+        None => [0.0; 3],
+    };
+    let drag = src.non_negative(sim.drag.as_ref(), "drag")?;
+    let view = match &sim.view {
+        Some(v) if *v.get_ref() == View::Xy && dimensions == 1 => {
+            return Err(src.at(
+                v,
+                "view \"xy\" needs at least 2 dimensions; use \"xt\" or \"phase\" in 1-D",
+            ));
+        }
+        Some(v) => *v.get_ref(),
+        None if dimensions == 1 => View::Xt,
+        None => View::Xy,
+    };
+
+    let generated: i64 = file
+        .chain
+        .iter()
+        .map(|c| (*c.get_ref().count.get_ref()).max(0))
+        .sum();
+    if file.body.len() as i64 + generated > MAX_BODIES as i64 {
+        let span = file.chain.first().map_or(0..0, |c| c.span());
+        return Err(src.error(
+            span,
+            format!(
+                "the lesson would have {} bodies; at most {MAX_BODIES} are allowed",
+                file.body.len() as i64 + generated
+            ),
+        ));
+    }
+
+    let mut bodies = Vec::with_capacity(file.body.len() + generated as usize);
+    let mut index = HashMap::new();
+    for spanned in &file.body {
+        let b = spanned.get_ref();
+        let name = b.name.get_ref();
+        check_name(&src, &b.name)?;
+        let at = |what: &str| format!("body {name:?}: {what}");
+        let mass = match (&b.mass, b.fixed) {
+            (Some(m), false) => Some(src.positive(m, &at("mass"))?),
+            (Some(m), true) => {
+                src.positive(m, &at("mass"))?;
+                None
+            }
+            (None, true) => None,
+            (None, false) => return Err(src.at(spanned, at("needs a mass (or fixed = true)"))),
+        };
+        let position = src.vector(&b.position, &at("position"), dimensions)?;
+        let velocity = match &b.velocity {
+            Some(v) => src.vector(v, &at("velocity"), dimensions)?,
+            None => [0.0; 3],
+        };
+        if b.fixed && velocity != [0.0; 3] {
+            return Err(src.at(
+                b.velocity.as_ref().unwrap_or(&b.position),
+                at("a fixed body cannot have a velocity"),
+            ));
+        }
+        if index.insert(name.clone(), bodies.len()).is_some() {
+            return Err(src.at(&b.name, format!("two bodies are named {name:?}")));
+        }
+        bodies.push(BodyDef {
+            name: name.clone(),
+            mass,
+            position,
+            velocity,
+        });
+    }
+
+    let mut springs = Vec::new();
+    for spanned in &file.spring {
+        let s = spanned.get_ref();
+        let ends = s.between.get_ref();
+        let [a, b] = ends.as_slice() else {
+            return Err(src.at(
+                &s.between,
+                format!(
+                    "a spring is between exactly 2 bodies (this names {})",
+                    ends.len()
+                ),
+            ));
+        };
+        let (ia, ib) = (lookup(&src, &index, a)?, lookup(&src, &index, b)?);
+        if ia == ib {
+            return Err(src.at(
+                &s.between,
+                format!(
+                    "a spring needs two different bodies (both ends are {:?})",
+                    a.get_ref()
+                ),
+            ));
+        }
+        let label = format!("spring {:?}–{:?}", a.get_ref(), b.get_ref());
+        let stiffness = src.non_negative(Some(&s.stiffness), &format!("{label}: stiffness"))?;
+        let rest_length = match &s.rest_length {
+            Some(l) => src.non_negative(Some(l), &format!("{label}: rest_length"))?,
+            None => distance(&bodies[ia].position, &bodies[ib].position),
+        };
+        let damping = src.non_negative(s.damping.as_ref(), &format!("{label}: damping"))?;
+        springs.push(SpringDef {
+            a: ia,
+            b: ib,
+            stiffness,
+            rest_length,
+            damping,
+        });
+    }
+
+    for spanned in &file.chain {
+        let c = spanned.get_ref();
+        let (from, to) = (lookup(&src, &index, &c.from)?, lookup(&src, &index, &c.to)?);
+        let label = format!("chain {:?}–{:?}", c.from.get_ref(), c.to.get_ref());
+        let count = match *c.count.get_ref() {
+            n @ 1.. => n as usize,
+            n => {
+                return Err(src.at(
+                    &c.count,
+                    format!("{label}: count must be at least 1 (it is {n})"),
+                ));
+            }
+        };
+        let mass = src.positive(&c.mass, &format!("{label}: mass"))?;
+        let stiffness = src.non_negative(Some(&c.stiffness), &format!("{label}: stiffness"))?;
+        let damping = src.non_negative(c.damping.as_ref(), &format!("{label}: damping"))?;
+        let (start, end) = (bodies[from].position, bodies[to].position);
+        let rest_length = distance(&start, &end) / (count + 1) as f64;
+        let mut previous = from;
+        for i in 1..=count {
+            let name = format!("{}-{}.{i}", c.from.get_ref(), c.to.get_ref());
+            let f = i as f64 / (count + 1) as f64;
+            let position = std::array::from_fn(|k| start[k] + (end[k] - start[k]) * f);
+            if index.insert(name.clone(), bodies.len()).is_some() {
+                return Err(src.at(
+                    spanned,
+                    format!("{label}: generated body {name:?} clashes with a body of that name"),
+                ));
+            }
+            bodies.push(BodyDef {
+                name,
+                mass: Some(mass),
+                position,
+                velocity: [0.0; 3],
+            });
+            springs.push(SpringDef {
+                a: previous,
+                b: bodies.len() - 1,
+                stiffness,
+                rest_length,
+                damping,
+            });
+            previous = bodies.len() - 1;
+        }
+        springs.push(SpringDef {
+            a: previous,
+            b: to,
+            stiffness,
+            rest_length,
+            damping,
+        });
+    }
+
+    if !bodies.iter().any(|b| b.mass.is_some()) {
+        return Err(src.at(
+            &file.sim,
+            "the lesson needs at least one movable body (one with a mass and not fixed)",
+        ));
+    }
+
+    let exact = match &sim.exact {
+        None => None,
+        Some(kind) => Some(fit(kind.get_ref(), &bodies, &springs, drag).map_err(|why| {
+            src.at(
+                kind,
+                format!(
+                    "exact = {:?} does not fit this scene: {why}",
+                    kind_name(kind.get_ref())
+                ),
+            )
+        })?),
+    };
+
+    Ok(Lesson {
+        id: id.clone(),
+        title: meta.title.get_ref().clone(),
+        summary: meta.summary.get_ref().clone(),
+        text: meta.text.clone(),
+        origin: origin.to_owned(),
+        dimensions,
+        dt,
+        duration,
+        gravity,
+        drag,
+        view,
+        exact,
+        bodies,
+        springs,
+    })
+}
+
+fn check_name(src: &Source, name: &Spanned<String>) -> Result<(), LessonError> {
+    let n = name.get_ref();
+    if n.trim().is_empty() || n.chars().any(char::is_control) {
+        return Err(src.at(
+            name,
+            format!("body name {n:?} must be non-empty and printable"),
+        ));
+    }
+    Ok(())
+}
+
+fn lookup(
+    src: &Source,
+    index: &HashMap<String, usize>,
+    name: &Spanned<String>,
+) -> Result<usize, LessonError> {
+    index
+        .get(name.get_ref())
+        .copied()
+        .ok_or_else(|| src.at(name, format!("no body is named {:?}", name.get_ref())))
+}
+
+fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
+}
+
+fn kind_name(kind: &ExactKind) -> &'static str {
+    match kind {
+        ExactKind::FreeFall => "free-fall",
+        ExactKind::Harmonic => "harmonic",
+    }
+}
+
+/// Whether the closed form of `kind` describes this scene, and how.
+fn fit(
+    kind: &ExactKind,
+    bodies: &[BodyDef],
+    springs: &[SpringDef],
+    drag: f64,
+) -> Result<ExactFit, &'static str> {
+    match kind {
+        ExactKind::FreeFall if !springs.is_empty() => Err("free fall has no springs"),
+        ExactKind::FreeFall if drag > 0.0 => Err("free fall has no drag"),
+        ExactKind::FreeFall => Ok(ExactFit::FreeFall),
+        ExactKind::Harmonic => {
+            let mut movable = bodies
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| b.mass.is_some())
+                .map(|(i, _)| i);
+            let (Some(body), None) = (movable.next(), movable.next()) else {
+                return Err("the harmonic solution needs exactly one movable body");
+            };
+            let [s] = springs else {
+                return Err("the harmonic solution needs exactly one spring");
+            };
+            if s.a != body && s.b != body {
+                return Err("the spring must hold the movable body");
+            }
+            if s.rest_length != 0.0 {
+                return Err("the spring must be linear (rest_length = 0)");
+            }
+            if s.stiffness <= 0.0 {
+                return Err("the spring needs a stiffness > 0");
+            }
+            Ok(ExactFit::Harmonic { body, spring: 0 })
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const VALID: &str = r#"
+[lesson]
+id = "t"
+title = "T"
+summary = "s"
+[sim]
+dimensions = 2
+dt = 0.1
+[[body]]
+name = "a"
+fixed = true
+position = [0, 0]
+[[body]]
+name = "b"
+mass = 1
+position = [1, 0]
+"#;
+
+    fn error(text: &str) -> String {
+        lesson(text, "t.toml").unwrap_err().to_string()
+    }
+
+    #[test]
+    fn a_valid_lesson_parses() {
+        let l = lesson(VALID, "t.toml").unwrap();
+        assert_eq!((l.dimensions, l.view, l.duration), (2, View::Xy, 10.0));
+        assert_eq!(l.bodies[0].mass, None);
+    }
+
+    #[test]
+    fn errors_point_at_line_and_column() {
+        assert_eq!(
+            error(&VALID.replace("mass = 1", "mass = -1")),
+            "t.toml:15:8: body \"b\": mass must be a finite number > 0 (it is -1)"
+        );
+        assert_eq!(
+            error(&VALID.replace("position = [1, 0]", "position = [1]")),
+            "t.toml:16:12: body \"b\": position needs 2 numbers (the lesson is 2-D), it has 1"
+        );
+        assert!(
+            error(&VALID.replace("dt = 0.1", "dt = nan"))
+                .starts_with("t.toml:8:6: dt must be a finite")
+        );
+    }
+
+    #[test]
+    fn unknown_keys_are_rejected() {
+        let e = error(&VALID.replace("mass = 1", "mas = 1"));
+        assert!(e.starts_with("t.toml:15:1: unknown field `mas`"), "{e}");
+    }
+
+    #[test]
+    fn springs_must_name_known_bodies() {
+        let e = error(&format!(
+            "{VALID}[[spring]]\nbetween = [\"a\", \"c\"]\nstiffness = 1\n"
+        ));
+        assert_eq!(e, "t.toml:18:17: no body is named \"c\"");
+    }
+
+    #[test]
+    fn duplicate_names_are_rejected() {
+        let e = error(&VALID.replace("name = \"b\"", "name = \"a\""));
+        assert_eq!(e, "t.toml:14:8: two bodies are named \"a\"");
+    }
+
+    #[test]
+    fn huge_chains_are_refused_before_allocation() {
+        let e = error(&format!(
+            "{VALID}[[chain]]\nfrom = \"a\"\nto = \"b\"\ncount = 1000000000000\nmass = 1\nstiffness = 1\n"
+        ));
+        assert!(e.contains("at most 1000000 are allowed"), "{e}");
+    }
+
+    #[test]
+    fn chains_join_their_ends() {
+        let l = lesson(
+            &format!(
+                "{VALID}[[chain]]\nfrom = \"a\"\nto = \"b\"\ncount = 3\nmass = 0.5\nstiffness = 2\n"
+            ),
+            "t",
+        )
+        .unwrap();
+        assert_eq!(l.bodies.len(), 5);
+        assert_eq!(l.bodies[2].name, "a-b.1");
+        assert_eq!(l.bodies[3].position, [0.5, 0.0, 0.0]);
+        let ends: Vec<_> = l.springs.iter().map(|s| (s.a, s.b)).collect();
+        assert_eq!(ends, [(0, 2), (2, 3), (3, 4), (4, 1)]);
+        assert!(l.springs.iter().all(|s| s.rest_length == 0.25));
+    }
+
+    #[test]
+    fn exact_solutions_must_fit() {
+        let e = error(&VALID.replace("dt = 0.1", "dt = 0.1\nexact = \"harmonic\""));
+        assert!(e.contains("needs exactly one spring"), "{e}");
+        let e = error(&VALID.replace("dt = 0.1", "dt = 0.1\nexact = \"nonsense\""));
+        assert!(
+            e.starts_with("t.toml:9:9: unknown variant `nonsense`"),
+            "{e}"
+        );
+    }
+}

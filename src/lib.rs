@@ -1,0 +1,14 @@
+//! ruch: Newton's equation of motion integrated by explicit Euler, Euler-Cromer and Störmer-Verlet
+//! side by side.
+//!
+//! Data flows one way: a [`lesson`] file becomes a [`scene`] (the problem), each
+//! [`core::Integrator`] (the algorithm) advances its own state of it in a [`run`] (the solve), and
+//! the samples go to [`export`] or to the screen.
+
+pub mod cli;
+pub mod core;
+pub mod export;
+pub mod lesson;
+pub mod report;
+pub mod run;
+pub mod scene;

@@ -1,0 +1,40 @@
+use std::io::{self, Write};
+use std::process::ExitCode;
+
+use clap::Parser;
+use clap::error::ErrorKind;
+use ruch::cli::{self, Cli};
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(match e.kind() {
+                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => 0,
+                ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => 2,
+                ErrorKind::InvalidValue | ErrorKind::ValueValidation => 1,
+                _ => 2,
+            });
+        }
+    };
+    let Some(command) = cli.command else {
+        use clap::CommandFactory;
+        let _ = Cli::command().print_help();
+        return ExitCode::SUCCESS;
+    };
+    let stdout = io::stdout();
+    let mut out = io::BufWriter::new(stdout.lock());
+    let result =
+        cli::execute(command, &mut out).and_then(|()| out.flush().map_err(cli::Error::from));
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        // A reader that stops early (`ruch run … | head`) is not an error.
+        Err(cli::Error::Io(e)) if e.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            drop(out);
+            eprintln!("ruch: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}

@@ -1,0 +1,32 @@
+//! A scene: the bodies' initial state and only the force terms the lesson declared.
+
+use crate::core::{Bodies, Exact, ForceTerm, Forces, Spring, Vector};
+
+/// The problem: what is integrated, independent of the method and of dt.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene<const D: usize> {
+    pub names: Vec<String>,
+    pub bodies: Bodies,
+    pub position: Vec<Vector<D>>,
+    pub velocity: Vec<Vector<D>>,
+    pub forces: Forces<D>,
+    pub exact: Option<Exact<D>>,
+}
+
+impl<const D: usize> Scene<D> {
+    pub fn len(&self) -> usize {
+        self.names.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.names.is_empty()
+    }
+
+    /// The springs, for drawing.
+    pub fn springs(&self) -> impl Iterator<Item = &Spring> {
+        self.forces.terms().iter().flat_map(|term| match term {
+            ForceTerm::Springs(springs) => springs.as_slice(),
+            _ => &[],
+        })
+    }
+}

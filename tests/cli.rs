@@ -1,0 +1,290 @@
+//! The command line, run as a user runs it: every subcommand and every error path.
+
+use std::process::{Command, Output};
+
+fn ruch(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ruch"))
+        .args(args)
+        .output()
+        .expect("ruch runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+fn temp_lesson(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("ruch-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn lessons_lists_the_builtins() {
+    let o = ruch(&["lessons"]);
+    assert!(o.status.success());
+    let out = stdout(&o);
+    let ids: Vec<&str> = out
+        .lines()
+        .map(|l| l.split_whitespace().next().unwrap())
+        .collect();
+    assert_eq!(ids, ["free-fall", "oscillator", "spring-chain"]);
+    assert!(out.contains("Harmonic oscillator"));
+}
+
+#[test]
+fn check_reports_one_line_per_file() {
+    let bad = temp_lesson(
+        "bad.toml",
+        "[lesson]\nid = \"x\"\ntitle = \"t\"\nsummary = \"s\"\n[sim]\ndimensions = 4\ndt = 1\n",
+    );
+    let o = ruch(&["check", "lessons/oscillator.toml", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 2, "{out}");
+    assert!(lines[0].starts_with("lessons/oscillator.toml: ok: lesson \"oscillator\""));
+    assert_eq!(
+        lines[1],
+        format!(
+            "{}:6:14: dimensions must be 1, 2 or 3 (it is 4)",
+            bad.display()
+        )
+    );
+    assert!(
+        ruch(&["check", "lessons/free-fall.toml", "spring-chain"])
+            .status
+            .success()
+    );
+}
+
+#[test]
+fn check_names_a_missing_file() {
+    let o = ruch(&["check", "no/such/lesson.toml"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stdout(&o).starts_with("no/such/lesson.toml: cannot read"));
+}
+
+#[test]
+fn run_prints_the_csv_contract() {
+    let o = ruch(&["run", "oscillator", "--steps", "10", "--every", "4"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let mut lines = out.lines();
+    assert_eq!(
+        lines.next(),
+        Some("integrator,step,t,body,x,y,z,vx,vy,vz,kinetic,potential,total")
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    // Steps 0, 4, 8 and the last, 10; three integrators; two bodies (the anchor too).
+    assert_eq!(rows.len(), 4 * 3 * 2);
+    let steps: Vec<&str> = rows.iter().step_by(6).map(|r| r[1]).collect();
+    assert_eq!(steps, ["0", "4", "8", "10"]);
+    assert_eq!(
+        rows[0],
+        [
+            "euler", "0", "0", "anchor", "0", "0", "0", "0", "0", "0", "0", "2", "2"
+        ]
+    );
+    assert_eq!(&rows[2][..4], ["euler-cromer", "0", "0", "anchor"]);
+    // Euler's first step: x stays 1, v = −ω²·x·dt = −0.2.
+    assert_eq!(
+        &rows[7][..8],
+        [
+            "euler",
+            "4",
+            "0.2",
+            "bob",
+            "0.9400999999999999",
+            "0",
+            "0",
+            "-0.792"
+        ]
+    );
+    let last = rows.last().unwrap();
+    assert_eq!(&last[..4], ["verlet", "10", "0.5", "bob"]);
+    for row in &rows {
+        assert_eq!(row.len(), 13);
+        assert!(
+            row[4..]
+                .iter()
+                .all(|x| x.parse::<f64>().is_ok_and(f64::is_finite))
+        );
+    }
+}
+
+#[test]
+fn run_json_carries_the_same_rows() {
+    let csv = ruch(&["run", "free-fall", "--steps", "3", "--integrator", "verlet"]);
+    let json = ruch(&[
+        "run",
+        "free-fall",
+        "--steps",
+        "3",
+        "--integrator",
+        "verlet",
+        "--format",
+        "json",
+    ]);
+    assert!(json.status.success());
+    let doc: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(doc["lesson"], "free-fall");
+    assert_eq!(doc["integrators"], serde_json::json!(["verlet"]));
+    assert_eq!(doc["diverged"], serde_json::json!([]));
+    let rows = doc["rows"].as_array().unwrap();
+    let csv_out = stdout(&csv);
+    let csv_rows: Vec<&str> = csv_out.lines().skip(1).collect();
+    assert_eq!(rows.len(), csv_rows.len());
+    let columns: Vec<&str> = ruch::export::CSV_HEADER.split(',').collect();
+    for (row, line) in rows.iter().zip(csv_rows) {
+        for (column, field) in columns.iter().zip(line.split(',')) {
+            match &row[column] {
+                serde_json::Value::String(s) => assert_eq!(s, field),
+                n => assert_eq!(
+                    n.as_f64().unwrap(),
+                    field.parse::<f64>().unwrap(),
+                    "{column}"
+                ),
+            }
+        }
+    }
+}
+
+#[test]
+fn run_takes_dt_duration_and_the_verlet_start() {
+    let o = ruch(&[
+        "run",
+        "free-fall",
+        "--dt",
+        "0.5",
+        "--duration",
+        "2",
+        "--integrator",
+        "verlet",
+        "--verlet-start",
+        "euler",
+    ]);
+    let out = stdout(&o);
+    let last: Vec<&str> = out.lines().last().unwrap().split(',').collect();
+    assert_eq!(&last[..3], ["verlet", "4", "2"]);
+    // Started with an Euler-Cromer step, Verlet leads the parabola by g·dt·t/2 = −4.905 · 0.5.
+    let exact_y = 12.0 * 2.0 - 9.81 * 2.0 * 2.0 / 2.0;
+    let y: f64 = last[5].parse().unwrap();
+    assert!(
+        (y - exact_y + 9.81 * 0.5 * 2.0 / 2.0).abs() < 1e-12,
+        "y = {y}"
+    );
+}
+
+#[test]
+fn run_accepts_a_lesson_file_by_path() {
+    let o = ruch(&["run", "lessons/oscillator.toml", "--steps", "1"]);
+    assert!(o.status.success());
+    assert_eq!(stdout(&o).lines().count(), 1 + 2 * 3 * 2);
+}
+
+#[test]
+fn a_diverged_run_says_so_and_exits_3() {
+    let o = ruch(&[
+        "run",
+        "oscillator",
+        "--dt",
+        "1.5",
+        "--duration",
+        "3000",
+        "--every",
+        "100000",
+    ]);
+    assert_eq!(o.status.code(), Some(3));
+    let err = stderr(&o);
+    assert!(
+        err.contains("euler diverged at t = 925.5 (step 617)"),
+        "{err}"
+    );
+    assert!(err.contains("verlet diverged at t = "), "{err}");
+    // Each integrator's rows stop where it diverged; the last step still shows the survivors.
+    assert!(
+        stdout(&o)
+            .lines()
+            .all(|l| !l.contains("NaN") && !l.contains("inf"))
+    );
+}
+
+#[test]
+fn bad_values_name_the_flag_and_exit_1() {
+    for (args, flag) in [
+        (&["run", "oscillator", "--dt", "-1"][..], "--dt"),
+        (&["run", "oscillator", "--dt", "nan"], "--dt"),
+        (&["run", "oscillator", "--dt", "inf"], "--dt"),
+        (&["run", "oscillator", "--duration", "0"], "--duration"),
+        (&["run", "oscillator", "--every", "0"], "--every"),
+        (&["run", "oscillator", "--steps", "-3"], "--steps"),
+        (
+            &["run", "oscillator", "--integrator", "rk4"],
+            "--integrator",
+        ),
+        (&["run", "oscillator", "--format", "xml"], "--format"),
+    ] {
+        let o = ruch(args);
+        assert_eq!(o.status.code(), Some(1), "{args:?}");
+        assert!(stderr(&o).contains(flag), "{args:?}: {}", stderr(&o));
+    }
+    let o = ruch(&["run", "oscillator", "--dt", "1e-300"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("steps; at most"), "{}", stderr(&o));
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    for args in [
+        &["frobnicate"][..],
+        &["run"],
+        &["run", "oscillator", "--steps", "3", "--duration", "1"],
+        &["check"],
+    ] {
+        assert_eq!(ruch(args).status.code(), Some(2), "{args:?}");
+    }
+}
+
+#[test]
+fn an_unknown_lesson_lists_the_builtins() {
+    let o = ruch(&["run", "pendulum"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("built-in lessons: free-fall, oscillator, spring-chain"));
+}
+
+#[test]
+fn an_invalid_lesson_file_is_reported_with_its_place() {
+    let path = temp_lesson(
+        "typo.toml",
+        &std::fs::read_to_string("lessons/oscillator.toml")
+            .unwrap()
+            .replace("stiffness", "stifness"),
+    );
+    let o = ruch(&["run", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stderr(&o).contains(&format!("{}:", path.display()))
+            && stderr(&o).contains("unknown field `stifness`"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn completions_and_version() {
+    let o = ruch(&["completions", "bash"]);
+    assert!(o.status.success() && stdout(&o).contains("ruch"));
+    let o = ruch(&["--version"]);
+    assert_eq!(
+        stdout(&o).trim(),
+        format!("ruch {}", env!("CARGO_PKG_VERSION"))
+    );
+    assert_eq!(ruch(&["completions", "tcsh"]).status.code(), Some(1));
+}

@@ -1,0 +1,300 @@
+//! Exact numerical facts about the three integrators, true on any machine.
+
+mod common;
+
+use common::{lesson, oscillator, run_1d};
+use ruch::core::{EnergySample, Integrator, Vector, VerletStart};
+use ruch::report::observed_order;
+use ruch::run::Run;
+
+const EULER: Integrator = Integrator::Euler;
+const CROMER: Integrator = Integrator::EulerCromer;
+const VERLET: Integrator = Integrator::Verlet(VerletStart::Taylor);
+const VERLET_EULER_START: Integrator = Integrator::Verlet(VerletStart::Euler);
+
+fn free_fall_run(integrators: &[Integrator], dt: f64, steps: u64) -> Run<2> {
+    let lesson = lesson(
+        r#"
+[lesson]
+id = "ff"
+title = "t"
+summary = "s"
+[sim]
+dimensions = 2
+dt = 0.01
+gravity = [0.3, -9.81]
+exact = "free-fall"
+[[body]]
+name = "ball"
+mass = 3.0
+position = [1.0, 2.0]
+velocity = [4.0, 7.0]
+"#,
+    );
+    let mut run = Run::new(lesson.scene::<2>(), integrators, dt);
+    for _ in 0..steps {
+        run.step();
+    }
+    run
+}
+
+fn relative(a: Vector<2>, b: Vector<2>) -> f64 {
+    (a - b).norm() / b.norm()
+}
+
+#[test]
+fn verlet_reproduces_free_fall() {
+    let dt = 0.01;
+    let mut run = free_fall_run(&[VERLET], dt, 0);
+    for n in 1..=1000 {
+        run.step();
+        let (exact_r, exact_v) = run.scene.exact.as_ref().unwrap().state(0, run.time(n));
+        let state = &run.lanes[0].state;
+        assert!(
+            relative(state.position[0], exact_r) <= 1e-12,
+            "position at step {n}"
+        );
+        assert!(
+            relative(state.velocity[0], exact_v) <= 1e-12,
+            "velocity at step {n}"
+        );
+    }
+}
+
+/// Euler lags the parabola by g·dt·t/2; Euler-Cromer and the article's Verlet start lead it by as much.
+#[test]
+fn first_order_methods_miss_free_fall_by_half_g_dt_t() {
+    let (dt, steps) = (0.01, 1000);
+    let run = free_fall_run(&[EULER, CROMER, VERLET_EULER_START], dt, steps);
+    let t = run.time(steps);
+    let exact = run.scene.exact.as_ref().unwrap().state(0, t).0;
+    let shift = Vector::<2>::new(0.3, -9.81) * (dt * t / 2.0);
+    for (lane, sign) in run.lanes.iter().zip([-1.0, 1.0, 1.0]) {
+        let error = lane.state.position[0] - exact;
+        assert!(
+            relative(error, shift * sign) < 1e-9,
+            "{}: error {error:?}",
+            lane.integrator.name()
+        );
+    }
+}
+
+/// Position error at t = 5 against the exact solution, for dt halving six times.
+fn order(integrator: Integrator, damping: f64) -> f64 {
+    let lesson = oscillator(1.0, 4.0, damping, 1.0, 0.5);
+    let points: Vec<(f64, f64)> = (0..6)
+        .map(|k| {
+            let dt = 0.004 / f64::powi(2.0, k);
+            let steps = (5.0 / dt).round() as u64;
+            let run = run_1d(&lesson, &[integrator], dt, steps);
+            let exact = run
+                .scene
+                .exact
+                .as_ref()
+                .unwrap()
+                .state(1, run.time(steps))
+                .0;
+            (dt, (run.lanes[0].state.position[1] - exact).norm())
+        })
+        .collect();
+    observed_order(&points).unwrap()
+}
+
+#[test]
+fn observed_orders_on_the_oscillator() {
+    for (integrator, expected) in [
+        (EULER, 1.0),
+        (CROMER, 1.0),
+        (VERLET, 2.0),
+        (VERLET_EULER_START, 1.0),
+    ] {
+        let p = order(integrator, 0.0);
+        assert!((p - expected).abs() <= 0.1, "{integrator:?}: order {p}");
+    }
+}
+
+/// Damping makes the force depend on velocity; Verlet's predicted velocity keeps it second order.
+#[test]
+fn damped_oscillator_keeps_the_orders() {
+    for (integrator, expected) in [(EULER, 1.0), (CROMER, 1.0), (VERLET, 2.0)] {
+        let p = order(integrator, 0.8);
+        assert!((p - expected).abs() <= 0.1, "{integrator:?}: order {p}");
+    }
+}
+
+#[test]
+fn euler_energy_grows_by_one_plus_omega_dt_squared_per_step() {
+    let (omega, dt) = (2.0, 0.05);
+    let mut run = run_1d(
+        &oscillator(1.0, omega * omega, 0.0, 1.0, 0.3),
+        &[EULER],
+        dt,
+        0,
+    );
+    let mut previous = run.energy(&run.lanes[0]).total();
+    for _ in 0..1000 {
+        run.step();
+        let energy = run.energy(&run.lanes[0]).total();
+        let ratio = energy / previous;
+        assert!(
+            (ratio / (1.0 + (omega * dt) * (omega * dt)) - 1.0).abs() < 1e-12,
+            "ratio {ratio}"
+        );
+        previous = energy;
+    }
+}
+
+#[test]
+fn symplectic_methods_are_stable_exactly_up_to_omega_dt_2() {
+    let omega = 3.0;
+    let lesson = oscillator(1.0, omega * omega, 0.0, 1.0, 0.0);
+    for integrator in [CROMER, VERLET] {
+        let stable = run_1d(&lesson, &[integrator], 1.99 / omega, 100_000);
+        let largest = stable.lanes[0].state.position[1].x.abs();
+        assert!(
+            stable.lanes[0].is_running() && largest < 100.0,
+            "{integrator:?} at ω·dt = 1.99: |x| = {largest}"
+        );
+        let unstable = run_1d(&lesson, &[integrator], 2.01 / omega, 100_000);
+        assert!(
+            !unstable.lanes[0].is_running(),
+            "{integrator:?} at ω·dt = 2.01 stayed finite"
+        );
+    }
+}
+
+#[test]
+fn verlet_conserves_its_modified_energy() {
+    let (omega, dt) = (2.0, 0.1);
+    let q = (omega * dt) * (omega * dt) / 4.0;
+    let mut run = run_1d(
+        &oscillator(1.0, omega * omega, 0.0, 1.0, 0.0),
+        &[VERLET],
+        dt,
+        0,
+    );
+    let invariant = |run: &Run<1>| {
+        let s = &run.lanes[0].state;
+        let (x, v) = (s.position[1].x, s.velocity[1].x);
+        v * v + omega * omega * (1.0 - q) * x * x
+    };
+    let (c0, e0) = (invariant(&run), run.energy(&run.lanes[0]).total());
+    let mut worst_energy_error: f64 = 0.0;
+    for _ in 0..1_000_000 {
+        run.step();
+        assert!((invariant(&run) / c0 - 1.0).abs() < 1e-10);
+        worst_energy_error =
+            worst_energy_error.max((run.energy(&run.lanes[0]).total() / e0 - 1.0).abs());
+    }
+    assert!(
+        worst_energy_error <= q,
+        "energy error {worst_energy_error} > (ω·dt)²/4 = {q}"
+    );
+    assert!(
+        worst_energy_error > 0.99 * q,
+        "the bound is reached: {worst_energy_error}"
+    );
+}
+
+/// At dt = 1e-7 the literal r_{n+1} = 2r_n − r_{n−1} + a·dt² loses digits to cancellation; the
+/// velocity form ruch uses does not.
+#[test]
+fn verlet_keeps_its_digits_at_tiny_dt() {
+    let (omega, dt, steps) = (2.0_f64, 1e-7, 10_000_000_u64);
+    let lesson = oscillator(1.0, omega * omega, 0.0, 1.0, 0.0);
+    let run = run_1d(&lesson, &[VERLET], dt, steps);
+    let exact = (omega * run.time(steps)).cos();
+    let ruch_error = (run.lanes[0].state.position[1].x - exact).abs();
+
+    let (mut previous, mut x) = (1.0_f64, 1.0 - omega * omega * dt * dt / 2.0);
+    for _ in 1..steps {
+        (previous, x) = (x, 2.0 * x - previous - omega * omega * x * dt * dt);
+    }
+    let literal_error = (x - exact).abs();
+    assert!(ruch_error < 1e-12, "ruch's Verlet is off by {ruch_error:e}");
+    assert!(
+        literal_error > 100.0 * ruch_error,
+        "literal {literal_error:e} vs ruch {ruch_error:e}"
+    );
+}
+
+/// Total + dissipated work is what a damped scene conserves; the trapezoidal bookkeeping keeps it
+/// to O(dt²) for Verlet.
+#[test]
+fn damped_energy_plus_dissipated_work_is_conserved() {
+    let lesson = oscillator(1.0, 4.0, 0.6, 1.0, 0.0);
+    let drift = |dt: f64| {
+        let mut run = run_1d(&lesson, &[VERLET], dt, 0);
+        let e0 = run.energy(&run.lanes[0]).conserved();
+        let mut worst: f64 = 0.0;
+        for _ in 0..(5.0 / dt) as u64 {
+            run.step();
+            let e: EnergySample = run.energy(&run.lanes[0]);
+            worst = worst.max((e.conserved() - e0).abs() / e0);
+        }
+        worst
+    };
+    let (coarse, fine) = (drift(0.01), drift(0.005));
+    assert!(coarse < 1e-3, "drift {coarse}");
+    assert!(
+        (coarse / fine - 4.0).abs() < 0.5,
+        "halving dt divides the drift by {}",
+        coarse / fine
+    );
+}
+
+/// The largest stable dt of the damped oscillator, found by bisection on the amplitude after many steps.
+fn damped_limit(integrator: Integrator, omega: f64, zeta: f64) -> f64 {
+    let lesson = oscillator(1.0, omega * omega, 2.0 * zeta * omega, 1.0, 0.0);
+    let (mut stable, mut unstable) = (0.0, 4.0 / omega);
+    for _ in 0..30 {
+        let dt = (stable + unstable) / 2.0;
+        let run = run_1d(&lesson, &[integrator], dt, 20_000);
+        let lane = &run.lanes[0];
+        if lane.is_running() && lane.state.position[1].x.abs() <= 1.0 {
+            stable = dt;
+        } else {
+            unstable = dt;
+        }
+    }
+    stable
+}
+
+#[test]
+fn damped_stability_limits() {
+    let (omega, zeta) = (2.0, 0.2_f64);
+    let cases = [
+        (EULER, 2.0 * zeta / omega),
+        (CROMER, 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega),
+        // The velocity prediction costs Verlet some of Euler-Cromer's margin: its limit is
+        // Euler-Cromer's at twice the damping ratio.
+        (
+            VERLET,
+            2.0 * ((1.0 + 4.0 * zeta * zeta).sqrt() - 2.0 * zeta) / omega,
+        ),
+    ];
+    for (integrator, theory) in cases {
+        let found = damped_limit(integrator, omega, zeta);
+        assert!(
+            (found / theory - 1.0).abs() < 0.01,
+            "{integrator:?}: found {found}, theory {theory}"
+        );
+    }
+}
+
+#[test]
+fn a_diverged_lane_stops_and_the_others_go_on() {
+    // ω·dt = 2.2: all blow up, Euler slower than the symplectic pair at this dt... use a
+    // dt where only Euler is unstable instead: ω·dt = 1.5 over many periods.
+    let lesson = oscillator(1.0, 1.0, 0.0, 1.0, 0.0);
+    let run = run_1d(&lesson, &[EULER, CROMER, VERLET], 1.5, 5000);
+    let [euler, cromer, verlet] = &run.lanes[..] else {
+        unreachable!()
+    };
+    let diverged = euler
+        .diverged_at
+        .expect("Euler grows by 1.8 per step and overflows");
+    assert!(euler.state.step == diverged && diverged < 5000);
+    assert!(cromer.is_running() && verlet.is_running());
+    assert_eq!((cromer.state.step, verlet.state.step), (5000, 5000));
+}
