@@ -2,6 +2,7 @@
 
 mod check;
 mod run;
+mod screen;
 
 use std::fmt;
 use std::io;
@@ -25,6 +26,11 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Open the terminal app (what `ruch` alone does).
+    Tui(TuiArgs),
+    /// Print, as plain text, the frame the app shows after some simulated time.
+    #[command(allow_negative_numbers = true)]
+    Snapshot(SnapshotArgs),
     /// List the built-in lessons: id, title and summary.
     Lessons,
     /// Validate lesson files, one line per file; exit 1 if any is invalid.
@@ -70,8 +76,52 @@ pub struct RunArgs {
     pub format: FormatArg,
 }
 
+#[derive(Debug, Default, Args)]
+pub struct TuiArgs {
+    /// A built-in lesson id or a path to a lesson file (default: the first built-in lesson).
+    pub lesson: Option<String>,
+    /// Draw with plain ASCII markers, for terminals without Braille.
+    #[arg(long)]
+    pub ascii: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SnapshotArgs {
+    /// A built-in lesson id or a path to a lesson file.
+    pub lesson: String,
+    /// Simulated seconds before the frame is taken.
+    #[arg(long, value_name = "S", conflicts_with = "steps", value_parser = non_negative_seconds)]
+    pub time: Option<f64>,
+    /// Steps before the frame is taken.
+    #[arg(long, value_name = "N", value_parser = step_count)]
+    pub steps: Option<u64>,
+    /// Terminal size, columns × rows.
+    #[arg(long, value_name = "WxH", default_value = "120x40", value_parser = terminal_size)]
+    pub size: (u16, u16),
+    /// Panes to show, comma-separated.
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "euler,euler-cromer,verlet"
+    )]
+    pub integrators: Vec<PaneChoice>,
+    /// Draw with plain ASCII markers.
+    #[arg(long)]
+    pub ascii: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PaneChoice {
+    Euler,
+    EulerCromer,
+    Verlet,
+}
+
 /// The most steps one run may take.
 pub const MAX_STEPS: u64 = 1_000_000_000_000;
+/// The most steps before a snapshot: the app records every step, so this bounds its time.
+pub const MAX_SNAPSHOT_STEPS: u64 = 100_000_000;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum IntegratorChoice {
@@ -141,6 +191,23 @@ fn sampling_interval(text: &str) -> Result<u64, String> {
     }
 }
 
+fn non_negative_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        _ => Err("expected a finite number of seconds >= 0".into()),
+    }
+}
+
+fn terminal_size(text: &str) -> Result<(u16, u16), String> {
+    let parsed = text
+        .split_once(['x', 'X'])
+        .and_then(|(w, h)| Some((w.parse::<u16>().ok()?, h.parse::<u16>().ok()?)));
+    match parsed {
+        Some((w, h)) if (1..=1000).contains(&w) && (1..=1000).contains(&h) => Ok((w, h)),
+        _ => Err("expected WIDTHxHEIGHT, each from 1 to 1000, e.g. 120x40".into()),
+    }
+}
+
 fn positive_seconds(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
@@ -195,6 +262,8 @@ pub fn execute(command: Command, out: &mut impl io::Write) -> Result<(), Error> 
     match command {
         Command::Lessons => check::list(out),
         Command::Check { files } => check::check(&files, out),
+        Command::Tui(args) => screen::tui(&args),
+        Command::Snapshot(args) => screen::snapshot(&args, out),
         Command::Run(args) => run::run(&args, out),
         Command::Completions { shell } => {
             use clap::CommandFactory;

@@ -7,9 +7,10 @@ pub mod energy;
 pub mod exact;
 pub mod forces;
 pub mod integrator;
+pub mod modes;
 pub mod state;
 
-pub use energy::EnergySample;
+pub use energy::{EnergySample, EnergyTrace};
 pub use exact::{Exact, Oscillator};
 pub use forces::{ForceTerm, Forces, Spring, Tether};
 pub use integrator::{Integrator, VerletStart};

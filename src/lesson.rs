@@ -160,6 +160,11 @@ impl Lesson {
         (self.duration / self.dt).round() as u64
     }
 
+    /// Whether any force dissipates energy (drag or a spring damper).
+    pub fn is_damped(&self) -> bool {
+        self.drag > 0.0 || self.springs.iter().any(|s| s.damping > 0.0)
+    }
+
     pub fn movable_bodies(&self) -> usize {
         self.bodies.iter().filter(|b| b.mass.is_some()).count()
     }

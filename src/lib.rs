@@ -12,3 +12,4 @@ pub mod lesson;
 pub mod report;
 pub mod run;
 pub mod scene;
+pub mod tui;

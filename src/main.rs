@@ -18,11 +18,9 @@ fn main() -> ExitCode {
             });
         }
     };
-    let Some(command) = cli.command else {
-        use clap::CommandFactory;
-        let _ = Cli::command().print_help();
-        return ExitCode::SUCCESS;
-    };
+    let command = cli
+        .command
+        .unwrap_or(cli::Command::Tui(cli::TuiArgs::default()));
     let stdout = io::stdout();
     let mut out = io::BufWriter::new(stdout.lock());
     let result =

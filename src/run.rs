@@ -1,7 +1,9 @@
 //! Solving: one scene under several integrators in lockstep, each stopped on its own when it diverges.
 
-use crate::core::{EnergySample, Integrator, State};
+use crate::core::{EnergySample, Integrator, State, Tether, Vector};
+use crate::lesson::Lesson;
 use crate::scene::Scene;
+use crate::with_dimension;
 
 /// One integrator's share of a run.
 #[derive(Clone, Debug)]
@@ -24,6 +26,7 @@ pub struct Run<const D: usize> {
     pub scene: Scene<D>,
     pub dt: f64,
     pub lanes: Vec<Lane<D>>,
+    integrators: Vec<Integrator>,
 }
 
 impl<const D: usize> Run<D> {
@@ -42,7 +45,12 @@ impl<const D: usize> Run<D> {
                 diverged_at: None,
             })
             .collect();
-        Self { scene, dt, lanes }
+        Self {
+            scene,
+            dt,
+            lanes,
+            integrators: integrators.to_vec(),
+        }
     }
 
     /// Advances every running lane by one step.
@@ -74,4 +82,88 @@ impl<const D: usize> Run<D> {
     pub fn all_diverged(&self) -> bool {
         self.lanes.iter().all(|lane| !lane.is_running())
     }
+}
+
+/// A run seen without its dimension: what the screen needs, with every vector padded to three
+/// components. One virtual call per query, never inside the step loop.
+pub trait Simulation {
+    fn dimensions(&self) -> usize;
+    fn dt(&self) -> f64;
+    fn step(&mut self);
+    fn lanes(&self) -> &[Integrator];
+    fn diverged_at(&self, lane: usize) -> Option<u64>;
+    fn energy(&self, lane: usize) -> EnergySample;
+    fn body_count(&self) -> usize;
+    fn is_fixed(&self, body: usize) -> bool;
+    fn mass(&self, body: usize) -> f64;
+    /// Position and velocity of a body in one lane.
+    fn body(&self, lane: usize, body: usize) -> ([f64; 3], [f64; 3]);
+    /// Position and velocity of a body on the exact solution, if the scene has one.
+    fn exact(&self, body: usize, t: f64) -> Option<([f64; 3], [f64; 3])>;
+    /// The bodies each spring joins.
+    fn springs(&self) -> Vec<(usize, usize)>;
+    fn highest_frequency(&self) -> Option<f64>;
+    /// Ties `body` to `target` in every lane with a damped spring, or lets go (`None`).
+    fn set_tether(&mut self, tether: Option<(usize, [f64; 3], f64, f64)>);
+}
+
+fn padded<const D: usize>(v: &Vector<D>) -> [f64; 3] {
+    std::array::from_fn(|i| if i < D { v[i] } else { 0.0 })
+}
+
+impl<const D: usize> Simulation for Run<D> {
+    fn dimensions(&self) -> usize {
+        D
+    }
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+    fn step(&mut self) {
+        Run::step(self);
+    }
+    fn lanes(&self) -> &[Integrator] {
+        &self.integrators
+    }
+    fn diverged_at(&self, lane: usize) -> Option<u64> {
+        self.lanes[lane].diverged_at
+    }
+    fn energy(&self, lane: usize) -> EnergySample {
+        Run::energy(self, &self.lanes[lane])
+    }
+    fn body_count(&self) -> usize {
+        self.scene.len()
+    }
+    fn is_fixed(&self, body: usize) -> bool {
+        self.scene.bodies.is_fixed(body)
+    }
+    fn mass(&self, body: usize) -> f64 {
+        self.scene.bodies.mass[body]
+    }
+    fn body(&self, lane: usize, body: usize) -> ([f64; 3], [f64; 3]) {
+        let state = &self.lanes[lane].state;
+        (padded(&state.position[body]), padded(&state.velocity[body]))
+    }
+    fn exact(&self, body: usize, t: f64) -> Option<([f64; 3], [f64; 3])> {
+        let (r, v) = self.scene.exact.as_ref()?.state(body, t);
+        Some((padded(&r), padded(&v)))
+    }
+    fn springs(&self) -> Vec<(usize, usize)> {
+        self.scene.springs().map(|s| (s.a, s.b)).collect()
+    }
+    fn highest_frequency(&self) -> Option<f64> {
+        self.scene.highest_frequency()
+    }
+    fn set_tether(&mut self, tether: Option<(usize, [f64; 3], f64, f64)>) {
+        self.scene.forces.tether = tether.map(|(body, target, stiffness, damping)| Tether {
+            body,
+            target: Vector::from_fn(|i, _| target[i]),
+            stiffness,
+            damping,
+        });
+    }
+}
+
+/// The lesson's scene under `integrators` at `dt`, its dimension hidden behind [`Simulation`].
+pub fn simulate(lesson: &Lesson, integrators: &[Integrator], dt: f64) -> Box<dyn Simulation> {
+    with_dimension!(lesson.dimensions, D => Box::new(Run::new(lesson.scene::<D>(), integrators, dt)))
 }

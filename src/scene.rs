@@ -22,6 +22,12 @@ impl<const D: usize> Scene<D> {
         self.names.is_empty()
     }
 
+    /// ω_max of the springs about the initial state (see [`modes`](crate::core::modes)).
+    pub fn highest_frequency(&self) -> Option<f64> {
+        let springs: Vec<Spring> = self.springs().copied().collect();
+        crate::core::modes::highest_frequency(&self.bodies, &springs, &self.position)
+    }
+
     /// The springs, for drawing.
     pub fn springs(&self) -> impl Iterator<Item = &Spring> {
         self.forces.terms().iter().flat_map(|term| match term {

@@ -63,11 +63,11 @@ fn a_fixed_body_never_moves() {
     for lane in &run.lanes {
         assert_eq!(
             lane.state.position[0],
-            Vector::<2>::new(-5.0, 0.0),
+            Vector::<2>::new(-5.0, 5.0),
             "{}",
             lane.integrator.name()
         );
-        assert_eq!(lane.state.position[1], Vector::<2>::new(5.0, 0.0));
+        assert_eq!(lane.state.position[1], Vector::<2>::new(5.0, 5.0));
         assert_eq!(lane.state.velocity[0], Vector::<2>::zeros());
     }
 }

@@ -47,3 +47,130 @@ impl EnergySample {
         self.total() + self.dissipated
     }
 }
+
+/// A bounded history of energy samples, kept as (t, value) series ready to plot, plus the worst
+/// energy error of every step pushed (not only the kept ones).
+///
+/// When the history is full every other point is dropped and the stride doubles, so memory stays
+/// fixed and the kept points stay evenly spaced however long the run.
+#[derive(Clone, Debug)]
+pub struct EnergyTrace {
+    pub kinetic: Vec<(f64, f64)>,
+    pub potential: Vec<(f64, f64)>,
+    pub total: Vec<(f64, f64)>,
+    /// Total + dissipated work.
+    pub conserved: Vec<(f64, f64)>,
+    capacity: usize,
+    stride: u64,
+    pushed: u64,
+    initial: EnergySample,
+    latest: EnergySample,
+    worst_error: f64,
+}
+
+impl EnergyTrace {
+    /// An empty trace holding at most `capacity` points per series (at least 2).
+    pub fn new(initial: EnergySample, capacity: usize) -> Self {
+        let capacity = capacity.max(2);
+        let series = || Vec::with_capacity(capacity);
+        let mut trace = Self {
+            kinetic: series(),
+            potential: series(),
+            total: series(),
+            conserved: series(),
+            capacity,
+            stride: 1,
+            pushed: 0,
+            initial,
+            latest: initial,
+            worst_error: 0.0,
+        };
+        trace.push(initial);
+        trace
+    }
+
+    pub fn push(&mut self, sample: EnergySample) {
+        self.latest = sample;
+        self.worst_error = self.worst_error.max(self.error(&sample));
+        if self.pushed.is_multiple_of(self.stride) {
+            if self.total.len() == self.capacity {
+                for series in [
+                    &mut self.kinetic,
+                    &mut self.potential,
+                    &mut self.total,
+                    &mut self.conserved,
+                ] {
+                    let mut i = 0;
+                    series.retain(|_| {
+                        i += 1;
+                        i % 2 == 1
+                    });
+                }
+                self.stride *= 2;
+            }
+            if self.pushed.is_multiple_of(self.stride) {
+                let t = sample.t;
+                self.kinetic.push((t, sample.kinetic));
+                self.potential.push((t, sample.potential));
+                self.total.push((t, sample.total()));
+                self.conserved.push((t, sample.conserved()));
+            }
+        }
+        self.pushed += 1;
+    }
+
+    pub fn initial(&self) -> &EnergySample {
+        &self.initial
+    }
+
+    pub fn latest(&self) -> &EnergySample {
+        &self.latest
+    }
+
+    /// |E − E₀| / |E₀| of total + dissipated; the absolute error when E₀ is zero.
+    pub fn error(&self, sample: &EnergySample) -> f64 {
+        let e0 = self.initial.conserved();
+        let scale = if self.is_relative() { e0.abs() } else { 1.0 };
+        (sample.conserved() - e0).abs() / scale
+    }
+
+    /// Whether [`EnergyTrace::error`] is relative: E₀ is not zero, nor roundoff left over from
+    /// energies that cancel (a rope at rest at height 0 has E₀ of order 1e-30).
+    pub fn is_relative(&self) -> bool {
+        let i = &self.initial;
+        i.conserved().abs() > 1e-9 * i.kinetic.abs().max(i.potential.abs()).max(1.0)
+    }
+
+    /// The largest error of any step pushed so far.
+    pub fn worst_error(&self) -> f64 {
+        self.worst_error
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(t: f64) -> EnergySample {
+        EnergySample {
+            t,
+            kinetic: t,
+            potential: 1.0,
+            dissipated: 0.0,
+        }
+    }
+
+    #[test]
+    fn a_full_trace_halves_and_stays_evenly_spaced() {
+        let mut trace = EnergyTrace::new(sample(0.0), 8);
+        for n in 1..=100 {
+            trace.push(sample(n as f64));
+        }
+        assert!(trace.total.len() <= 8);
+        let times: Vec<f64> = trace.total.iter().map(|p| p.0).collect();
+        let steps: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
+        assert!(steps.iter().all(|s| *s == steps[0]), "{times:?}");
+        assert_eq!(trace.worst_error(), 100.0);
+        assert_eq!(trace.latest().t, 100.0);
+    }
+}

@@ -1,0 +1,67 @@
+//! `ruch tui` (and `ruch` alone) and `ruch snapshot`: the app live, or one of its frames as text.
+
+use std::io::Write;
+
+use super::{Error, PaneChoice, SnapshotArgs, TuiArgs};
+use crate::lesson::Lesson;
+use crate::tui::{self, App, Options};
+
+fn lessons(name: Option<&str>) -> Result<(Vec<Lesson>, usize), Error> {
+    let extra = name.map(Lesson::find).transpose()?;
+    Ok(tui::lessons_with(extra))
+}
+
+pub(super) fn tui(args: &TuiArgs) -> Result<(), Error> {
+    use std::io::IsTerminal;
+    if !std::io::stdout().is_terminal() || !std::io::stdin().is_terminal() {
+        return Err(Error::Invalid(
+            "the app needs a terminal; for output to a file or a pipe use `ruch run` or `ruch snapshot`".into(),
+        ));
+    }
+    let (lessons, current) = lessons(args.lesson.as_deref())?;
+    tui::run(
+        lessons,
+        current,
+        Options {
+            ascii: args.ascii,
+            ..Options::default()
+        },
+    )?;
+    Ok(())
+}
+
+pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), Error> {
+    let (lessons, current) = lessons(Some(&args.lesson))?;
+    let mut panes = [false; 3];
+    for choice in &args.integrators {
+        panes[match choice {
+            PaneChoice::Euler => 0,
+            PaneChoice::EulerCromer => 1,
+            PaneChoice::Verlet => 2,
+        }] = true;
+    }
+    let mut app = App::new(
+        lessons,
+        current,
+        Options {
+            ascii: args.ascii,
+            panes,
+        },
+        args.size,
+    );
+    let steps = match (args.steps, args.time) {
+        (Some(steps), _) => steps,
+        (None, time) => (time.unwrap_or(0.0) / app.dt()).round() as u64,
+    };
+    if steps > super::MAX_SNAPSHOT_STEPS {
+        return Err(Error::Invalid(format!(
+            "a snapshot may be taken after at most {} steps; this asks for {steps}",
+            super::MAX_SNAPSHOT_STEPS
+        )));
+    }
+    for _ in 0..steps {
+        app.step();
+    }
+    out.write_all(tui::render_text(&app, args.size.0, args.size.1).as_bytes())?;
+    Ok(())
+}

@@ -1,0 +1,402 @@
+//! The app as a user sees it: frames rendered through ratatui's TestBackend (insta snapshots,
+//! reviewed by eye), and the event handling driven directly.
+
+mod common;
+
+use proptest::prelude::*;
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::crossterm::event::{
+    Event, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
+};
+use ruch::tui::view::{self, Screen, canvas_bounds, project};
+use ruch::tui::{App, Options, buffer_text, lessons_with};
+
+fn app_for(lesson: &str, options: Options, size: (u16, u16)) -> App {
+    let extra = ruch::lesson::Lesson::find(lesson).unwrap();
+    let (lessons, current) = lessons_with(Some(extra));
+    App::new(lessons, current, options, size)
+}
+
+fn app(lesson: &str) -> App {
+    app_for(lesson, Options::default(), (120, 40))
+}
+
+/// The frame as the terminal would show it.
+fn frame(app: &App) -> String {
+    let mut terminal = Terminal::new(TestBackend::new(app.size.0, app.size.1)).unwrap();
+    terminal.draw(|f| f.render_widget(app, f.area())).unwrap();
+    buffer_text(terminal.backend().buffer())
+}
+
+fn advance(app: &mut App, seconds: f64) {
+    for _ in 0..(seconds / app.dt()).round() as u64 {
+        app.step();
+    }
+}
+
+fn key(code: KeyCode) -> Event {
+    Event::Key(KeyEvent::new(code, KeyModifiers::NONE))
+}
+
+fn press(app: &mut App, keys: &str) {
+    for c in keys.chars() {
+        app.update(&key(KeyCode::Char(c)));
+    }
+}
+
+fn mouse(kind: MouseEventKind, column: u16, row: u16) -> Event {
+    Event::Mouse(MouseEvent {
+        kind,
+        column,
+        row,
+        modifiers: KeyModifiers::NONE,
+    })
+}
+
+#[test]
+fn builtin_lessons_at_the_start() {
+    for id in ["free-fall", "oscillator", "spring-chain"] {
+        insta::assert_snapshot!(format!("{id}_start"), frame(&app(id)));
+    }
+}
+
+#[test]
+fn builtin_lessons_after_a_few_seconds() {
+    for (id, seconds) in [
+        ("free-fall", 1.2),
+        ("oscillator", 5.0),
+        ("spring-chain", 2.0),
+    ] {
+        let mut app = app(id);
+        advance(&mut app, seconds);
+        insta::assert_snapshot!(format!("{id}_after_{seconds}s"), frame(&app));
+    }
+}
+
+#[test]
+fn help_overlay() {
+    let mut app = app("oscillator");
+    press(&mut app, "?");
+    insta::assert_snapshot!(frame(&app));
+    app.update(&key(KeyCode::Esc));
+    assert!(
+        app.overlay.is_none() && !app.quit,
+        "Esc closes the overlay first"
+    );
+}
+
+#[test]
+fn lesson_picker() {
+    let mut app = app("oscillator");
+    press(&mut app, "l");
+    app.update(&key(KeyCode::Down));
+    insta::assert_snapshot!(frame(&app));
+    app.update(&key(KeyCode::Enter));
+    assert_eq!(app.lesson().id, "spring-chain");
+}
+
+#[test]
+fn a_tiny_terminal_asks_for_room() {
+    let app = app_for("oscillator", Options::default(), (20, 6));
+    insta::assert_snapshot!(frame(&app));
+    for size in [(1, 1), (2, 1), (1, 30), (39, 12), (40, 11)] {
+        assert!(!frame(&app_for("spring-chain", Options::default(), size)).is_empty());
+    }
+}
+
+const STIFF: &str = r#"
+[lesson]
+id = "stiff"
+title = "A stiff spring at ω·dt = 1.9"
+summary = "Euler overflows; the symplectic pair survive"
+[sim]
+dimensions = 1
+dt = 0.1
+duration = 200
+exact = "harmonic"
+view = "xt"
+[[body]]
+name = "anchor"
+fixed = true
+position = [0.0]
+[[body]]
+name = "bob"
+mass = 1.0
+position = [1.0]
+[[spring]]
+between = ["anchor", "bob"]
+stiffness = 361.0
+rest_length = 0.0
+"#;
+
+fn stiff_app() -> App {
+    let lesson = common::lesson(STIFF);
+    let (lessons, current) = lessons_with(Some(lesson));
+    App::new(lessons, current, Options::default(), (120, 40))
+}
+
+#[test]
+fn euler_diverges_and_the_other_panes_go_on() {
+    let mut app = stiff_app();
+    advance(&mut app, 100.0);
+    assert!(app.sim.diverged_at(0).is_some());
+    assert!(app.sim.diverged_at(1).is_none() && app.sim.diverged_at(2).is_none());
+    insta::assert_snapshot!(frame(&app));
+}
+
+#[test]
+fn ascii_markers() {
+    let mut app = app_for(
+        "oscillator",
+        Options {
+            ascii: true,
+            ..Options::default()
+        },
+        (120, 40),
+    );
+    advance(&mut app, 3.0);
+    let text = frame(&app);
+    assert!(
+        !text.chars().any(|c| ('\u{2800}'..='\u{28ff}').contains(&c)),
+        "no Braille in ASCII mode"
+    );
+    insta::assert_snapshot!(text);
+}
+
+#[test]
+fn a_key_sequence_pause_step_toggle_and_dt() {
+    let mut app = app("oscillator");
+    advance(&mut app, 1.0);
+    press(&mut app, " ");
+    assert!(app.paused);
+    press(&mut app, "...");
+    assert_eq!(app.steps, 23);
+    press(&mut app, "1");
+    assert_eq!(app.panes, [false, true, true]);
+    press(&mut app, "+");
+    assert_eq!(
+        (app.dt(), app.steps),
+        (0.1, 0),
+        "doubling dt restarts the run"
+    );
+    press(&mut app, ".");
+    insta::assert_snapshot!(frame(&app));
+}
+
+#[test]
+fn at_least_one_pane_stays_on() {
+    let mut app = app("oscillator");
+    press(&mut app, "123");
+    assert_eq!(app.panes, [false, false, true]);
+    assert_eq!(app.message.as_deref(), Some("at least one pane stays on"));
+}
+
+#[test]
+fn narrow_terminals_stack_the_panes() {
+    let mut app = app_for("spring-chain", Options::default(), (80, 45));
+    advance(&mut app, 1.0);
+    insta::assert_snapshot!(frame(&app));
+}
+
+const CUBE: &str = r#"
+[lesson]
+id = "tetra"
+title = "A spring tetrahedron"
+summary = "3-D"
+[sim]
+dimensions = 3
+dt = 0.01
+[[body]]
+name = "a"
+mass = 1
+position = [0, 0, 0]
+[[body]]
+name = "b"
+mass = 1
+position = [1, 0, 0]
+velocity = [0, 0.5, 0]
+[[body]]
+name = "c"
+mass = 1
+position = [0, 1, 0]
+[[body]]
+name = "d"
+fixed = true
+position = [0, 0, 1]
+[[spring]]
+between = ["a", "b"]
+stiffness = 10
+[[spring]]
+between = ["a", "c"]
+stiffness = 10
+[[spring]]
+between = ["a", "d"]
+stiffness = 10
+[[spring]]
+between = ["b", "c"]
+stiffness = 10
+[[spring]]
+between = ["b", "d"]
+stiffness = 10
+[[spring]]
+between = ["c", "d"]
+stiffness = 10
+"#;
+
+#[test]
+fn a_three_dimensional_scene_turns_with_the_arrows() {
+    let (lessons, current) = lessons_with(Some(common::lesson(CUBE)));
+    let mut app = App::new(lessons, current, Options::default(), (120, 40));
+    let before = frame(&app);
+    app.update(&key(KeyCode::Left));
+    app.update(&key(KeyCode::Up));
+    let after = frame(&app);
+    assert_ne!(before, after, "the projection turned");
+    insta::assert_snapshot!(after);
+}
+
+/// The cell where a body of a lane is drawn.
+fn cell_of(app: &App, lane: usize, body: usize) -> (u16, u16) {
+    let screen = Screen::layout(app);
+    let &(_, outer) = screen.panes.iter().find(|(l, _)| *l == lane).unwrap();
+    let canvas = view::PaneRects::new(outer).canvas;
+    let (xb, yb) = canvas_bounds(app, canvas);
+    let (r, v) = app.sim.body(lane, body);
+    let (x, y) = project(app, r, v, app.time());
+    let column = canvas.x as f64 + (x - xb[0]) / (xb[1] - xb[0]) * canvas.width as f64;
+    let row = canvas.y as f64 + (yb[1] - y) / (yb[1] - yb[0]) * canvas.height as f64;
+    (column as u16, row as u16)
+}
+
+#[test]
+fn the_mouse_drags_a_body_in_every_pane() {
+    let mut app = app("spring-chain");
+    let (column, row) = cell_of(&app, 2, 12);
+    app.update(&mouse(MouseEventKind::Down(MouseButton::Left), column, row));
+    let grab = app.grab.expect("pressing on a bead grabs it");
+    assert_eq!(grab.lane, 2);
+    app.update(&mouse(
+        MouseEventKind::Drag(MouseButton::Left),
+        column,
+        row.saturating_sub(6),
+    ));
+    let target = app.grab.unwrap().target;
+    assert!(
+        target[1] > grab.target[1] + 1.0,
+        "dragging up moves the target up"
+    );
+    advance(&mut app, 1.0);
+    for lane in 1..3 {
+        let (r, _) = app.sim.body(lane, grab.body);
+        assert!(
+            (r[1] - target[1]).abs() < 0.5,
+            "lane {lane}: the bead follows the cursor ({r:?} vs {target:?})"
+        );
+    }
+    app.update(&mouse(MouseEventKind::Up(MouseButton::Left), column, row));
+    assert!(app.grab.is_none());
+}
+
+#[test]
+fn pressing_on_empty_space_grabs_nothing() {
+    let mut app = app("spring-chain");
+    app.update(&mouse(MouseEventKind::Down(MouseButton::Left), 0, 0));
+    assert!(app.grab.is_none());
+}
+
+#[test]
+fn time_only_advances_while_running() {
+    let mut app = app("oscillator");
+    app.tick(std::time::Duration::from_millis(50));
+    assert_eq!(app.steps, 1);
+    press(&mut app, " ");
+    app.tick(std::time::Duration::from_secs(10));
+    assert_eq!(app.steps, 1, "paused, time stands still");
+    press(&mut app, " ");
+    app.tick(std::time::Duration::from_secs(10));
+    assert_eq!(app.steps, 3, "a stall of 10 s simulates at most 0.1 s");
+}
+
+#[test]
+fn the_run_pauses_at_the_end_of_the_lesson() {
+    let mut app = app("free-fall");
+    for _ in 0..100 {
+        app.tick(std::time::Duration::from_millis(100));
+    }
+    assert!(app.paused);
+    assert_eq!(app.steps, 24);
+}
+
+#[test]
+fn quitting_keys() {
+    for event in [
+        key(KeyCode::Char('q')),
+        key(KeyCode::Esc),
+        Event::Key(KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL)),
+    ] {
+        let mut app = app("oscillator");
+        app.update(&event);
+        assert!(app.quit, "{event:?}");
+    }
+}
+
+fn event() -> impl Strategy<Value = Event> {
+    let keys = prop_oneof![
+        proptest::sample::select(" .+-[]123rtximl?q\tqjk=_".chars().collect::<Vec<_>>())
+            .prop_map(KeyCode::Char),
+        proptest::sample::select(vec![
+            KeyCode::Tab,
+            KeyCode::BackTab,
+            KeyCode::Esc,
+            KeyCode::Enter,
+            KeyCode::Up,
+            KeyCode::Down,
+            KeyCode::Left,
+            KeyCode::Right,
+            KeyCode::PageUp,
+            KeyCode::PageDown,
+            KeyCode::F(5),
+        ]),
+    ];
+    let mouse_kind = proptest::sample::select(vec![
+        MouseEventKind::Down(MouseButton::Left),
+        MouseEventKind::Drag(MouseButton::Left),
+        MouseEventKind::Up(MouseButton::Left),
+        MouseEventKind::ScrollUp,
+        MouseEventKind::ScrollDown,
+        MouseEventKind::Moved,
+    ]);
+    prop_oneof![
+        4 => keys.prop_map(key),
+        3 => (mouse_kind, 0u16..200, 0u16..70).prop_map(|(k, c, r)| mouse(k, c, r)),
+        1 => (1u16..220, 1u16..70).prop_map(|(w, h)| Event::Resize(w, h)),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// Any storm of keys, mouse events, resizes and ticks: no panic, and the invariants hold.
+    #[test]
+    fn random_event_storms_keep_the_invariants(
+        lesson in 0usize..3,
+        events in proptest::collection::vec((event(), 0u64..30), 1..40),
+    ) {
+        let id = ["free-fall", "oscillator", "spring-chain"][lesson];
+        let mut app = app(id);
+        for (event, millis) in events {
+            let (time, generation) = (app.time(), app.generation);
+            app.update(&event);
+            app.tick(std::time::Duration::from_millis(millis));
+            prop_assert!(app.panes.contains(&true));
+            prop_assert!(app.dt() > 0.0 && app.dt().is_finite());
+            prop_assert!(app.time() >= time || app.generation > generation, "t went back without a reset");
+            let text = frame(&app);
+            prop_assert_eq!(text.lines().count(), app.size.1 as usize);
+            if app.quit {
+                break;
+            }
+        }
+    }
+}
