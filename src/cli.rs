@@ -17,9 +17,13 @@ use crate::export::Format;
     name = "ruch",
     version,
     about = "Watch Euler, Euler-Cromer and Störmer-Verlet integrate Newton's equation side by side",
-    after_help = "Lessons are named by a built-in id (see `ruch lessons`) or by a path to a .toml file."
+    after_help = "Without a subcommand ruch opens the terminal app on the oscillator lesson.\n\
+                  Lessons are named by a built-in id (see `ruch lessons`) or by a path to a .toml file."
 )]
 pub struct Cli {
+    /// With no subcommand: open the app with plain ASCII markers.
+    #[arg(long)]
+    pub ascii: bool,
     #[command(subcommand)]
     pub command: Option<Command>,
 }

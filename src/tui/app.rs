@@ -202,6 +202,7 @@ impl App {
         self.text_scroll = 0;
         self.bounds = view::bounds(self.lesson());
         self.restart();
+        self.paused = false;
         self.message = Some(format!("lesson: {}", self.lesson().title));
     }
 
@@ -341,6 +342,7 @@ impl App {
             }
             Action::Reset => {
                 self.restart();
+                self.paused = false;
                 self.message = Some("reset".into());
             }
             Action::ToggleTrails => self.trails = !self.trails,

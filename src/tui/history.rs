@@ -10,7 +10,7 @@ pub const MAX_TRAILED_BODIES: usize = 32;
 /// Points kept per trailed body.
 pub const TRAIL_POINTS: usize = 256;
 /// Points kept per energy series.
-pub const ENERGY_POINTS: usize = 512;
+pub const ENERGY_POINTS: usize = 256;
 
 /// One past state of one body.
 #[derive(Clone, Copy, Debug, PartialEq)]

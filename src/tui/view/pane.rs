@@ -14,6 +14,8 @@ use crate::tui::history::LaneHistory;
 
 /// Springs and bodies drawn at most, so that one frame stays cheap whatever the lesson.
 const MAX_DRAWN: usize = 4096;
+/// Trail segments drawn at most per pane: many trailed bodies get coarser trails.
+const TRAIL_SEGMENTS: usize = 1024;
 /// Points of the exact solution's curve.
 const EXACT_POINTS: usize = 240;
 
@@ -130,11 +132,9 @@ impl Pane<'_> {
                 if app.exact {
                     self.exact_curve(ctx, xb);
                 }
-                ctx.layer();
                 if app.trails {
                     self.trails(ctx, tint);
                 }
-                ctx.layer();
                 if app.exact {
                     for body in self.exact_bodies() {
                         if let Some((r, v)) = app.sim.exact(body, t) {
@@ -222,9 +222,13 @@ impl Pane<'_> {
             _ => Color::Rgb(25, 100, 40),
         };
         let half = trail.len() / 2;
+        let stride = (trail.bodies.len() * trail.len())
+            .div_ceil(TRAIL_SEGMENTS)
+            .max(1);
         for k in 0..trail.bodies.len() {
             let points: Vec<(f64, f64)> = trail
                 .of(k)
+                .step_by(stride)
                 .map(|p| project(app, p.position, p.velocity, p.t))
                 .collect();
             for (i, (&(x1, y1), &(x2, y2))) in points.iter().zip(&points[1..]).enumerate() {
@@ -233,7 +237,7 @@ impl Pane<'_> {
                     y1,
                     x2,
                     y2,
-                    color: if i < half { dim } else { tint },
+                    color: if i * stride < half { dim } else { tint },
                 });
             }
         }
