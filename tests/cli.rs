@@ -288,3 +288,50 @@ fn completions_and_version() {
     );
     assert_eq!(ruch(&["completions", "tcsh"]).status.code(), Some(1));
 }
+
+#[test]
+fn snapshot_prints_the_frame_deterministically() {
+    let args = ["snapshot", "oscillator", "--time", "2", "--size", "90x30", "--integrators", "euler,verlet"];
+    let (a, b) = (ruch(&args), ruch(&args));
+    assert!(a.status.success(), "{}", stderr(&a));
+    assert_eq!(a.stdout, b.stdout, "byte for byte");
+    let out = stdout(&a);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 30);
+    assert!(lines.iter().all(|l| l.chars().count() == 90));
+    assert!(lines[0].contains("t = 2.00 s") && lines[1].contains("Euler") && lines[1].contains("Verlet"));
+    assert!(!lines[1].contains("Euler-Cromer"));
+}
+
+#[test]
+fn snapshot_defaults_and_ascii() {
+    let o = ruch(&["snapshot", "spring-chain", "--ascii", "--steps", "10"]);
+    let out = stdout(&o);
+    assert_eq!(out.lines().count(), 40);
+    assert!(out.lines().all(|l| l.chars().count() == 120));
+    assert!(!out.chars().any(|c| ('\u{2800}'..='\u{28ff}').contains(&c)));
+}
+
+#[test]
+fn snapshot_rejects_bad_sizes_and_times() {
+    for (args, flag) in [
+        (&["snapshot", "oscillator", "--size", "0x10"][..], "--size"),
+        (&["snapshot", "oscillator", "--size", "big"], "--size"),
+        (&["snapshot", "oscillator", "--time", "-1"], "--time"),
+        (&["snapshot", "oscillator", "--integrators", "rk4"], "--integrators"),
+    ] {
+        let o = ruch(args);
+        assert_eq!(o.status.code(), Some(1), "{args:?}");
+        assert!(stderr(&o).contains(flag), "{}", stderr(&o));
+    }
+    let o = ruch(&["snapshot", "oscillator", "--steps", "1000000000"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("at most"));
+}
+
+#[test]
+fn the_app_needs_a_terminal() {
+    let o = ruch(&[]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("needs a terminal"));
+}
