@@ -1,5 +1,6 @@
 //! The command line: clap types for every subcommand, and what each one does.
 
+mod bench;
 mod check;
 mod run;
 mod screen;
@@ -46,6 +47,8 @@ pub enum Command {
     /// Run a lesson without a screen and print its trajectory and energy to stdout.
     #[command(allow_negative_numbers = true)]
     Run(RunArgs),
+    /// Time the step loop on a long damped chain: ns per body-step and a checksum.
+    Bench(BenchArgs),
     /// Print a completion script for a shell.
     Completions {
         #[arg(value_enum)]
@@ -122,6 +125,31 @@ pub enum PaneChoice {
     Verlet,
 }
 
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Bodies in the chain (at least 3: two fixed ends and something between).
+    #[arg(long, value_name = "N", default_value_t = 1000, value_parser = body_count)]
+    pub bodies: usize,
+    /// Steps to run.
+    #[arg(long, value_name = "S", default_value_t = 10_000, value_parser = bench_steps)]
+    pub steps: u64,
+    /// Which integrator to run; `all` runs the three one after another.
+    #[arg(long, value_enum, default_value_t = IntegratorChoice::All)]
+    pub integrator: IntegratorChoice,
+    /// Damping of each spring, along the spring.
+    #[arg(long, value_name = "C", default_value_t = 0.5, allow_negative_numbers = true, value_parser = non_negative)]
+    pub damping: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = BenchFormat::Text)]
+    pub format: BenchFormat,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum BenchFormat {
+    Text,
+    Json,
+}
+
 /// The most steps one run may take.
 pub const MAX_STEPS: u64 = 1_000_000_000_000;
 /// The most steps before a snapshot: the app records every step, so this bounds its time.
@@ -192,6 +220,32 @@ fn sampling_interval(text: &str) -> Result<u64, String> {
     match text.parse::<u64>() {
         Ok(n) if n >= 1 => Ok(n),
         _ => Err("expected a whole number of steps >= 1".into()),
+    }
+}
+
+fn body_count(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(n) if (3..=crate::lesson::MAX_BODIES * 10).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a whole number of bodies from 3 to {}",
+            crate::lesson::MAX_BODIES * 10
+        )),
+    }
+}
+
+fn bench_steps(text: &str) -> Result<u64, String> {
+    match text.parse::<u64>() {
+        Ok(n) if (1..=MAX_STEPS).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a whole number of steps from 1 to {MAX_STEPS}"
+        )),
+    }
+}
+
+fn non_negative(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        _ => Err("expected a finite number >= 0".into()),
     }
 }
 
@@ -269,6 +323,7 @@ pub fn execute(command: Command, out: &mut impl io::Write) -> Result<(), Error> 
         Command::Tui(args) => screen::tui(&args),
         Command::Snapshot(args) => screen::snapshot(&args, out),
         Command::Run(args) => run::run(&args, out),
+        Command::Bench(args) => bench::bench(&args, out),
         Command::Completions { shell } => {
             use clap::CommandFactory;
             clap_complete::generate(shell, &mut Cli::command(), "ruch", out);

@@ -12,7 +12,7 @@ pub mod state;
 
 pub use energy::{EnergySample, EnergyTrace};
 pub use exact::{Exact, Oscillator};
-pub use forces::{ForceTerm, Forces, Spring, Tether};
+pub use forces::{Chain, ForceTerm, Forces, Spring, SpringLaw, Tether};
 pub use integrator::{Integrator, VerletStart};
 pub use state::{Bodies, State};
 

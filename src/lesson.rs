@@ -10,7 +10,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::core::{Bodies, Exact, ForceTerm, Forces, Oscillator, Spring, Vector};
+use crate::core::{Bodies, Exact, ForceTerm, Forces, Oscillator, Spring, SpringLaw, Vector};
 use crate::scene::Scene;
 
 pub use builtin::{BUILTIN, builtin};
@@ -185,9 +185,11 @@ impl Lesson {
             .map(|s| Spring {
                 a: s.a,
                 b: s.b,
-                stiffness: s.stiffness,
-                rest_length: s.rest_length,
-                damping: s.damping,
+                law: SpringLaw {
+                    stiffness: s.stiffness,
+                    rest_length: s.rest_length,
+                    damping: s.damping,
+                },
             })
             .collect();
         let gravity = vector(&self.gravity);

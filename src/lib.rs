@@ -5,6 +5,7 @@
 //! [`core::Integrator`] (the algorithm) advances its own state of it in a [`run`] (the solve), and
 //! the samples go to [`export`] or to the screen.
 
+pub mod bench;
 pub mod cli;
 pub mod core;
 pub mod export;

@@ -27,6 +27,8 @@ pub struct Run<const D: usize> {
     pub dt: f64,
     pub lanes: Vec<Lane<D>>,
     integrators: Vec<Integrator>,
+    /// Whether the work of the dissipative forces is tracked (on unless a timing run turns it off).
+    bookkeeping: bool,
 }
 
 impl<const D: usize> Run<D> {
@@ -50,16 +52,29 @@ impl<const D: usize> Run<D> {
             dt,
             lanes,
             integrators: integrators.to_vec(),
+            bookkeeping: true,
         }
+    }
+
+    /// The same run without energy bookkeeping, for timing the methods alone: `dissipated` then
+    /// stays at its value at step 0.
+    pub fn without_bookkeeping(mut self) -> Self {
+        self.bookkeeping = false;
+        self
     }
 
     /// Advances every running lane by one step.
     pub fn step(&mut self) {
         let (scene, dt) = (&self.scene, self.dt);
         for lane in self.lanes.iter_mut().filter(|lane| lane.is_running()) {
-            lane.integrator
-                .step(&scene.bodies, &scene.forces, &mut lane.state, dt);
-            if !lane.state.is_finite() {
+            let finite = if self.bookkeeping {
+                lane.integrator
+                    .step::<D, true>(&scene.bodies, &scene.forces, &mut lane.state, dt)
+            } else {
+                lane.integrator
+                    .step::<D, false>(&scene.bodies, &scene.forces, &mut lane.state, dt)
+            };
+            if !finite {
                 lane.diverged_at = Some(lane.state.step);
             }
         }
@@ -148,7 +163,12 @@ impl<const D: usize> Simulation for Run<D> {
         Some((padded(&r), padded(&v)))
     }
     fn springs(&self) -> Vec<(usize, usize)> {
-        self.scene.springs().map(|s| (s.a, s.b)).collect()
+        self.scene
+            .forces
+            .springs()
+            .iter()
+            .map(|s| (s.a, s.b))
+            .collect()
     }
     fn highest_frequency(&self) -> Option<f64> {
         self.scene.highest_frequency()

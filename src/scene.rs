@@ -1,6 +1,6 @@
 //! A scene: the bodies' initial state and only the force terms the lesson declared.
 
-use crate::core::{Bodies, Exact, ForceTerm, Forces, Spring, Vector};
+use crate::core::{Bodies, Exact, Forces, Vector};
 
 /// The problem: what is integrated, independent of the method and of dt.
 #[derive(Clone, Debug, PartialEq)]
@@ -24,15 +24,6 @@ impl<const D: usize> Scene<D> {
 
     /// ω_max of the springs about the initial state (see [`modes`](crate::core::modes)).
     pub fn highest_frequency(&self) -> Option<f64> {
-        let springs: Vec<Spring> = self.springs().copied().collect();
-        crate::core::modes::highest_frequency(&self.bodies, &springs, &self.position)
-    }
-
-    /// The springs, for drawing.
-    pub fn springs(&self) -> impl Iterator<Item = &Spring> {
-        self.forces.terms().iter().flat_map(|term| match term {
-            ForceTerm::Springs(springs) => springs.as_slice(),
-            _ => &[],
-        })
+        crate::core::modes::highest_frequency(&self.bodies, &self.forces.springs(), &self.position)
     }
 }

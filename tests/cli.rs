@@ -291,7 +291,16 @@ fn completions_and_version() {
 
 #[test]
 fn snapshot_prints_the_frame_deterministically() {
-    let args = ["snapshot", "oscillator", "--time", "2", "--size", "90x30", "--integrators", "euler,verlet"];
+    let args = [
+        "snapshot",
+        "oscillator",
+        "--time",
+        "2",
+        "--size",
+        "90x30",
+        "--integrators",
+        "euler,verlet",
+    ];
     let (a, b) = (ruch(&args), ruch(&args));
     assert!(a.status.success(), "{}", stderr(&a));
     assert_eq!(a.stdout, b.stdout, "byte for byte");
@@ -299,7 +308,11 @@ fn snapshot_prints_the_frame_deterministically() {
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines.len(), 30);
     assert!(lines.iter().all(|l| l.chars().count() == 90));
-    assert!(lines[0].contains("t = 2.00 s") && lines[1].contains("Euler") && lines[1].contains("Verlet"));
+    assert!(
+        lines[0].contains("t = 2.00 s")
+            && lines[1].contains("Euler")
+            && lines[1].contains("Verlet")
+    );
     assert!(!lines[1].contains("Euler-Cromer"));
 }
 
@@ -318,7 +331,10 @@ fn snapshot_rejects_bad_sizes_and_times() {
         (&["snapshot", "oscillator", "--size", "0x10"][..], "--size"),
         (&["snapshot", "oscillator", "--size", "big"], "--size"),
         (&["snapshot", "oscillator", "--time", "-1"], "--time"),
-        (&["snapshot", "oscillator", "--integrators", "rk4"], "--integrators"),
+        (
+            &["snapshot", "oscillator", "--integrators", "rk4"],
+            "--integrators",
+        ),
     ] {
         let o = ruch(args);
         assert_eq!(o.status.code(), Some(1), "{args:?}");

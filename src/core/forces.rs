@@ -3,45 +3,149 @@
 
 use super::{Bodies, Vector};
 
-/// A spring between bodies `a` and `b`.
+/// How a spring pulls: stiffness k, rest length L, damping c.
 ///
-/// With d = r_b − r_a and u = d/|d|: for rest length L > 0 the force on `a` is
-/// F_a = [k(|d| − L) + c·(v_b − v_a)·u]·u; for L = 0 (the linear, harmonic spring)
-/// F_a = k·d + c·(v_b − v_a). Always F_b = −F_a, so springs conserve momentum.
+/// With d = r_b − r_a and u = d/|d|: for L > 0 the force on `a` is
+/// F_a = [k(|d| − L) + c·(v_b − v_a)·u]·u (the damper acts along the spring only); for L = 0 (the
+/// linear, harmonic spring) F_a = k·d + c·(v_b − v_a). Always F_b = −F_a, so springs conserve
+/// momentum.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Spring {
-    pub a: usize,
-    pub b: usize,
+pub struct SpringLaw {
     pub stiffness: f64,
     pub rest_length: f64,
     pub damping: f64,
 }
 
-impl Spring {
-    /// The force on `a` and the power its damper dissipates.
+impl SpringLaw {
+    /// The force on `a` and the power the damper dissipates, for d = r_b − r_a and dv = v_b − v_a.
     #[inline]
     fn force<const D: usize>(&self, d: Vector<D>, dv: Vector<D>) -> (Vector<D>, f64) {
         if self.rest_length == 0.0 {
-            return (
-                d * self.stiffness + dv * self.damping,
-                self.damping * dv.norm_squared(),
-            );
+            self.linear_force(d, dv)
+        } else {
+            self.elastic_force(d, dv)
         }
+    }
+
+    /// L = 0: F_a = k·d + c·(v_b − v_a).
+    #[inline]
+    fn linear_force<const D: usize>(&self, d: Vector<D>, dv: Vector<D>) -> (Vector<D>, f64) {
+        (
+            d * self.stiffness + dv * self.damping,
+            self.damping * dv.norm_squared(),
+        )
+    }
+
+    /// L > 0: F_a = [k(|d| − L) + c·(v_b − v_a)·u]·u.
+    #[inline]
+    fn elastic_force<const D: usize>(&self, d: Vector<D>, dv: Vector<D>) -> (Vector<D>, f64) {
         let length = d.norm();
-        if length == 0.0 {
-            // Coincident ends: the direction is undefined, so the spring pushes nowhere.
-            return (Vector::zeros(), 0.0);
-        }
-        let u = d / length;
+        // Coincident ends leave the direction undefined: u = 0, so the spring pushes nowhere.
+        let u = d / length.max(f64::MIN_POSITIVE);
         let closing = dv.dot(&u);
-        let magnitude = self.stiffness * (length - self.rest_length) + self.damping * closing;
-        (u * magnitude, self.damping * closing * closing)
+        let damper = self.damping * closing;
+        (
+            u * (self.stiffness * (length - self.rest_length) + damper),
+            damper * closing,
+        )
     }
 
     fn potential<const D: usize>(&self, d: Vector<D>) -> f64 {
         let stretch = d.norm() - self.rest_length;
         0.5 * self.stiffness * stretch * stretch
     }
+}
+
+/// A spring between bodies `a` and `b`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spring {
+    pub a: usize,
+    pub b: usize,
+    pub law: SpringLaw,
+}
+
+/// `links` springs of one law joining bodies `first`, `first + 1`, …, `first + links` in a line:
+/// a rope stored without indices and looped over without bounds checks. [`Forces::new`] finds
+/// such runs among the springs by itself.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Chain {
+    pub first: usize,
+    pub links: usize,
+    pub law: SpringLaw,
+}
+
+impl Chain {
+    pub fn springs(&self) -> impl Iterator<Item = Spring> + '_ {
+        (self.first..self.first + self.links).map(|a| Spring {
+            a,
+            b: a + 1,
+            law: self.law,
+        })
+    }
+}
+
+/// Adds the forces of the links of a chain (bodies `r[i]` and `r[i + 1]`) into `f`; returns the
+/// power their dampers dissipate.
+///
+/// Body i feels link i minus link i − 1, so each force is read and written once, and zipped
+/// iterators leave no bounds checks in the loop.
+#[inline]
+fn links<const D: usize, const DISSIPATION: bool>(
+    r: &[Vector<D>],
+    v: &[Vector<D>],
+    f: &mut [Vector<D>],
+    force: impl Fn(Vector<D>, Vector<D>) -> (Vector<D>, f64),
+) -> f64 {
+    let (mut power, mut previous) = (0.0, Vector::zeros());
+    let pairs = r.iter().zip(&r[1..]).zip(v.iter().zip(&v[1..]));
+    for (f, ((ra, rb), (va, vb))) in f.iter_mut().zip(pairs) {
+        let (on_a, dissipated) = force(rb - ra, vb - va);
+        *f += on_a - previous;
+        previous = on_a;
+        if DISSIPATION {
+            power += dissipated;
+        }
+    }
+    if let Some(last) = f.last_mut() {
+        *last -= previous;
+    }
+    power
+}
+
+/// Splits springs into chains (runs of at least two consecutive links of one law) and the rest.
+fn find_chains(springs: Vec<Spring>) -> (Vec<Chain>, Vec<Spring>) {
+    let flush = |run: Chain, chains: &mut Vec<Chain>, rest: &mut Vec<Spring>| {
+        if run.links >= 2 {
+            chains.push(run)
+        } else {
+            rest.extend(run.springs())
+        }
+    };
+    let (mut chains, mut rest) = (Vec::new(), Vec::new());
+    let mut run: Option<Chain> = None;
+    for s in springs {
+        match &mut run {
+            Some(c) if s.law == c.law && s.a == c.first + c.links && s.b == s.a + 1 => c.links += 1,
+            _ => {
+                if let Some(done) = run.take() {
+                    flush(done, &mut chains, &mut rest);
+                }
+                if s.b == s.a + 1 {
+                    run = Some(Chain {
+                        first: s.a,
+                        links: 1,
+                        law: s.law,
+                    });
+                } else {
+                    rest.push(s);
+                }
+            }
+        }
+    }
+    if let Some(done) = run {
+        flush(done, &mut chains, &mut rest);
+    }
+    (chains, rest)
 }
 
 /// A stiff damped spring from one body to a point that is not a body (the mouse cursor): an
@@ -61,8 +165,10 @@ pub enum ForceTerm<const D: usize> {
     Gravity(Vector<D>),
     /// Linear drag: F = −drag·v.
     Drag(f64),
-    /// Springs between pairs of bodies.
+    /// Springs between any pairs of bodies.
     Springs(Vec<Spring>),
+    /// Springs between consecutive bodies.
+    Chain(Chain),
 }
 
 /// The force terms of a scene, and an optional tether.
@@ -73,16 +179,31 @@ pub struct Forces<const D: usize> {
 }
 
 impl<const D: usize> Forces<D> {
-    /// Keeps only the terms that do something: zero gravity, zero drag and no springs are dropped.
+    /// Keeps only the terms that do something (zero gravity, zero drag and no springs are
+    /// dropped), turns runs of consecutive springs into [`Chain`]s, and puts gravity first: it
+    /// initialises the forces, saving a pass that zeroes them.
     pub fn new(terms: impl IntoIterator<Item = ForceTerm<D>>) -> Self {
-        let terms = terms
+        let mut terms: Vec<ForceTerm<D>> = terms
             .into_iter()
+            .flat_map(|term| match term {
+                ForceTerm::Springs(springs) => {
+                    let (chains, rest) = find_chains(springs);
+                    chains
+                        .into_iter()
+                        .map(ForceTerm::Chain)
+                        .chain([ForceTerm::Springs(rest)])
+                        .collect()
+                }
+                term => vec![term],
+            })
             .filter(|term| match term {
                 ForceTerm::Gravity(g) => *g != Vector::<D>::zeros(),
                 ForceTerm::Drag(drag) => *drag != 0.0,
                 ForceTerm::Springs(springs) => !springs.is_empty(),
+                ForceTerm::Chain(_) => true,
             })
             .collect();
+        terms.sort_by_key(|term| !matches!(term, ForceTerm::Gravity(_)));
         Self {
             terms,
             tether: None,
@@ -93,27 +214,43 @@ impl<const D: usize> Forces<D> {
         &self.terms
     }
 
-    /// Whether any term depends on velocity (what Verlet's prediction is for).
-    pub fn depend_on_velocity(&self) -> bool {
-        self.tether.is_some_and(|t| t.damping > 0.0)
-            || self.terms.iter().any(|term| match term {
-                ForceTerm::Gravity(_) => false,
-                ForceTerm::Drag(_) => true,
-                ForceTerm::Springs(springs) => springs.iter().any(|s| s.damping > 0.0),
+    /// Every spring, chains unrolled.
+    pub fn springs(&self) -> Vec<Spring> {
+        self.terms
+            .iter()
+            .flat_map(|term| match term {
+                ForceTerm::Springs(springs) => springs.clone(),
+                ForceTerm::Chain(chain) => chain.springs().collect(),
+                _ => Vec::new(),
             })
+            .collect()
     }
 
     /// Writes F(r, v) into `force` and returns the power the dissipative terms take out.
-    pub fn accumulate(
+    ///
+    /// With `DISSIPATION = false` the power is not summed (0 is returned): timing runs measure
+    /// the method alone, as a game would run it, without the bookkeeping that checks it.
+    pub fn accumulate<const DISSIPATION: bool>(
         &self,
         bodies: &Bodies,
         position: &[Vector<D>],
         velocity: &[Vector<D>],
         force: &mut [Vector<D>],
     ) -> f64 {
-        force.fill(Vector::zeros());
+        let rest = match self.terms.split_first() {
+            Some((ForceTerm::Gravity(g), rest)) => {
+                for (f, m) in force.iter_mut().zip(&bodies.mass) {
+                    *f = g * *m;
+                }
+                rest
+            }
+            _ => {
+                force.fill(Vector::zeros());
+                &self.terms[..]
+            }
+        };
         let mut power = 0.0;
-        for term in &self.terms {
+        for term in rest {
             match term {
                 ForceTerm::Gravity(g) => {
                     for (f, m) in force.iter_mut().zip(&bodies.mass) {
@@ -123,18 +260,34 @@ impl<const D: usize> Forces<D> {
                 ForceTerm::Drag(drag) => {
                     for (f, v) in force.iter_mut().zip(velocity) {
                         *f -= v * *drag;
-                        power += drag * v.norm_squared();
+                        if DISSIPATION {
+                            power += drag * v.norm_squared();
+                        }
                     }
                 }
                 ForceTerm::Springs(springs) => {
                     for s in springs {
                         let d = position[s.b] - position[s.a];
                         let dv = velocity[s.b] - velocity[s.a];
-                        let (on_a, dissipated) = s.force(d, dv);
+                        let (on_a, dissipated) = s.law.force(d, dv);
                         force[s.a] += on_a;
                         force[s.b] -= on_a;
-                        power += dissipated;
+                        if DISSIPATION {
+                            power += dissipated;
+                        }
                     }
+                }
+                ForceTerm::Chain(c) => {
+                    let bodies = c.first..=c.first + c.links;
+                    let (r, v) = (&position[bodies.clone()], &velocity[bodies.clone()]);
+                    let f = &mut force[bodies];
+                    let law = c.law; // a local, so the loop keeps k, L and c in registers
+                    // The kind of spring is decided once per chain, not once per link.
+                    power += if law.rest_length == 0.0 {
+                        links::<D, DISSIPATION>(r, v, f, |d, dv| law.linear_force(d, dv))
+                    } else {
+                        links::<D, DISSIPATION>(r, v, f, |d, dv| law.elastic_force(d, dv))
+                    };
                 }
             }
         }
@@ -159,7 +312,11 @@ impl<const D: usize> Forces<D> {
                 ForceTerm::Drag(_) => 0.0,
                 ForceTerm::Springs(springs) => springs
                     .iter()
-                    .map(|s| s.potential(position[s.b] - position[s.a]))
+                    .map(|s| s.law.potential(position[s.b] - position[s.a]))
+                    .sum(),
+                ForceTerm::Chain(c) => position[c.first..=c.first + c.links]
+                    .windows(2)
+                    .map(|pair| c.law.potential(pair[1] - pair[0]))
                     .sum(),
             })
             .sum()
@@ -171,10 +328,8 @@ mod tests {
     use super::*;
     use nalgebra::{Vector1, Vector2};
 
-    fn spring(rest_length: f64, damping: f64) -> Spring {
-        Spring {
-            a: 0,
-            b: 1,
+    fn spring(rest_length: f64, damping: f64) -> SpringLaw {
+        SpringLaw {
             stiffness: 3.0,
             rest_length,
             damping,
@@ -215,7 +370,8 @@ mod tests {
         let forces = Forces::<1>::new([ForceTerm::Drag(0.5)]);
         let bodies = Bodies::new([Some(2.0)]);
         let mut f = [Vector::zeros()];
-        let power = forces.accumulate(&bodies, &[Vector::zeros()], &[Vector1::new(4.0)], &mut f);
+        let power =
+            forces.accumulate::<true>(&bodies, &[Vector::zeros()], &[Vector1::new(4.0)], &mut f);
         assert_eq!((f[0].x, power), (-2.0, 8.0));
     }
 
@@ -235,5 +391,76 @@ mod tests {
             ForceTerm::Springs(vec![]),
         ]);
         assert!(forces.terms().is_empty());
+    }
+}
+
+#[cfg(test)]
+mod chain_tests {
+    use super::*;
+
+    const LAW: SpringLaw = SpringLaw {
+        stiffness: 2.0,
+        rest_length: 1.0,
+        damping: 0.5,
+    };
+
+    fn link(a: usize, b: usize) -> Spring {
+        Spring { a, b, law: LAW }
+    }
+
+    #[test]
+    fn consecutive_links_become_one_chain() {
+        let other = Spring {
+            law: SpringLaw {
+                stiffness: 9.0,
+                ..LAW
+            },
+            ..link(5, 6)
+        };
+        let (chains, rest) = find_chains(vec![
+            link(7, 2),
+            link(2, 3),
+            link(3, 4),
+            link(4, 5),
+            other,
+            link(0, 1),
+        ]);
+        assert_eq!(
+            chains,
+            [Chain {
+                first: 2,
+                links: 3,
+                law: LAW
+            }]
+        );
+        assert_eq!(rest, [link(7, 2), other, link(0, 1)]);
+    }
+
+    /// A chain pulls exactly as the same springs listed one by one.
+    #[test]
+    fn a_chain_is_the_sum_of_its_springs() {
+        let springs: Vec<Spring> = (0..5).map(|i| link(i, i + 1)).collect();
+        let chained = Forces::<2>::new([ForceTerm::Springs(springs.clone())]);
+        assert!(matches!(chained.terms(), [ForceTerm::Chain(_)]));
+        let listed = Forces::<2> {
+            terms: vec![ForceTerm::Springs(springs)],
+            tether: None,
+        };
+        let bodies = Bodies::new([None, Some(1.0), Some(2.0), Some(1.0), Some(3.0), None]);
+        let r: Vec<Vector<2>> = (0..6)
+            .map(|i| Vector::<2>::new(i as f64 * 1.3, (i * i) as f64 * 0.1))
+            .collect();
+        let v: Vec<Vector<2>> = (0..6)
+            .map(|i| Vector::<2>::new(0.2 * i as f64, -0.1))
+            .collect();
+        let (mut f1, mut f2) = (vec![Vector::zeros(); 6], vec![Vector::zeros(); 6]);
+        let p1 = chained.accumulate::<true>(&bodies, &r, &v, &mut f1);
+        let p2 = listed.accumulate::<true>(&bodies, &r, &v, &mut f2);
+        assert_eq!((f1, p1), (f2, p2));
+        assert_eq!(
+            chained.potential(&bodies, &r),
+            listed.potential(&bodies, &r)
+        );
+        assert_eq!(chained.springs(), listed.springs());
     }
 }

@@ -77,7 +77,7 @@ impl Integrator {
     ) -> State<D> {
         let mut state = State::new(position, velocity);
         state.dissipated_power =
-            forces.accumulate(bodies, &state.position, &state.velocity, &mut state.force);
+            forces.accumulate::<true>(bodies, &state.position, &state.velocity, &mut state.force);
         if let Self::Verlet(start) = self {
             // u_{1/2} = u_{−1/2} + a_0·dt must be v_0 + a_0·dt/2 (Taylor) or v_0 + a_0·dt (Euler).
             let back = match start {
@@ -95,14 +95,16 @@ impl Integrator {
         state
     }
 
-    /// Advances `state` from step n to n+1 and evaluates the forces there.
-    pub fn step<const D: usize>(
+    /// Advances `state` from step n to n+1 and evaluates the forces there; returns whether the
+    /// new positions and velocities are all finite. With `DISSIPATION = false` the work of the
+    /// dissipative forces is not tracked (see [`Forces::accumulate`]).
+    pub fn step<const D: usize, const DISSIPATION: bool>(
         self,
         bodies: &Bodies,
         forces: &Forces<D>,
         state: &mut State<D>,
         dt: f64,
-    ) {
+    ) -> bool {
         let State {
             position: r,
             velocity: v,
@@ -111,38 +113,75 @@ impl Integrator {
             ..
         } = state;
         let w = &bodies.inverse_mass;
+        // Checked in the same loops, as an AND that vectorises, instead of in a pass of its own.
+        let mut finite = true;
         match self {
             Self::Euler => {
-                for i in 0..r.len() {
-                    r[i] += v[i] * dt;
-                    v[i] += f[i] * (w[i] * dt);
+                for (r, v, f, w) in zipped(r, v, f, w) {
+                    *r += *v * dt;
+                    *v += f * (w * dt);
+                    finite &= is_finite(&(*r + *v));
                 }
             }
             Self::EulerCromer => {
-                for i in 0..r.len() {
-                    v[i] += f[i] * (w[i] * dt);
-                    r[i] += v[i] * dt;
+                for (r, v, f, w) in zipped(r, v, f, w) {
+                    *v += f * (w * dt);
+                    *r += *v * dt;
+                    finite &= is_finite(&(*r + *v));
                 }
             }
             Self::Verlet(_) => {
-                for i in 0..r.len() {
-                    let a = f[i] * w[i];
-                    u[i] += a * dt;
-                    r[i] += u[i] * dt;
-                    v[i] = u[i] + a * (dt / 2.0); // v̂_{n+1}, the prediction the forces see
+                for ((r, v, f, w), u) in zipped(r, v, f, w).zip(u.iter_mut()) {
+                    let a = f * w;
+                    *u += a * dt;
+                    *r += *u * dt;
+                    *v = *u + a * (dt / 2.0); // v̂_{n+1}, the prediction the forces see
                 }
             }
         }
-        let power = forces.accumulate(bodies, r, v, f);
+        let power = forces.accumulate::<DISSIPATION>(bodies, r, v, f);
         if let Self::Verlet(_) = self {
-            for i in 0..r.len() {
-                v[i] = u[i] + f[i] * (w[i] * dt / 2.0); // v_{n+1} = u_{n+1/2} + a_{n+1}·dt/2
+            for ((((v, u), f), w), r) in v
+                .iter_mut()
+                .zip(u.iter())
+                .zip(f.iter())
+                .zip(w)
+                .zip(r.iter())
+            {
+                *v = u + f * (w * dt / 2.0); // v_{n+1} = u_{n+1/2} + a_{n+1}·dt/2
+                finite &= is_finite(&(*r + *v));
             }
         }
-        state.dissipated += (state.dissipated_power + power) * (dt / 2.0);
-        state.dissipated_power = power;
+        if DISSIPATION {
+            state.dissipated += (state.dissipated_power + power) * (dt / 2.0);
+            state.dissipated_power = power;
+        }
         state.step += 1;
+        finite
     }
+}
+
+/// Each body's position, velocity, force and inverse mass: zipped iterators rather than indices,
+/// so the loops have no bounds checks and vectorise.
+fn zipped<'a, const D: usize>(
+    r: &'a mut [Vector<D>],
+    v: &'a mut [Vector<D>],
+    f: &'a [Vector<D>],
+    w: &'a [f64],
+) -> impl Iterator<Item = (&'a mut Vector<D>, &'a mut Vector<D>, &'a Vector<D>, f64)> {
+    r.iter_mut()
+        .zip(v.iter_mut())
+        .zip(f.iter().zip(w))
+        .map(|((r, v), (f, w))| (r, v, f, *w))
+}
+
+/// Whether every component is finite: x − x is 0 for a finite x and NaN otherwise. Applied to
+/// r + v it checks both at once (a sum that overflows is a divergence too). No early exit, so
+/// the loops around it vectorise.
+#[inline]
+#[allow(clippy::eq_op)] // c − c is the point: it is NaN exactly when c is not finite
+fn is_finite<const D: usize>(x: &Vector<D>) -> bool {
+    x.iter().fold(true, |ok, c| ok & (c - c == 0.0))
 }
 
 impl fmt::Display for Integrator {

@@ -59,17 +59,20 @@ pub fn highest_frequency<const D: usize>(
 fn stiffness_block<const D: usize>(s: &Spring, d: Vector<D>) -> nalgebra::SMatrix<f64, D, D> {
     let identity = nalgebra::SMatrix::<f64, D, D>::identity();
     let length = d.norm();
-    if s.rest_length == 0.0 || length == 0.0 {
-        return identity * s.stiffness;
+    let law = &s.law;
+    if law.rest_length == 0.0 || length == 0.0 {
+        return identity * law.stiffness;
     }
     let u = d / length;
     let along = u * u.transpose();
-    along * s.stiffness + (identity - along) * (s.stiffness * (length - s.rest_length) / length)
+    along * law.stiffness
+        + (identity - along) * (law.stiffness * (length - law.rest_length) / length)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::core::SpringLaw;
 
     #[test]
     fn a_mass_on_a_spring_has_omega_root_k_over_m() {
@@ -77,9 +80,11 @@ mod tests {
         let spring = Spring {
             a: 0,
             b: 1,
-            stiffness: 9.0,
-            rest_length: 0.0,
-            damping: 0.0,
+            law: SpringLaw {
+                stiffness: 9.0,
+                rest_length: 0.0,
+                damping: 0.0,
+            },
         };
         let omega = highest_frequency(
             &bodies,
@@ -100,9 +105,11 @@ mod tests {
             .map(|i| Spring {
                 a: i,
                 b: i + 1,
-                stiffness: k,
-                rest_length: 1.0,
-                damping: 0.0,
+                law: SpringLaw {
+                    stiffness: k,
+                    rest_length: 1.0,
+                    damping: 0.0,
+                },
             })
             .collect();
         let omega = highest_frequency(&bodies, &springs, &position).unwrap();

@@ -66,12 +66,4 @@ impl<const D: usize> State<D> {
             dissipated_power: 0.0,
         }
     }
-
-    /// Whether every position and velocity is a finite number.
-    pub fn is_finite(&self) -> bool {
-        self.position
-            .iter()
-            .chain(&self.velocity)
-            .all(|x| x.iter().all(|c| c.is_finite()))
-    }
 }
