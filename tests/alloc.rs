@@ -1,0 +1,55 @@
+//! The step loop allocates nothing: counted by a global allocator around many steps.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use ruch::core::{Integrator, VerletStart};
+use ruch::run::Run;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made by `steps` steps of `run`.
+fn allocations_of<const D: usize>(run: &mut Run<D>, steps: usize) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for _ in 0..steps {
+        run.step();
+    }
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn stepping_allocates_nothing() {
+    let probe = ALLOCATIONS.load(Ordering::SeqCst);
+    drop(std::hint::black_box(vec![0u8; 64]));
+    assert!(ALLOCATIONS.load(Ordering::SeqCst) > probe, "the counter sees allocations");
+    let integrators = Integrator::all(VerletStart::Taylor);
+    for id in ["free-fall", "oscillator", "spring-chain"] {
+        let lesson = ruch::lesson::builtin(id).unwrap();
+        let count = ruch::with_dimension!(lesson.dimensions, D => {
+            let mut run = Run::new(lesson.scene::<D>(), &integrators, lesson.dt);
+            allocations_of(&mut run, 2000)
+        });
+        assert_eq!(count, 0, "{id}");
+    }
+    let mut bench = Run::new(ruch::bench::chain(1000, 0.5), &integrators, ruch::bench::DT).without_bookkeeping();
+    assert_eq!(allocations_of(&mut bench, 200), 0, "the benchmark chain");
+}
