@@ -9,18 +9,25 @@ fn main() {
     divan::main();
 }
 
-const INTEGRATORS: [Integrator; 3] = [Integrator::Euler, Integrator::EulerCromer, Integrator::Verlet(VerletStart::Taylor)];
+const INTEGRATORS: [Integrator; 3] = [
+    Integrator::Euler,
+    Integrator::EulerCromer,
+    Integrator::Verlet(VerletStart::Taylor),
+];
 
 /// 100 steps of the damped benchmark chain; divan reports time per 100 steps, so divide by
 /// 100·N for the time per body-step (`ruch bench` prints that directly).
 #[divan::bench(args = INTEGRATORS, consts = [1_000, 100_000])]
 fn chain_100_steps<const N: usize>(bencher: Bencher, integrator: Integrator) {
-    let mut run = Run::new(ruch::bench::chain(N, 0.5), &[integrator], ruch::bench::DT).without_bookkeeping();
-    bencher.counter(divan::counter::ItemsCount::new(100 * N)).bench_local(|| {
-        for _ in 0..100 {
-            run.step();
-        }
-    });
+    let mut run =
+        Run::new(ruch::bench::chain(N, 0.5), &[integrator], ruch::bench::DT).without_bookkeeping();
+    bencher
+        .counter(divan::counter::ItemsCount::new(100 * N))
+        .bench_local(|| {
+            for _ in 0..100 {
+                run.step();
+            }
+        });
 }
 
 /// The oscillator over 1000 periods at dt = 0.01: 628,319 Verlet steps.
@@ -29,7 +36,12 @@ fn oscillator_1000_periods(bencher: Bencher) {
     let lesson = ruch::lesson::builtin("oscillator").unwrap();
     let steps = (1000.0 * std::f64::consts::TAU / 2.0 / 0.01).round() as u64;
     bencher.bench_local(|| {
-        let mut run = Run::new(lesson.scene::<1>(), &[Integrator::Verlet(VerletStart::Taylor)], 0.01).without_bookkeeping();
+        let mut run = Run::new(
+            lesson.scene::<1>(),
+            &[Integrator::Verlet(VerletStart::Taylor)],
+            0.01,
+        )
+        .without_bookkeeping();
         for _ in 0..steps {
             run.step();
         }

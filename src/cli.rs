@@ -2,6 +2,7 @@
 
 mod bench;
 mod check;
+mod report;
 mod run;
 mod screen;
 
@@ -47,6 +48,9 @@ pub enum Command {
     /// Run a lesson without a screen and print its trajectory and energy to stdout.
     #[command(allow_negative_numbers = true)]
     Run(RunArgs),
+    /// Speed against error: a dt sweep of every integrator on each lesson, timed and checked.
+    #[command(allow_negative_numbers = true)]
+    Report(ReportArgs),
     /// Time the step loop on a long damped chain: ns per body-step and a checksum.
     Bench(BenchArgs),
     /// Print a completion script for a shell.
@@ -123,6 +127,28 @@ pub enum PaneChoice {
     Euler,
     EulerCromer,
     Verlet,
+}
+
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Lessons to measure (built-in ids or paths; default: every built-in lesson).
+    pub lessons: Vec<String>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Md)]
+    pub format: ReportFormat,
+    /// Also write the work-precision diagram to this SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<std::path::PathBuf>,
+    /// Simulated seconds per run (default: each lesson's duration).
+    #[arg(long, value_name = "S", value_parser = positive_seconds)]
+    pub duration: Option<f64>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ReportFormat {
+    Md,
+    Csv,
+    Json,
 }
 
 #[derive(Debug, Args)]
@@ -324,6 +350,7 @@ pub fn execute(command: Command, out: &mut impl io::Write) -> Result<(), Error> 
         Command::Snapshot(args) => screen::snapshot(&args, out),
         Command::Run(args) => run::run(&args, out),
         Command::Bench(args) => bench::bench(&args, out),
+        Command::Report(args) => report::report(&args, out),
         Command::Completions { shell } => {
             use clap::CommandFactory;
             clap_complete::generate(shell, &mut Cli::command(), "ruch", out);

@@ -1,4 +1,80 @@
-//! Measurements that compare integrators: the observed order of convergence.
+//! Speed against error: dt sweeps of every integrator on a lesson, timed and checked, with the
+//! observed orders, the largest stable dt and a verdict; as tables, CSV, JSON or an SVG plot.
+
+pub mod format;
+pub mod plot;
+pub mod sweep;
+
+use serde::Serialize;
+
+pub use sweep::{Progress, Timing, sweep};
+
+/// Position errors below this are roundoff: a method that exact has no order to fit.
+pub const ROUNDOFF: f64 = 1e-11;
+
+/// Energy error at or below which a run counts as accurate in the verdicts.
+pub const VERDICT_ENERGY_ERROR: f64 = 1e-3;
+
+/// One integrator at one dt.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Row {
+    pub lesson: String,
+    pub integrator: &'static str,
+    pub dt: f64,
+    pub steps: u64,
+    /// The fastest of several timed runs, without energy bookkeeping.
+    pub seconds: f64,
+    pub ns_per_step: f64,
+    /// Largest distance of a body from the reference at the end; `None` once diverged.
+    pub position_error: Option<f64>,
+    /// max over the run of |E − E₀| / |E₀|, E = total + dissipated; `None` once diverged.
+    pub energy_error: Option<f64>,
+    /// The state stopped being finite, or the energy error passed 1.
+    pub diverged: bool,
+}
+
+/// What the position error is measured against.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case", tag = "against")]
+pub enum Reference {
+    Exact,
+    Verlet { dt: f64 },
+}
+
+impl std::fmt::Display for Reference {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Exact => f.write_str("the exact solution"),
+            Self::Verlet { dt } => write!(
+                f,
+                "a Verlet run at dt = {} s (1/64 of the finest step)",
+                format::number(*dt)
+            ),
+        }
+    }
+}
+
+/// Per integrator: how fast the error falls with dt, and how large dt may be.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Order {
+    pub lesson: String,
+    pub integrator: &'static str,
+    /// Least-squares slope of log(position error) against log(dt) over the rows that did not diverge.
+    pub order: Option<f64>,
+    pub max_stable_dt: Option<f64>,
+}
+
+/// The report of one lesson.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LessonReport {
+    pub lesson: String,
+    pub title: String,
+    pub duration: f64,
+    pub reference: Reference,
+    pub rows: Vec<Row>,
+    pub orders: Vec<Order>,
+    pub verdict: String,
+}
 
 /// The least-squares slope of log(error) against log(dt): the observed order of a method.
 ///
@@ -22,6 +98,83 @@ pub fn observed_order(points: &[(f64, f64)]) -> Option<f64> {
     Some(sxy / sxx)
 }
 
+/// Orders and stable limits of each integrator that has rows.
+pub fn orders(lesson: &str, rows: &[Row]) -> Vec<Order> {
+    let mut names: Vec<&'static str> = rows.iter().map(|r| r.integrator).collect();
+    names.dedup();
+    names
+        .into_iter()
+        .map(|integrator| {
+            let stable: Vec<&Row> = rows
+                .iter()
+                .filter(|r| r.integrator == integrator && !r.diverged)
+                .collect();
+            // Errors at roundoff level (Verlet on free fall) say nothing about the order.
+            let points: Vec<(f64, f64)> = stable
+                .iter()
+                .filter_map(|r| Some((r.dt, r.position_error?)))
+                .filter(|(_, e)| *e > ROUNDOFF)
+                .collect();
+            Order {
+                lesson: lesson.to_owned(),
+                integrator,
+                order: observed_order(&points),
+                max_stable_dt: stable.iter().map(|r| r.dt).reduce(f64::max),
+            }
+        })
+        .collect()
+}
+
+/// "for energy error ≤ 1e-3 over 20 s, Verlet needs 0.8 ms, Euler-Cromer 2.9 ms, Euler: not
+/// reached before it diverged" — computed from the rows, fastest first.
+pub fn verdict(duration: f64, rows: &[Row], labels: &[(&'static str, &'static str)]) -> String {
+    let mut reached = Vec::new();
+    let mut missed = Vec::new();
+    for &(name, label) in labels {
+        let own: Vec<&Row> = rows.iter().filter(|r| r.integrator == name).collect();
+        if own.is_empty() {
+            continue;
+        }
+        let best = own
+            .iter()
+            .filter(|r| !r.diverged && r.energy_error.is_some_and(|e| e <= VERDICT_ENERGY_ERROR))
+            .map(|r| r.seconds)
+            .reduce(f64::min);
+        let finest = own.iter().map(|r| r.dt).fold(f64::INFINITY, f64::min);
+        let first_diverged = own
+            .iter()
+            .filter(|r| r.diverged)
+            .map(|r| r.dt)
+            .reduce(f64::min);
+        match (best, first_diverged) {
+            (Some(seconds), _) => reached.push((
+                seconds,
+                format!("{label} needs {}", format::duration(seconds)),
+            )),
+            (None, Some(dt)) if dt == finest => missed.push(format!(
+                "{label}: diverged at every dt down to {} s",
+                format::number(finest)
+            )),
+            (None, Some(dt)) => missed.push(format!(
+                "{label}: not reached down to dt = {} s, diverged from dt = {} s",
+                format::number(finest),
+                format::number(dt)
+            )),
+            (None, None) => missed.push(format!(
+                "{label}: not reached down to dt = {} s",
+                format::number(finest)
+            )),
+        }
+    }
+    reached.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let parts: Vec<String> = reached.into_iter().map(|(_, s)| s).chain(missed).collect();
+    format!(
+        "for energy error ≤ {VERDICT_ENERGY_ERROR:e} over {} s, {}",
+        format::number(duration),
+        parts.join(", ")
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -34,5 +187,49 @@ mod tests {
             .collect();
         assert!((observed_order(&points).unwrap() - 2.0).abs() < 1e-12);
         assert_eq!(observed_order(&points[..1]), None);
+    }
+
+    fn row(
+        integrator: &'static str,
+        dt: f64,
+        seconds: f64,
+        energy_error: f64,
+        diverged: bool,
+    ) -> Row {
+        Row {
+            lesson: "l".into(),
+            integrator,
+            dt,
+            steps: 1,
+            seconds,
+            ns_per_step: 1.0,
+            position_error: Some(dt),
+            energy_error: Some(energy_error),
+            diverged,
+        }
+    }
+
+    #[test]
+    fn the_verdict_is_computed_from_the_rows() {
+        let rows = [
+            row("verlet", 0.1, 0.0008, 1e-4, false),
+            row("verlet", 0.2, 0.0004, 5e-3, false),
+            row("euler-cromer", 0.05, 0.0029, 9e-4, false),
+            row("euler", 0.1, 0.001, 2.0, true),
+            row("euler", 0.05, 0.002, 0.5, false),
+        ];
+        let labels = [
+            ("euler", "Euler"),
+            ("euler-cromer", "Euler-Cromer"),
+            ("verlet", "Verlet"),
+        ];
+        assert_eq!(
+            verdict(20.0, &rows, &labels),
+            "for energy error ≤ 1e-3 over 20 s, Verlet needs 800 µs, Euler-Cromer needs 2.9 ms, \
+             Euler: not reached down to dt = 0.05 s, diverged from dt = 0.1 s"
+        );
+        let orders = orders("l", &rows);
+        assert_eq!(orders[0].max_stable_dt, Some(0.2));
+        assert_eq!(orders[2].max_stable_dt, Some(0.05));
     }
 }

@@ -6,6 +6,7 @@
 pub mod app;
 pub mod history;
 pub mod input;
+pub mod report;
 pub mod view;
 
 use std::io::{self, Stdout};

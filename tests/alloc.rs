@@ -40,7 +40,10 @@ fn allocations_of<const D: usize>(run: &mut Run<D>, steps: usize) -> usize {
 fn stepping_allocates_nothing() {
     let probe = ALLOCATIONS.load(Ordering::SeqCst);
     drop(std::hint::black_box(vec![0u8; 64]));
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > probe, "the counter sees allocations");
+    assert!(
+        ALLOCATIONS.load(Ordering::SeqCst) > probe,
+        "the counter sees allocations"
+    );
     let integrators = Integrator::all(VerletStart::Taylor);
     for id in ["free-fall", "oscillator", "spring-chain"] {
         let lesson = ruch::lesson::builtin(id).unwrap();
@@ -50,6 +53,7 @@ fn stepping_allocates_nothing() {
         });
         assert_eq!(count, 0, "{id}");
     }
-    let mut bench = Run::new(ruch::bench::chain(1000, 0.5), &integrators, ruch::bench::DT).without_bookkeeping();
+    let mut bench = Run::new(ruch::bench::chain(1000, 0.5), &integrators, ruch::bench::DT)
+        .without_bookkeeping();
     assert_eq!(allocations_of(&mut bench, 200), 0, "the benchmark chain");
 }

@@ -351,3 +351,60 @@ fn the_app_needs_a_terminal() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("needs a terminal"));
 }
+
+#[test]
+fn bench_reports_time_and_checksum_per_integrator() {
+    let args = [
+        "bench", "--bodies", "50", "--steps", "200", "--format", "json",
+    ];
+    let (a, b) = (ruch(&args), ruch(&args));
+    assert!(a.status.success(), "{}", stderr(&a));
+    let (a, b): (serde_json::Value, serde_json::Value) = (
+        serde_json::from_slice(&a.stdout).unwrap(),
+        serde_json::from_slice(&b.stdout).unwrap(),
+    );
+    assert_eq!(
+        (a["bodies"].as_u64(), a["steps"].as_u64()),
+        (Some(50), Some(200))
+    );
+    let results = a["results"].as_array().unwrap();
+    let names: Vec<&str> = results
+        .iter()
+        .map(|r| r["integrator"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["euler", "euler-cromer", "verlet"]);
+    for (x, y) in results.iter().zip(b["results"].as_array().unwrap()) {
+        assert!(x["ns_per_body_step"].as_f64().unwrap() > 0.0);
+        assert_eq!(
+            x["checksum"], y["checksum"],
+            "the checksum is deterministic"
+        );
+    }
+    let text = ruch(&[
+        "bench",
+        "--bodies",
+        "10",
+        "--steps",
+        "5",
+        "--integrator",
+        "verlet",
+    ]);
+    assert!(stdout(&text).lines().any(|l| l.starts_with("verlet")));
+}
+
+#[test]
+fn bench_and_report_reject_bad_values() {
+    for (args, flag) in [
+        (&["bench", "--bodies", "2"][..], "--bodies"),
+        (&["bench", "--steps", "0"], "--steps"),
+        (&["bench", "--damping", "-1"], "--damping"),
+        (&["bench", "--damping", "nan"], "--damping"),
+        (&["report", "--duration", "0"], "--duration"),
+        (&["report", "oscillator", "--plot", "out.png"], "--plot"),
+    ] {
+        let o = ruch(args);
+        assert_eq!(o.status.code(), Some(1), "{args:?}");
+        assert!(stderr(&o).contains(flag), "{args:?}: {}", stderr(&o));
+    }
+    assert_eq!(ruch(&["report", "no-such-lesson"]).status.code(), Some(1));
+}

@@ -400,3 +400,27 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn b_opens_the_report_and_the_app_goes_on() {
+    let mut app = app("free-fall");
+    press(&mut app, "b");
+    assert_eq!(app.overlay, Some(ruch::tui::app::Overlay::Report));
+    let job = app.report.as_ref().expect("a report is being measured");
+    assert_eq!(job.lesson, app.current);
+    app.paused = true;
+    assert!(
+        !app.is_idle(),
+        "paused, the app still wakes for the report's progress"
+    );
+    let text = frame(&app);
+    assert!(text.contains("speed against error: Free fall"), "{text}");
+    app.update(&key(KeyCode::Esc));
+    assert!(app.overlay.is_none() && !app.quit);
+    press(&mut app, "b");
+    assert_eq!(
+        app.report.as_ref().unwrap().lesson,
+        app.current,
+        "the same report, not a new one"
+    );
+}

@@ -9,6 +9,7 @@ use crate::run::{Simulation, simulate};
 
 use super::history::LaneHistory;
 use super::input::{Action, action_for};
+use super::report::ReportJob;
 use super::view::{self, Bounds};
 
 /// The longest wall-clock interval one tick may simulate: after a stall the simulation resumes
@@ -50,7 +51,11 @@ impl Markers {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Overlay {
     Help,
-    Picker { selected: usize },
+    Picker {
+        selected: usize,
+    },
+    /// Speed against error for the current lesson.
+    Report,
 }
 
 /// A body held by the mouse.
@@ -112,6 +117,8 @@ pub struct App {
     pub omega: Option<f64>,
     pub size: (u16, u16),
     pub message: Option<String>,
+    /// The last report asked for with `b`, measured or being measured.
+    pub report: Option<ReportJob>,
     pub quit: bool,
 }
 
@@ -152,6 +159,7 @@ impl App {
             omega: None,
             size,
             message: None,
+            report: None,
             quit: false,
         };
         app.bounds = view::bounds(app.lesson());
@@ -225,8 +233,12 @@ impl App {
         }
     }
 
-    /// Advances the simulation by the steps that `elapsed` wall-clock time owes it.
+    /// Advances the simulation by the steps that `elapsed` wall-clock time owes it, and takes in
+    /// the report's progress.
     pub fn tick(&mut self, elapsed: Duration) {
+        if let Some(job) = &mut self.report {
+            job.poll();
+        }
         if self.paused {
             return;
         }
@@ -252,7 +264,7 @@ impl App {
 
     /// Whether the app has nothing to do until the next input.
     pub fn is_idle(&self) -> bool {
-        self.paused
+        self.paused && !self.report.as_ref().is_some_and(ReportJob::is_running)
     }
 
     /// Handles one terminal event.
@@ -297,6 +309,16 @@ impl App {
             Action::NextLesson => self.switch_lesson((self.current + 1) % self.lessons.len()),
             Action::PreviousLesson => {
                 self.switch_lesson((self.current + self.lessons.len() - 1) % self.lessons.len())
+            }
+            Action::OpenReport => {
+                if self
+                    .report
+                    .as_ref()
+                    .is_none_or(|job| job.lesson != self.current)
+                {
+                    self.report = Some(ReportJob::start(self.lesson(), self.current));
+                }
+                self.overlay = Some(Overlay::Report);
             }
             Action::OpenPicker => {
                 self.overlay = Some(Overlay::Picker {

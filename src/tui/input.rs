@@ -15,6 +15,8 @@ pub enum Action {
     NextLesson,
     PreviousLesson,
     OpenPicker,
+    /// Open the speed-against-error report of the current lesson.
+    OpenReport,
     PickerMove(i64),
     PickerChoose,
     TogglePause,
@@ -44,6 +46,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("r", "reset the run"),
     ("Tab S-Tab", "next / previous lesson"),
     ("l", "lesson picker"),
+    ("b", "speed against error: the report of this lesson"),
     ("t", "trails on / off"),
     ("x", "exact solution on / off"),
     ("i", "lesson text on / off"),
@@ -68,6 +71,13 @@ pub fn action_for(key: &KeyEvent, overlay: Option<Overlay>) -> Option<Action> {
     if key.modifiers.contains(KeyModifiers::CONTROL) {
         return matches!(key.code, KeyCode::Char('c')).then_some(Action::Quit);
     }
+    if overlay == Some(Overlay::Report) {
+        return match key.code {
+            KeyCode::Esc | KeyCode::Char('b') => Some(Action::Escape),
+            KeyCode::Char('q') => Some(Action::Quit),
+            _ => None,
+        };
+    }
     if let Some(Overlay::Picker { .. }) = overlay {
         return match key.code {
             KeyCode::Up | KeyCode::Char('k') => Some(Action::PickerMove(-1)),
@@ -86,6 +96,7 @@ pub fn action_for(key: &KeyEvent, overlay: Option<Overlay>) -> Option<Action> {
         KeyCode::Tab => Action::NextLesson,
         KeyCode::BackTab => Action::PreviousLesson,
         KeyCode::Char('l') => Action::OpenPicker,
+        KeyCode::Char('b') => Action::OpenReport,
         KeyCode::Char(' ') => Action::TogglePause,
         KeyCode::Char('.') => Action::StepOnce,
         KeyCode::Char('+' | '=') => Action::ScaleDt(1),

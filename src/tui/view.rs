@@ -35,22 +35,10 @@ pub fn color(integrator: Integrator) -> Color {
     }
 }
 
-/// A compact number: 3 significant digits, scientific when very large or small.
+/// A compact number for narrow readouts: 3 significant digits, 2 when scientific.
 pub fn short(x: f64) -> String {
-    let a = x.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if !(1e-3..1e5).contains(&a) {
-        format!("{x:.1e}")
-    } else {
-        let digits = (2 - a.log10().floor() as i32).max(0) as usize;
-        let s = format!("{x:.digits$}");
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_owned()
-        } else {
-            s
-        }
-    }
+    let digits = if (1e-3..1e5).contains(&x.abs()) { 3 } else { 2 };
+    crate::report::format::significant(x, digits)
 }
 
 /// The extent of a lesson's motion, from a Verlet run at the lesson's dt over its duration (and
@@ -236,6 +224,8 @@ pub fn canvas_bounds(app: &App, area: Rect) -> ([f64; 2], [f64; 2]) {
 /// Where everything goes on a screen of the app's size.
 pub struct Screen {
     pub header: Rect,
+    /// Everything between the header and the footer.
+    pub body: Rect,
     pub footer: Rect,
     pub text: Option<Rect>,
     pub panes: Vec<(usize, Rect)>,
@@ -279,6 +269,7 @@ impl Screen {
             .split(main);
         Self {
             header,
+            body,
             footer,
             text,
             panes: lanes.into_iter().zip(rects.iter().copied()).collect(),
@@ -374,6 +365,7 @@ impl Widget for &App {
         match self.overlay {
             Some(Overlay::Help) => overlay::help(area, buf),
             Some(Overlay::Picker { selected }) => overlay::picker(self, selected, area, buf),
+            Some(Overlay::Report) => overlay::report(self, screen.body, buf),
             None => {}
         }
     }

@@ -1,10 +1,15 @@
-//! Windows over the panes: the key help and the lesson picker.
+//! Windows over the panes: the key help, the lesson picker and the report.
 
 use ratatui::buffer::Buffer;
-use ratatui::layout::{Constraint, Rect};
+use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Style, Stylize};
+use ratatui::symbols;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Clear, Paragraph, Widget};
+use ratatui::widgets::{
+    Axis, Block, Chart, Clear, Dataset, Gauge, GraphType, LegendPosition, Paragraph, Widget,
+};
+
+use crate::core::{Integrator, VerletStart};
 
 use crate::tui::app::App;
 use crate::tui::input::KEYS;
@@ -69,4 +74,130 @@ pub fn picker(app: &App, selected: usize, area: Rect, buf: &mut Buffer) {
         )
         .style(Style::new())
         .render(rect, buf);
+}
+
+/// The speed-against-error window: progress while measuring, then the work-precision chart.
+pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
+    let Some(job) = &app.report else { return };
+    let lesson = &app.lessons[job.lesson];
+    let block = Block::bordered()
+        .title(format!(" speed against error: {} ", lesson.title))
+        .title_bottom(" Esc or b closes; measured in the background, the panes go on ");
+    let inner = block.inner(area);
+    Clear.render(area, buf);
+    block.render(area, buf);
+    let Some(report) = &job.result else {
+        let [_, line, gauge, _] = Layout::vertical([
+            Constraint::Fill(1),
+            Constraint::Length(1),
+            Constraint::Length(1),
+            Constraint::Fill(1),
+        ])
+        .areas(inner);
+        let (done, total) = (job.progress.done, job.progress.total.max(1));
+        Paragraph::new(format!(
+            "measuring {} integrators × {} time steps, each timed for ≥ {} s: {done}/{total} rows",
+            3,
+            crate::report::sweep::SWEEP_ROWS,
+            crate::report::Timing::default().min_seconds
+        ))
+        .centered()
+        .render(line, buf);
+        Gauge::default()
+            .ratio(done as f64 / total as f64)
+            .gauge_style(Style::new().cyan())
+            .render(gauge.inner(ratatui::layout::Margin::new(4, 0)), buf);
+        return;
+    };
+    let [chart_area, text_area] =
+        Layout::vertical([Constraint::Min(3), Constraint::Length(4)]).areas(inner);
+    let (mut x, mut y) = (
+        [f64::INFINITY, f64::NEG_INFINITY],
+        [f64::INFINITY, f64::NEG_INFINITY],
+    );
+    for (_, points) in &job.series {
+        for &(px, py) in points {
+            x = [x[0].min(px), x[1].max(px)];
+            y = [y[0].min(py), y[1].max(py)];
+        }
+    }
+    let widen = |r: [f64; 2]| {
+        if r[0].is_finite() {
+            [r[0].floor(), r[1].ceil().max(r[0].floor() + 1.0)]
+        } else {
+            [-6.0, 0.0]
+        }
+    };
+    let (x, y) = (widen(x), widen(y));
+    let datasets: Vec<Dataset> = job
+        .series
+        .iter()
+        .filter_map(|(name, points)| {
+            let integrator = Integrator::all(VerletStart::Taylor)
+                .into_iter()
+                .find(|i| i.name() == *name)?;
+            let order = report
+                .orders
+                .iter()
+                .find(|o| o.integrator == *name)
+                .and_then(|o| o.order);
+            let label = match order {
+                Some(p) => format!("{} (order {p:.2})", integrator.label()),
+                None => integrator.label().to_owned(),
+            };
+            Some(
+                Dataset::default()
+                    .name(label)
+                    .marker(symbols::Marker::Braille)
+                    .graph_type(GraphType::Line)
+                    .style(Style::new().fg(super::color(integrator)))
+                    .data(points),
+            )
+        })
+        .collect();
+    let decades = |r: [f64; 2]| -> Vec<String> {
+        (r[0] as i32..=r[1] as i32)
+            .map(|e| format!("1e{e}"))
+            .collect()
+    };
+    Chart::new(datasets)
+        .x_axis(
+            Axis::default()
+                .title("position error")
+                .bounds(x)
+                .labels(decades(x))
+                .dark_gray(),
+        )
+        .y_axis(
+            Axis::default()
+                .title("time")
+                .bounds(y)
+                .labels(decades(y).into_iter().map(|l| format!("{l} s")))
+                .dark_gray(),
+        )
+        .legend_position(Some(LegendPosition::BottomLeft))
+        .hidden_legend_constraints((Constraint::Percentage(60), Constraint::Percentage(60)))
+        .render(chart_area, buf);
+    let stable: Vec<String> = report
+        .orders
+        .iter()
+        .map(|o| {
+            format!(
+                "{} {}",
+                o.integrator,
+                o.max_stable_dt
+                    .map_or("—".into(), |dt| format!("{} s", super::short(dt)))
+            )
+        })
+        .collect();
+    Paragraph::new(vec![
+        Line::from(format!(
+            "largest stable dt: {} · errors against {}",
+            stable.join(", "),
+            report.reference
+        )),
+        Line::from(format!("{}.", report.verdict)).bold(),
+    ])
+    .wrap(ratatui::widgets::Wrap { trim: true })
+    .render(text_area, buf);
 }

@@ -1,0 +1,166 @@
+//! The report as Markdown tables, CSV or JSON. The CSV and JSON rows are a public contract.
+
+use std::io::{self, Write};
+
+use serde::Serialize;
+
+use super::{LessonReport, ROUNDOFF, Row};
+
+/// The exact CSV header of the report's rows.
+pub const CSV_HEADER: &str =
+    "lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,diverged";
+
+/// A number for people: 3 significant digits, scientific when very large or small.
+pub fn number(x: f64) -> String {
+    significant(x, 3)
+}
+
+/// `x` to `digits` significant digits (at least 2), scientific below 1e-3 and from 1e5 on.
+pub fn significant(x: f64, digits: usize) -> String {
+    let a = x.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if !(1e-3..1e5).contains(&a) {
+        let decimals = digits.max(2) - 1;
+        format!("{x:.decimals$e}")
+    } else {
+        let decimals = (digits as i32 - 1 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{x:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            s
+        }
+    }
+}
+
+/// Seconds in the unit that reads best: "0.8 ms", "12.5 µs", "1.2 s".
+pub fn duration(seconds: f64) -> String {
+    match seconds {
+        s if s >= 1.0 => format!("{} s", number(s)),
+        s if s >= 1e-3 => format!("{} ms", number(s * 1e3)),
+        s if s >= 1e-6 => format!("{} µs", number(s * 1e6)),
+        s => format!("{} ns", number(s * 1e9)),
+    }
+}
+
+fn optional(x: Option<f64>) -> String {
+    x.map_or_else(|| "—".into(), number)
+}
+
+pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
+    writeln!(out, "# Speed against error\n")?;
+    for report in reports {
+        writeln!(out, "## {} — {}\n", report.lesson, report.title)?;
+        writeln!(
+            out,
+            "{} s simulated; position error at the end against {}; energy error = max |E − E₀|/|E₀| of \
+             total + dissipated; time = fastest of several runs without energy bookkeeping.\n",
+            number(report.duration),
+            report.reference
+        )?;
+        writeln!(
+            out,
+            "| integrator | dt (s) | steps | time | ns/step | position error | energy error | |"
+        )?;
+        writeln!(
+            out,
+            "| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- |"
+        )?;
+        for row in &report.rows {
+            writeln!(
+                out,
+                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                row.integrator,
+                number(row.dt),
+                row.steps,
+                duration(row.seconds),
+                number(row.ns_per_step),
+                optional(row.position_error),
+                optional(row.energy_error),
+                if row.diverged { "diverged" } else { "" }
+            )?;
+        }
+        writeln!(
+            out,
+            "\n| integrator | observed order | largest stable dt (s) |"
+        )?;
+        writeln!(out, "| --- | ---: | ---: |")?;
+        for order in &report.orders {
+            let exact = report
+                .rows
+                .iter()
+                .filter(|r| r.integrator == order.integrator && !r.diverged)
+                .all(|r| r.position_error.is_some_and(|e| e <= ROUNDOFF));
+            let fitted = match order.order {
+                Some(p) => format!("{p:.2}"),
+                None if exact => "exact to roundoff".into(),
+                None => "—".into(),
+            };
+            writeln!(
+                out,
+                "| {} | {fitted} | {} |",
+                order.integrator,
+                optional(order.max_stable_dt)
+            )?;
+        }
+        writeln!(out, "\n**Verdict:** {}.\n", report.verdict)?;
+    }
+    Ok(())
+}
+
+fn csv_number(x: Option<f64>) -> String {
+    x.map_or_else(String::new, |x| x.to_string())
+}
+
+pub fn csv(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
+    writeln!(out, "{CSV_HEADER}")?;
+    for row in reports.iter().flat_map(|r| &r.rows) {
+        writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{}",
+            row.lesson,
+            row.integrator,
+            row.dt,
+            row.steps,
+            row.seconds,
+            row.ns_per_step,
+            csv_number(row.position_error),
+            csv_number(row.energy_error),
+            row.diverged
+        )?;
+    }
+    Ok(())
+}
+
+#[derive(Serialize)]
+struct Document<'a> {
+    rows: Vec<&'a Row>,
+    orders: Vec<&'a super::Order>,
+    verdicts: Vec<&'a str>,
+    references: Vec<ReferenceOf<'a>>,
+}
+
+#[derive(Serialize)]
+struct ReferenceOf<'a> {
+    lesson: &'a str,
+    #[serde(flatten)]
+    reference: super::Reference,
+}
+
+pub fn json(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
+    let document = Document {
+        rows: reports.iter().flat_map(|r| &r.rows).collect(),
+        orders: reports.iter().flat_map(|r| &r.orders).collect(),
+        verdicts: reports.iter().map(|r| r.verdict.as_str()).collect(),
+        references: reports
+            .iter()
+            .map(|r| ReferenceOf {
+                lesson: &r.lesson,
+                reference: r.reference,
+            })
+            .collect(),
+    };
+    serde_json::to_writer_pretty(&mut *out, &document)?;
+    writeln!(out)
+}

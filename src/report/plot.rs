@@ -1,0 +1,166 @@
+//! The work-precision diagram as SVG: per lesson, error against time and error against dt, one
+//! line per integrator in the app's colours, the fitted orders in the legend.
+
+use plotters::prelude::*;
+
+use super::{LessonReport, ROUNDOFF, Row};
+use crate::core::{Integrator, VerletStart};
+
+/// The app's colours, darkened where a terminal colour would vanish on white.
+fn colour(integrator: &str) -> RGBColor {
+    match integrator {
+        "euler" => RGBColor(205, 30, 30),
+        "euler-cromer" => RGBColor(200, 150, 0),
+        _ => RGBColor(20, 150, 50),
+    }
+}
+
+type Failure = Box<dyn std::error::Error>;
+
+/// The SVG document of the reports.
+pub fn svg(reports: &[LessonReport]) -> Result<String, Failure> {
+    let mut svg = String::new();
+    {
+        let height = 380 * reports.len().max(1) as u32;
+        let root = SVGBackend::with_string(&mut svg, (1100, height)).into_drawing_area();
+        root.fill(&WHITE)?;
+        for (report, row) in reports.iter().zip(root.split_evenly((reports.len(), 1))) {
+            let (left, right) = row.split_horizontally(550);
+            panel(&left, report, Axes::WorkPrecision)?;
+            panel(&right, report, Axes::Convergence)?;
+        }
+        root.present()?;
+    }
+    Ok(svg)
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Axes {
+    /// x: position error, y: time.
+    WorkPrecision,
+    /// x: dt, y: position error.
+    Convergence,
+}
+
+fn point(axes: Axes, row: &Row) -> Option<(f64, f64)> {
+    let error = row
+        .position_error
+        .filter(|e| *e > ROUNDOFF && !row.diverged)?;
+    Some(match axes {
+        Axes::WorkPrecision => (error, row.seconds),
+        Axes::Convergence => (row.dt, error),
+    })
+}
+
+/// A logarithmic range around values, at least one decade wide.
+fn range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    if !lo.is_finite() {
+        return 1e-3..1.0;
+    }
+    let (lo, hi) = (lo / 2.0, hi * 2.0);
+    if hi / lo < 10.0 {
+        lo / 3.0..hi * 3.0
+    } else {
+        lo..hi
+    }
+}
+
+fn panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    report: &LessonReport,
+    axes: Axes,
+) -> Result<(), Failure>
+where
+    DB::ErrorType: 'static,
+{
+    let points: Vec<(&Row, (f64, f64))> = report
+        .rows
+        .iter()
+        .filter_map(|r| Some((r, point(axes, r)?)))
+        .collect();
+    let x = range(points.iter().map(|(_, p)| p.0));
+    let y = range(points.iter().map(|(_, p)| p.1));
+    let exact: Vec<&str> = Integrator::all(VerletStart::Taylor)
+        .iter()
+        .filter(|i| {
+            let own: Vec<&Row> = report
+                .rows
+                .iter()
+                .filter(|r| r.integrator == i.name() && !r.diverged)
+                .collect();
+            !own.is_empty()
+                && own
+                    .iter()
+                    .all(|r| r.position_error.is_some_and(|e| e <= ROUNDOFF))
+        })
+        .map(|i| i.label())
+        .collect();
+    let exact = if exact.is_empty() {
+        String::new()
+    } else {
+        format!(" ({} exact to roundoff)", exact.join(", "))
+    };
+    let caption = match axes {
+        Axes::WorkPrecision => format!("{}: time against position error{exact}", report.lesson),
+        Axes::Convergence => format!("{}: position error against dt{exact}", report.lesson),
+    };
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x.log_scale(), y.log_scale())?;
+    let (x_desc, y_desc) = match axes {
+        Axes::WorkPrecision => ("position error at the end", "time of the run (s)"),
+        Axes::Convergence => ("dt (s)", "position error at the end"),
+    };
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_label_formatter(&|v| format!("{v:.0e}"))
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .draw()?;
+    for integrator in Integrator::all(VerletStart::Taylor) {
+        let name = integrator.name();
+        let line: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|(r, _)| r.integrator == name)
+            .map(|(_, p)| *p)
+            .collect();
+        if line.is_empty() {
+            continue;
+        }
+        let c = colour(name);
+        let order = report
+            .orders
+            .iter()
+            .find(|o| o.integrator == name)
+            .and_then(|o| o.order);
+        let label = match (axes, order) {
+            (Axes::Convergence, Some(p)) => format!("{} (order {p:.2})", integrator.label()),
+            _ => integrator.label().to_owned(),
+        };
+        chart
+            .draw_series(LineSeries::new(line.clone(), c.stroke_width(2)))?
+            .label(label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        chart.draw_series(line.into_iter().map(|p| Circle::new(p, 3, c.filled())))?;
+    }
+    // The empty corner of each kind of plot: fast and inaccurate cannot both be small, and
+    // neither can coarse and accurate.
+    let corner = match axes {
+        Axes::WorkPrecision => SeriesLabelPosition::LowerLeft,
+        Axes::Convergence => SeriesLabelPosition::LowerRight,
+    };
+    chart
+        .configure_series_labels()
+        .position(corner)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}

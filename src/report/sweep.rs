@@ -1,0 +1,212 @@
+//! Measuring: each integrator over a halving sweep of dt, once with the energy checked at every
+//! step, then timed alone.
+
+use std::time::Instant;
+
+use super::{LessonReport, Reference, Row, orders, verdict};
+use crate::core::{EnergySample, EnergyTrace, Integrator, Vector, VerletStart};
+use crate::lesson::Lesson;
+use crate::run::Run;
+use crate::scene::Scene;
+use crate::with_dimension;
+
+/// Rows of the sweep per integrator: dt, dt/2, … dt/128.
+pub const SWEEP_ROWS: u32 = 8;
+/// Timed runs per row, at least (after one warm-up).
+const MIN_TIMED_RUNS: u32 = 3;
+
+/// How long each row is timed: the fastest of runs that add up to at least `min_seconds`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Timing {
+    pub min_seconds: f64,
+}
+
+impl Default for Timing {
+    /// At least 0.2 s of work per row.
+    fn default() -> Self {
+        Self { min_seconds: 0.2 }
+    }
+}
+
+/// Where a sweep is: rows measured out of all.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Progress {
+    pub done: usize,
+    pub total: usize,
+}
+
+/// The full report of one lesson; `duration` overrides the lesson's, `progress` hears of every row.
+pub fn sweep(
+    lesson: &Lesson,
+    duration: Option<f64>,
+    timing: Timing,
+    progress: &mut dyn FnMut(Progress),
+) -> LessonReport {
+    let duration = duration.unwrap_or(lesson.duration);
+    with_dimension!(lesson.dimensions, D => sweep_in::<D>(lesson, duration, timing, progress))
+}
+
+fn sweep_in<const D: usize>(
+    lesson: &Lesson,
+    duration: f64,
+    timing: Timing,
+    progress: &mut dyn FnMut(Progress),
+) -> LessonReport {
+    let scene = lesson.scene::<D>();
+    // From twice the lesson's dt if that is still well inside the symplectic limit ω·dt < 2.
+    let top = match scene.highest_frequency() {
+        Some(omega) if 2.0 * lesson.dt * omega < 1.0 => 2.0 * lesson.dt,
+        _ => lesson.dt,
+    };
+    // Every row ends at the same time T = N·top: halving dt is exact in binary, so 2^k·N steps of
+    // top/2^k land exactly on T.
+    let base_steps = ((duration / top).round() as u64).max(1);
+    let integrators = Integrator::all(VerletStart::Taylor);
+    let total = integrators.len() * SWEEP_ROWS as usize + usize::from(scene.exact.is_none());
+    let mut done = 0;
+    let mut tick = |progress: &mut dyn FnMut(Progress)| {
+        done += 1;
+        progress(Progress { done, total });
+    };
+    progress(Progress { done: 0, total });
+
+    let finest = top / f64::powi(2.0, SWEEP_ROWS as i32 - 1);
+    let (reference, target) = match &scene.exact {
+        Some(exact) => {
+            let t = base_steps as f64 * top;
+            (
+                Reference::Exact,
+                (0..scene.len())
+                    .map(|b| exact.state(b, t).0)
+                    .collect::<Vec<_>>(),
+            )
+        }
+        None => {
+            let dt = finest / 64.0;
+            let steps = base_steps << (SWEEP_ROWS - 1 + 6);
+            let mut run = Run::new(
+                scene.clone(),
+                &[Integrator::Verlet(VerletStart::Taylor)],
+                dt,
+            )
+            .without_bookkeeping();
+            for _ in 0..steps {
+                run.step();
+            }
+            tick(progress);
+            (
+                Reference::Verlet { dt },
+                run.lanes[0].state.position.clone(),
+            )
+        }
+    };
+
+    let mut rows = Vec::new();
+    for integrator in integrators {
+        // Finest first; coarser steps only until the method diverges.
+        for k in (0..SWEEP_ROWS).rev() {
+            let dt = top / f64::powi(2.0, k as i32);
+            let steps = base_steps << k;
+            let row = measure(&scene, integrator, dt, steps, &target, &lesson.id, timing);
+            let diverged = row.diverged;
+            rows.push(row);
+            tick(progress);
+            if diverged {
+                for _ in 0..k {
+                    tick(progress);
+                }
+                break;
+            }
+        }
+    }
+    let labels: Vec<(&'static str, &'static str)> =
+        integrators.iter().map(|i| (i.name(), i.label())).collect();
+    let rank = |r: &Row| labels.iter().position(|(name, _)| *name == r.integrator);
+    rows.sort_by(|a, b| rank(a).cmp(&rank(b)).then(b.dt.total_cmp(&a.dt)));
+    LessonReport {
+        lesson: lesson.id.clone(),
+        title: lesson.title.clone(),
+        duration: base_steps as f64 * top,
+        reference,
+        orders: orders(&lesson.id, &rows),
+        verdict: verdict(base_steps as f64 * top, &rows, &labels),
+        rows,
+    }
+}
+
+/// One row: the errors from a checked run, the time from the fastest of several unchecked ones.
+fn measure<const D: usize>(
+    scene: &Scene<D>,
+    integrator: Integrator,
+    dt: f64,
+    steps: u64,
+    target: &[Vector<D>],
+    lesson: &str,
+    timing: Timing,
+) -> Row {
+    let mut run = Run::new(scene.clone(), &[integrator], dt);
+    let energy = |run: &Run<D>| -> EnergySample { run.energy(&run.lanes[0]) };
+    let mut trace = EnergyTrace::new(energy(&run), 2);
+    let mut diverged = false;
+    for _ in 0..steps {
+        run.step();
+        if !run.lanes[0].is_running() {
+            diverged = true;
+            break;
+        }
+        trace.push(energy(&run));
+        if trace.worst_error() > 1.0 {
+            diverged = true;
+            break;
+        }
+    }
+    let position_error = (!diverged).then(|| {
+        run.lanes[0]
+            .state
+            .position
+            .iter()
+            .zip(target)
+            .map(|(r, t)| (r - t).norm())
+            .fold(0.0, f64::max)
+    });
+    let seconds = fastest_run(scene, integrator, dt, steps, timing);
+    Row {
+        lesson: lesson.to_owned(),
+        integrator: integrator.name(),
+        dt,
+        steps,
+        seconds,
+        ns_per_step: seconds * 1e9 / steps as f64,
+        position_error,
+        energy_error: (!diverged).then(|| trace.worst_error()),
+        diverged,
+    }
+}
+
+/// One warm-up, then the minimum over runs totalling at least `timing.min_seconds`.
+fn fastest_run<const D: usize>(
+    scene: &Scene<D>,
+    integrator: Integrator,
+    dt: f64,
+    steps: u64,
+    timing: Timing,
+) -> f64 {
+    let time_one = || {
+        let mut run = Run::new(scene.clone(), &[integrator], dt).without_bookkeeping();
+        let start = Instant::now();
+        for _ in 0..steps {
+            run.step();
+        }
+        std::hint::black_box(&run.lanes[0].state.position);
+        start.elapsed().as_secs_f64()
+    };
+    time_one();
+    let (mut best, mut spent, mut runs) = (f64::INFINITY, 0.0, 0);
+    while spent < timing.min_seconds || runs < MIN_TIMED_RUNS {
+        let t = time_one();
+        best = best.min(t);
+        spent += t;
+        runs += 1;
+    }
+    best
+}

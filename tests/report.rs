@@ -1,0 +1,141 @@
+//! The report's numbers: orders, stable limits and formats, from sweeps measured without the
+//! timing repeats (time is measured in reports, never asserted in tests).
+
+use ruch::lesson::builtin;
+use ruch::report::{self, LessonReport, ROUNDOFF, Reference, Timing, format};
+
+fn sweep(id: &str, duration: Option<f64>) -> LessonReport {
+    report::sweep(
+        &builtin(id).unwrap(),
+        duration,
+        Timing { min_seconds: 0.0 },
+        &mut |_| {},
+    )
+}
+
+fn order(report: &LessonReport, integrator: &str) -> Option<f64> {
+    report
+        .orders
+        .iter()
+        .find(|o| o.integrator == integrator)
+        .unwrap()
+        .order
+}
+
+#[test]
+fn oscillator_orders_and_energy_bound() {
+    let r = sweep("oscillator", None);
+    assert_eq!(r.reference, Reference::Exact);
+    assert_eq!(
+        r.rows
+            .iter()
+            .filter(|row| row.integrator == "verlet")
+            .count(),
+        8
+    );
+    for (integrator, expected) in [("euler", 1.0), ("euler-cromer", 1.0), ("verlet", 2.0)] {
+        let p = order(&r, integrator).unwrap();
+        assert!((p - expected).abs() < 0.15, "{integrator}: {p}");
+    }
+    // Verlet from rest never loses more than (ω·dt)²/4 of its energy, and reaches that bound.
+    let top = r
+        .rows
+        .iter()
+        .find(|row| row.integrator == "verlet")
+        .unwrap();
+    let bound = (2.0 * top.dt).powi(2) / 4.0;
+    let e = top.energy_error.unwrap();
+    assert!(e <= bound && e > 0.99 * bound, "{e} vs {bound}");
+    // Euler's energy doubles at the lesson's dt: the sweep stops there.
+    let euler: Vec<_> = r
+        .rows
+        .iter()
+        .filter(|row| row.integrator == "euler")
+        .collect();
+    assert!(euler[0].diverged && euler[1..].iter().all(|row| !row.diverged));
+    assert!(
+        r.verdict
+            .starts_with("for energy error ≤ 1e-3 over 20 s, Verlet needs"),
+        "{}",
+        r.verdict
+    );
+}
+
+#[test]
+fn verlet_is_exact_on_free_fall() {
+    let r = sweep("free-fall", None);
+    assert_eq!(order(&r, "verlet"), None);
+    assert!(
+        r.rows
+            .iter()
+            .filter(|row| row.integrator == "verlet")
+            .all(|row| row.position_error.unwrap() <= ROUNDOFF)
+    );
+    assert!((order(&r, "euler").unwrap() - 1.0).abs() < 0.02);
+}
+
+#[test]
+fn the_chain_is_measured_against_a_fine_verlet_run() {
+    let r = sweep("spring-chain", None);
+    let finest = r
+        .rows
+        .iter()
+        .map(|row| row.dt)
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(r.reference, Reference::Verlet { dt: finest / 64.0 });
+    // Damped explicit Euler is stable only for dt ≤ c/k = 0.5 ms on the chain's fast modes.
+    let euler = r.orders.iter().find(|o| o.integrator == "euler").unwrap();
+    assert!(
+        euler.max_stable_dt.unwrap() < 5e-4,
+        "{:?}",
+        euler.max_stable_dt
+    );
+    let verlet = r.orders.iter().find(|o| o.integrator == "verlet").unwrap();
+    assert_eq!(verlet.max_stable_dt, Some(0.005));
+    assert!(
+        (verlet.order.unwrap() - 2.0).abs() < 0.15,
+        "{:?}",
+        verlet.order
+    );
+}
+
+#[test]
+fn csv_and_json_carry_the_rows_exactly() {
+    let reports = [sweep("free-fall", None)];
+    let mut csv = Vec::new();
+    format::csv(&reports, &mut csv).unwrap();
+    let csv = String::from_utf8(csv).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,diverged")
+    );
+    assert_eq!(lines.count(), reports[0].rows.len());
+    let mut json = Vec::new();
+    format::json(&reports, &mut json).unwrap();
+    let doc: serde_json::Value = serde_json::from_slice(&json).unwrap();
+    let row = &doc["rows"][0];
+    let keys = |v: &serde_json::Value| {
+        let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+        k.sort();
+        k
+    };
+    let mut expected: Vec<&str> = format::CSV_HEADER.split(',').collect();
+    expected.sort();
+    assert_eq!(keys(row), expected);
+    assert_eq!(
+        keys(&doc["orders"][0]),
+        ["integrator", "lesson", "max_stable_dt", "order"]
+    );
+    assert_eq!(doc["verdicts"].as_array().unwrap().len(), 1);
+    assert_eq!(doc["references"][0]["against"], "exact");
+}
+
+#[test]
+fn the_plot_is_an_svg_with_a_line_per_integrator() {
+    let svg = report::plot::svg(&[sweep("oscillator", Some(2.0))]).unwrap();
+    assert!(svg.starts_with("<svg"));
+    for label in ["Euler (order", "Euler-Cromer (order", "Verlet (order"] {
+        assert!(svg.contains(label), "{label}");
+    }
+}
