@@ -3,6 +3,7 @@
 mod bench;
 mod check;
 mod report;
+mod stability;
 mod run;
 mod screen;
 
@@ -51,6 +52,8 @@ pub enum Command {
     /// Speed against error: a dt sweep of every integrator on each lesson, timed and checked.
     #[command(allow_negative_numbers = true)]
     Report(ReportArgs),
+    /// Find by bisection the largest dt at which each integrator's run stays bounded.
+    Stability(StabilityArgs),
     /// Time the step loop on a long damped chain: ns per body-step and a checksum.
     Bench(BenchArgs),
     /// Print a completion script for a shell.
@@ -149,6 +152,18 @@ pub enum ReportFormat {
     Md,
     Csv,
     Json,
+}
+
+#[derive(Debug, Args)]
+pub struct StabilityArgs {
+    /// A built-in lesson id or a path to a lesson file.
+    pub lesson: String,
+    /// Which integrator; `all` measures the three.
+    #[arg(long, value_enum, default_value_t = IntegratorChoice::All)]
+    pub integrator: IntegratorChoice,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = BenchFormat::Text)]
+    pub format: BenchFormat,
 }
 
 #[derive(Debug, Args)]
@@ -351,6 +366,7 @@ pub fn execute(command: Command, out: &mut impl io::Write) -> Result<(), Error> 
         Command::Run(args) => run::run(&args, out),
         Command::Bench(args) => bench::bench(&args, out),
         Command::Report(args) => report::report(&args, out),
+        Command::Stability(args) => stability::stability(&args, out),
         Command::Completions { shell } => {
             use clap::CommandFactory;
             clap_complete::generate(shell, &mut Cli::command(), "ruch", out);

@@ -13,4 +13,5 @@ pub mod lesson;
 pub mod report;
 pub mod run;
 pub mod scene;
+pub mod stability;
 pub mod tui;

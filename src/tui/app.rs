@@ -4,7 +4,7 @@
 use std::time::Duration;
 
 use crate::core::{Integrator, VerletStart};
-use crate::lesson::{Lesson, View};
+use crate::lesson::{ExactFit, Lesson, View};
 use crate::run::{Simulation, simulate};
 
 use super::history::LaneHistory;
@@ -117,6 +117,8 @@ pub struct App {
     pub omega: Option<f64>,
     pub size: (u16, u16),
     pub message: Option<String>,
+    /// The lesson's own damping while `c` has set critical damping.
+    pub own_damping: Option<f64>,
     /// The last report asked for with `b`, measured or being measured.
     pub report: Option<ReportJob>,
     pub quit: bool,
@@ -159,6 +161,7 @@ impl App {
             omega: None,
             size,
             message: None,
+            own_damping: None,
             report: None,
             quit: false,
         };
@@ -204,7 +207,34 @@ impl App {
         self.generation += 1;
     }
 
+    /// Sets the oscillator's spring damper to c = 2√(k·m) − drag (ζ = 1), or back to its own.
+    fn toggle_critical_damping(&mut self) {
+        let lesson = &mut self.lessons[self.current];
+        let Some(ExactFit::Harmonic { body, spring }) = lesson.exact else {
+            self.message = Some("c sets critical damping on a single oscillator (damped-oscillator)".into());
+            return;
+        };
+        let mass = lesson.bodies[body].mass.unwrap_or(1.0);
+        let spring = &mut lesson.springs[spring];
+        let damping = match self.own_damping.take() {
+            Some(own) => own,
+            None => {
+                self.own_damping = Some(spring.damping);
+                (2.0 * (spring.stiffness * mass).sqrt() - lesson.drag).max(0.0)
+            }
+        };
+        spring.damping = damping;
+        let state = if self.own_damping.is_some() { "critical damping" } else { "the lesson's damping" };
+        self.restart();
+        self.message = Some(format!("{state}: c = {} N·s/m; the run restarted", view::short(damping)));
+    }
+
     fn switch_lesson(&mut self, index: usize) {
+        if let Some(own) = self.own_damping.take()
+            && let Some(ExactFit::Harmonic { spring, .. }) = self.lessons[self.current].exact
+        {
+            self.lessons[self.current].springs[spring].damping = own;
+        }
         self.current = index;
         self.dt_doublings = 0;
         self.text_scroll = 0;
@@ -375,6 +405,7 @@ impl App {
                 }
             }
             Action::ToggleText => self.text = !self.text,
+            Action::ToggleCriticalDamping => self.toggle_critical_damping(),
             Action::ScrollText(lines) => self.scroll_text(lines),
             Action::CycleMarkers => {
                 self.markers = self.markers.next();

@@ -17,6 +17,8 @@ pub enum Action {
     OpenPicker,
     /// Open the speed-against-error report of the current lesson.
     OpenReport,
+    /// Switch a damped oscillator between its own damping and critical damping.
+    ToggleCriticalDamping,
     PickerMove(i64),
     PickerChoose,
     TogglePause,
@@ -47,6 +49,7 @@ pub const KEYS: &[(&str, &str)] = &[
     ("Tab S-Tab", "next / previous lesson"),
     ("l", "lesson picker"),
     ("b", "speed against error: the report of this lesson"),
+    ("c", "critical damping on / off (a damped oscillator)"),
     ("t", "trails on / off"),
     ("x", "exact solution on / off"),
     ("i", "lesson text on / off"),
@@ -97,6 +100,7 @@ pub fn action_for(key: &KeyEvent, overlay: Option<Overlay>) -> Option<Action> {
         KeyCode::BackTab => Action::PreviousLesson,
         KeyCode::Char('l') => Action::OpenPicker,
         KeyCode::Char('b') => Action::OpenReport,
+        KeyCode::Char('c') => Action::ToggleCriticalDamping,
         KeyCode::Char(' ') => Action::TogglePause,
         KeyCode::Char('.') => Action::StepOnce,
         KeyCode::Char('+' | '=') => Action::ScaleDt(1),
