@@ -3,9 +3,9 @@
 mod bench;
 mod check;
 mod report;
-mod stability;
 mod run;
 mod screen;
+mod stability;
 
 use std::fmt;
 use std::io;
@@ -29,6 +29,16 @@ pub struct Cli {
     pub ascii: bool,
     #[command(subcommand)]
     pub command: Option<Command>,
+}
+
+impl Cli {
+    /// The subcommand to carry out: the app when none is given (`ruch --ascii` included).
+    pub fn into_command(self) -> Command {
+        self.command.unwrap_or(Command::Tui(TuiArgs {
+            lesson: None,
+            ascii: self.ascii,
+        }))
+    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -191,8 +201,7 @@ pub enum BenchFormat {
     Json,
 }
 
-/// The most steps one run may take.
-pub const MAX_STEPS: u64 = 1_000_000_000_000;
+pub use crate::run::MAX_STEPS;
 /// The most steps before a snapshot: the app records every step, so this bounds its time.
 pub const MAX_SNAPSHOT_STEPS: u64 = 100_000_000;
 

@@ -157,7 +157,8 @@ impl Lesson {
     }
 
     pub fn steps(&self) -> u64 {
-        (self.duration / self.dt).round() as u64
+        // Validation keeps duration/dt within MAX_STEPS.
+        crate::run::steps_for(self.duration, self.dt).unwrap_or(crate::run::MAX_STEPS)
     }
 
     /// Whether any force dissipates energy (drag or a spring damper).

@@ -13,14 +13,14 @@ fn main() -> ExitCode {
             return ExitCode::from(match e.kind() {
                 ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => 0,
                 ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => 2,
+                // A flag given without its value is a malformed command line, not a bad value.
+                ErrorKind::InvalidValue if is_missing_value(&e) => 2,
                 ErrorKind::InvalidValue | ErrorKind::ValueValidation => 1,
                 _ => 2,
             });
         }
     };
-    let command = cli
-        .command
-        .unwrap_or(cli::Command::Tui(cli::TuiArgs::default()));
+    let command = cli.into_command();
     let stdout = io::stdout();
     let mut out = io::BufWriter::new(stdout.lock());
     let result =
@@ -35,4 +35,10 @@ fn main() -> ExitCode {
             ExitCode::from(e.exit_code())
         }
     }
+}
+
+/// Whether clap's `InvalidValue` is really "a value is required … but none was supplied".
+fn is_missing_value(e: &clap::Error) -> bool {
+    use clap::error::{ContextKind, ContextValue};
+    matches!(e.get(ContextKind::InvalidValue), Some(ContextValue::String(v)) if v.is_empty())
 }

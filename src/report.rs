@@ -62,6 +62,9 @@ pub struct Order {
     /// Least-squares slope of log(position error) against log(dt) over the rows that did not diverge.
     pub order: Option<f64>,
     pub max_stable_dt: Option<f64>,
+    /// Every stable row's error is at roundoff level (Verlet on free fall): no order to fit.
+    #[serde(skip)]
+    pub exact_to_roundoff: bool,
 }
 
 /// The report of one lesson.
@@ -120,6 +123,10 @@ pub fn orders(lesson: &str, rows: &[Row]) -> Vec<Order> {
                 integrator,
                 order: observed_order(&points),
                 max_stable_dt: stable.iter().map(|r| r.dt).reduce(f64::max),
+                exact_to_roundoff: !stable.is_empty()
+                    && stable
+                        .iter()
+                        .all(|r| r.position_error.is_some_and(|e| e <= ROUNDOFF)),
             }
         })
         .collect()

@@ -5,6 +5,21 @@ use crate::lesson::Lesson;
 use crate::scene::Scene;
 use crate::with_dimension;
 
+/// The most steps one run may take.
+pub const MAX_STEPS: u64 = 1_000_000_000_000;
+
+/// The steps of a run of `duration` seconds at `dt`: round(duration/dt), at most [`MAX_STEPS`].
+pub fn steps_for(duration: f64, dt: f64) -> Result<u64, String> {
+    let steps = (duration / dt).round();
+    if steps.is_finite() && steps <= MAX_STEPS as f64 {
+        Ok(steps as u64)
+    } else {
+        Err(format!(
+            "{duration} s at dt = {dt} s would take {steps:e} steps; at most {MAX_STEPS} are allowed"
+        ))
+    }
+}
+
 /// One integrator's share of a run.
 #[derive(Clone, Debug)]
 pub struct Lane<const D: usize> {
@@ -118,6 +133,7 @@ pub trait Simulation {
     /// The bodies each spring joins.
     fn springs(&self) -> Vec<(usize, usize)>;
     fn highest_frequency(&self) -> Option<f64>;
+    fn energy_scale(&self) -> f64;
     /// Ties `body` to `target` in every lane with a damped spring, or lets go (`None`).
     fn set_tether(&mut self, tether: Option<(usize, [f64; 3], f64, f64)>);
 }
@@ -172,6 +188,9 @@ impl<const D: usize> Simulation for Run<D> {
     }
     fn highest_frequency(&self) -> Option<f64> {
         self.scene.highest_frequency()
+    }
+    fn energy_scale(&self) -> f64 {
+        self.scene.energy_scale()
     }
     fn set_tether(&mut self, tether: Option<(usize, [f64; 3], f64, f64)>) {
         self.scene.forces.tether = tether.map(|(body, target, stiffness, damping)| Tether {

@@ -22,6 +22,47 @@ impl<const D: usize> Scene<D> {
         self.names.is_empty()
     }
 
+    /// An energy typical of the scene, for errors when E₀ is about zero (a rope at rest at the
+    /// height of zero potential): every body's kinetic energy and its weight lifted across the
+    /// scene, plus every spring stretched by its own length.
+    pub fn energy_scale(&self) -> f64 {
+        let (lo, hi) = self.position.iter().fold(
+            (
+                Vector::<D>::repeat(f64::INFINITY),
+                Vector::<D>::repeat(f64::NEG_INFINITY),
+            ),
+            |(lo, hi), r| (lo.inf(r), hi.sup(r)),
+        );
+        let size = if self.is_empty() {
+            0.0
+        } else {
+            (hi - lo).norm()
+        };
+        let gravity = self.forces.terms().iter().find_map(|t| match t {
+            crate::core::ForceTerm::Gravity(g) => Some(g.norm()),
+            _ => None,
+        });
+        let bodies: f64 = (0..self.len())
+            .filter(|&b| !self.bodies.is_fixed(b))
+            .map(|b| {
+                let m = self.bodies.mass[b];
+                0.5 * m * self.velocity[b].norm_squared() + m * gravity.unwrap_or(0.0) * size
+            })
+            .sum();
+        let springs: f64 = self
+            .forces
+            .springs()
+            .iter()
+            .map(|s| {
+                let length = (self.position[s.b] - self.position[s.a])
+                    .norm()
+                    .max(s.law.rest_length);
+                0.5 * s.law.stiffness * length * length
+            })
+            .sum();
+        bodies + springs
+    }
+
     /// ω_max of the springs about the initial state (see [`modes`](crate::core::modes)).
     pub fn highest_frequency(&self) -> Option<f64> {
         crate::core::modes::highest_frequency(&self.bodies, &self.forces.springs(), &self.position)

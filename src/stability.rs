@@ -23,7 +23,10 @@ impl Criterion {
     /// trial, and at least 5,000 steps.
     pub fn for_lesson(lesson: &Lesson) -> Self {
         let work = (lesson.bodies.len() + lesson.springs.len()).max(1) as u64;
-        Self { steps: (20_000_000 / work).clamp(5_000, 1_000_000), ratio: 10.0 }
+        Self {
+            steps: (20_000_000 / work).clamp(5_000, 1_000_000),
+            ratio: 10.0,
+        }
     }
 
     /// The slowest growth per step the criterion still sees.
@@ -72,14 +75,20 @@ pub fn limits(lesson: &Lesson, integrators: &[Integrator], criterion: Criterion)
 /// The scene with every movable body nudged by 1e-4 of the scene's size in a fixed pseudo-random
 /// direction, so that no mode, the unstable one least of all, starts at zero.
 pub fn perturbed<const D: usize>(mut scene: Scene<D>) -> Scene<D> {
-    let (lo, hi) = scene.position.iter().fold((Vector::<D>::repeat(f64::INFINITY), Vector::<D>::repeat(f64::NEG_INFINITY)), |(lo, hi), r| {
-        (lo.inf(r), hi.sup(r))
-    });
+    let (lo, hi) = scene.position.iter().fold(
+        (
+            Vector::<D>::repeat(f64::INFINITY),
+            Vector::<D>::repeat(f64::NEG_INFINITY),
+        ),
+        |(lo, hi), r| (lo.inf(r), hi.sup(r)),
+    );
     let size = (hi - lo).norm().max(1.0);
     let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
     for (i, r) in scene.position.iter_mut().enumerate() {
         let nudge = Vector::<D>::from_fn(|_, _| {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
             (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         });
         if !scene.bodies.is_fixed(i) {
@@ -90,7 +99,12 @@ pub fn perturbed<const D: usize>(mut scene: Scene<D>) -> Scene<D> {
 }
 
 /// Whether a run stays bounded by the criterion.
-pub fn is_bounded<const D: usize>(scene: &Scene<D>, integrator: Integrator, dt: f64, criterion: Criterion) -> bool {
+pub fn is_bounded<const D: usize>(
+    scene: &Scene<D>,
+    integrator: Integrator,
+    dt: f64,
+    criterion: Criterion,
+) -> bool {
     let mut run = Run::new(scene.clone(), &[integrator], dt).without_bookkeeping();
     let n = criterion.steps;
     // Exponential growth multiplies the envelope by the same factor over any equal interval;
@@ -118,7 +132,12 @@ pub fn is_bounded<const D: usize>(scene: &Scene<D>, integrator: Integrator, dt: 
 }
 
 /// Doubles or halves dt from `start` to bracket the limit, then bisects to 1e-6 relative.
-fn largest_bounded_dt<const D: usize>(scene: &Scene<D>, integrator: Integrator, start: f64, criterion: Criterion) -> Option<f64> {
+fn largest_bounded_dt<const D: usize>(
+    scene: &Scene<D>,
+    integrator: Integrator,
+    start: f64,
+    criterion: Criterion,
+) -> Option<f64> {
     let bounded = |dt: f64| is_bounded(scene, integrator, dt, criterion);
     let (mut lo, mut hi) = if bounded(start) {
         let mut lo = start;
@@ -185,13 +204,18 @@ pub fn oscillator_limit(integrator: Integrator, omega: f64, zeta: f64) -> f64 {
 /// ω_max = 2√(k/m)·sin(Nπ/(2(N+1))) if the lesson is an undamped line of N equal masses joined by
 /// N + 1 equal linear springs between two fixed ends, with no drag.
 fn chain_frequency(lesson: &Lesson) -> Option<f64> {
-    let movable: Vec<usize> = (0..lesson.bodies.len()).filter(|&b| lesson.bodies[b].mass.is_some()).collect();
+    let movable: Vec<usize> = (0..lesson.bodies.len())
+        .filter(|&b| lesson.bodies[b].mass.is_some())
+        .collect();
     let n = movable.len();
     let first = lesson.springs.first()?;
     let (k, m) = (first.stiffness, lesson.bodies[movable[0]].mass?);
     let equal = lesson.springs.len() == n + 1
         && lesson.drag == 0.0
-        && lesson.springs.iter().all(|s| s.stiffness == k && s.damping == 0.0 && s.rest_length == 0.0)
+        && lesson
+            .springs
+            .iter()
+            .all(|s| s.stiffness == k && s.damping == 0.0 && s.rest_length == 0.0)
         && movable.iter().all(|&b| lesson.bodies[b].mass == Some(m));
     if !equal || k <= 0.0 {
         return None;
@@ -202,7 +226,17 @@ fn chain_frequency(lesson: &Lesson) -> Option<f64> {
         degree[s.a] += 1;
         degree[s.b] += 1;
     }
-    let path = (0..lesson.bodies.len()).all(|b| if lesson.bodies[b].mass.is_some() { degree[b] == 2 } else { degree[b] <= 1 })
-        && lesson.springs.iter().all(|s| lesson.bodies[s.a].mass.is_some() || lesson.bodies[s.b].mass.is_some());
-    path.then(|| 2.0 * (k / m).sqrt() * (n as f64 * std::f64::consts::PI / (2.0 * (n + 1) as f64)).sin())
+    let path = (0..lesson.bodies.len()).all(|b| {
+        if lesson.bodies[b].mass.is_some() {
+            degree[b] == 2
+        } else {
+            degree[b] <= 1
+        }
+    }) && lesson
+        .springs
+        .iter()
+        .all(|s| lesson.bodies[s.a].mass.is_some() || lesson.bodies[s.b].mass.is_some());
+    path.then(|| {
+        2.0 * (k / m).sqrt() * (n as f64 * std::f64::consts::PI / (2.0 * (n + 1) as f64)).sin()
+    })
 }

@@ -34,7 +34,20 @@ fn lessons_lists_the_builtins() {
         .lines()
         .map(|l| l.split_whitespace().next().unwrap())
         .collect();
-    assert_eq!(ids, ["free-fall", "oscillator", "spring-chain"]);
+    assert_eq!(
+        ids,
+        [
+            "free-fall",
+            "oscillator",
+            "spring-chain",
+            "damped-oscillator",
+            "stability-limit",
+            "elastic-pendulum",
+            "braid",
+            "goo-bridge",
+            "jelly-cube"
+        ]
+    );
     assert!(out.contains("Harmonic oscillator"));
 }
 
@@ -191,28 +204,49 @@ fn run_accepts_a_lesson_file_by_path() {
 
 #[test]
 fn a_diverged_run_says_so_and_exits_3() {
+    // ω·dt = 1.5: Euler grows by 1.8 a step and overflows; the symplectic pair stay bounded.
     let o = ruch(&[
         "run",
         "oscillator",
         "--dt",
-        "1.5",
-        "--duration",
-        "3000",
+        "0.75",
+        "--steps",
+        "4000",
         "--every",
-        "100000",
+        "500",
     ]);
     assert_eq!(o.status.code(), Some(3));
     let err = stderr(&o);
+    assert!(err.contains("euler diverged at t = "), "{err}");
     assert!(
-        err.contains("euler diverged at t = 925.5 (step 617)"),
+        !err.contains("verlet diverged") && !err.contains("euler-cromer diverged"),
         "{err}"
     );
-    assert!(err.contains("verlet diverged at t = "), "{err}");
-    // Each integrator's rows stop where it diverged; the last step still shows the survivors.
+    let out = stdout(&o);
+    let rows: Vec<Vec<&str>> = out
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let euler_steps: Vec<&str> = rows
+        .iter()
+        .filter(|r| r[0] == "euler")
+        .map(|r| r[1])
+        .collect();
     assert!(
-        stdout(&o)
-            .lines()
-            .all(|l| !l.contains("NaN") && !l.contains("inf"))
+        !euler_steps.contains(&"4000") && euler_steps.contains(&"0"),
+        "Euler's rows end where it diverged"
+    );
+    for survivor in ["euler-cromer", "verlet"] {
+        assert!(
+            rows.iter().any(|r| r[0] == survivor && r[1] == "4000"),
+            "{survivor} runs to the end"
+        );
+    }
+    assert!(
+        rows.iter()
+            .flatten()
+            .all(|x| !x.contains("NaN") && !x.contains("inf"))
     );
 }
 
@@ -247,6 +281,7 @@ fn usage_errors_exit_2() {
         &["run"],
         &["run", "oscillator", "--steps", "3", "--duration", "1"],
         &["check"],
+        &["run", "oscillator", "--dt"],
     ] {
         assert_eq!(ruch(args).status.code(), Some(2), "{args:?}");
     }
@@ -256,7 +291,10 @@ fn usage_errors_exit_2() {
 fn an_unknown_lesson_lists_the_builtins() {
     let o = ruch(&["run", "pendulum"]);
     assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("built-in lessons: free-fall, oscillator, spring-chain"));
+    assert!(
+        stderr(&o)
+            .contains("built-in lessons: free-fall, oscillator, spring-chain, damped-oscillator")
+    );
 }
 
 #[test]
@@ -407,4 +445,16 @@ fn bench_and_report_reject_bad_values() {
         assert!(stderr(&o).contains(flag), "{args:?}: {}", stderr(&o));
     }
     assert_eq!(ruch(&["report", "no-such-lesson"]).status.code(), Some(1));
+}
+
+#[test]
+fn ruch_alone_opens_the_app_and_ascii_reaches_it() {
+    use clap::Parser;
+    use ruch::cli::{Cli, Command};
+    let command = Cli::try_parse_from(["ruch", "--ascii"])
+        .unwrap()
+        .into_command();
+    assert!(matches!(command, Command::Tui(args) if args.ascii && args.lesson.is_none()));
+    let command = Cli::try_parse_from(["ruch"]).unwrap().into_command();
+    assert!(matches!(command, Command::Tui(args) if !args.ascii));
 }

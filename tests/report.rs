@@ -9,8 +9,9 @@ fn sweep(id: &str, duration: Option<f64>) -> LessonReport {
         &builtin(id).unwrap(),
         duration,
         Timing { min_seconds: 0.0 },
-        &mut |_| {},
+        &mut |_| true,
     )
+    .unwrap()
 }
 
 fn order(report: &LessonReport, integrator: &str) -> Option<f64> {

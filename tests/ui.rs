@@ -56,7 +56,7 @@ fn mouse(kind: MouseEventKind, column: u16, row: u16) -> Event {
 
 #[test]
 fn builtin_lessons_at_the_start() {
-    for id in ["free-fall", "oscillator", "spring-chain"] {
+    for (id, _) in ruch::lesson::BUILTIN {
         insta::assert_snapshot!(format!("{id}_start"), frame(&app(id)));
     }
 }
@@ -67,11 +67,48 @@ fn builtin_lessons_after_a_few_seconds() {
         ("free-fall", 1.2),
         ("oscillator", 5.0),
         ("spring-chain", 2.0),
+        ("damped-oscillator", 10.0),
+        ("stability-limit", 5.0),
+        ("elastic-pendulum", 5.0),
+        ("braid", 3.0),
+        ("goo-bridge", 3.0),
+        ("jelly-cube", 2.0),
     ] {
         let mut app = app(id);
         advance(&mut app, seconds);
         insta::assert_snapshot!(format!("{id}_after_{seconds}s"), frame(&app));
     }
+}
+
+#[test]
+fn critical_damping_with_c() {
+    let mut app = app("damped-oscillator");
+    press(&mut app, "c");
+    let spring = &app.lesson().springs[0];
+    assert_eq!(spring.damping, 4.0, "c = 2√(k·m) for k = 4, m = 1");
+    assert!(
+        app.message
+            .as_deref()
+            .unwrap()
+            .starts_with("critical damping")
+    );
+    advance(&mut app, 10.0);
+    insta::assert_snapshot!(frame(&app));
+    press(&mut app, "c");
+    assert_eq!(
+        app.lesson().springs[0].damping,
+        0.2,
+        "c again restores the lesson's damping"
+    );
+    let mut other = app_for("spring-chain", Options::default(), (120, 40));
+    press(&mut other, "c");
+    assert!(
+        other
+            .message
+            .as_deref()
+            .unwrap()
+            .contains("single oscillator")
+    );
 }
 
 #[test]
@@ -100,9 +137,24 @@ fn lesson_picker() {
 fn a_tiny_terminal_asks_for_room() {
     let app = app_for("oscillator", Options::default(), (20, 6));
     insta::assert_snapshot!(frame(&app));
-    for size in [(1, 1), (2, 1), (1, 30), (39, 12), (40, 11)] {
-        assert!(!frame(&app_for("spring-chain", Options::default(), size)).is_empty());
+    for size in [(1, 1), (2, 1), (1, 30)] {
+        assert_eq!(
+            frame(&app_for("spring-chain", Options::default(), size))
+                .lines()
+                .count(),
+            size.1 as usize
+        );
     }
+    for size in [(39, 12), (40, 11)] {
+        assert!(
+            frame(&app_for("spring-chain", Options::default(), size))
+                .contains("terminal too small")
+        );
+    }
+    assert!(
+        !frame(&app_for("spring-chain", Options::default(), (40, 12)))
+            .contains("terminal too small")
+    );
 }
 
 const STIFF: &str = r#"
@@ -417,10 +469,14 @@ fn b_opens_the_report_and_the_app_goes_on() {
     assert!(text.contains("speed against error: Free fall"), "{text}");
     app.update(&key(KeyCode::Esc));
     assert!(app.overlay.is_none() && !app.quit);
+    while app.report.as_ref().unwrap().progress.done == 0 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        app.tick(std::time::Duration::ZERO);
+    }
     press(&mut app, "b");
-    assert_eq!(
-        app.report.as_ref().unwrap().lesson,
-        app.current,
-        "the same report, not a new one"
+    app.tick(std::time::Duration::ZERO);
+    assert!(
+        app.report.as_ref().unwrap().progress.done > 0,
+        "the same report goes on, not a new one"
     );
 }

@@ -37,16 +37,18 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
             .expect("the template is valid")
             .progress_chars("=> "),
     );
-    let reports: Vec<report::LessonReport> = lessons
+    let reports = lessons
         .iter()
         .map(|lesson| {
             bar.set_prefix(lesson.id.clone());
             report::sweep(lesson, args.duration, report::Timing::default(), &mut |p| {
                 bar.set_length(p.total as u64);
                 bar.set_position(p.done as u64);
+                true
             })
         })
-        .collect();
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(Error::Invalid)?;
     bar.finish_and_clear();
     match args.format {
         ReportFormat::Md => format::markdown(&reports, out)?,

@@ -2,7 +2,7 @@
 
 use std::io::Write;
 
-use super::{Error, MAX_STEPS, RunArgs};
+use super::{Error, RunArgs};
 use crate::core::VerletStart;
 use crate::export::{Exporter, Header};
 use crate::lesson::Lesson;
@@ -14,15 +14,8 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
     let dt = args.dt.unwrap_or(lesson.dt);
     let steps = match (args.steps, args.duration) {
         (Some(steps), _) => steps,
-        (None, duration) => {
-            let steps = (duration.unwrap_or(lesson.duration) / dt).round();
-            if steps > MAX_STEPS as f64 {
-                return Err(Error::Invalid(format!(
-                    "--duration / --dt gives {steps:e} steps; at most {MAX_STEPS} are allowed"
-                )));
-            }
-            steps as u64
-        }
+        (None, duration) => crate::run::steps_for(duration.unwrap_or(lesson.duration), dt)
+            .map_err(Error::Invalid)?,
     };
     let start = VerletStart::from(args.verlet_start);
     let integrators = args.integrator.integrators(start);

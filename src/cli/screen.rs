@@ -51,7 +51,9 @@ pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), 
     );
     let steps = match (args.steps, args.time) {
         (Some(steps), _) => steps,
-        (None, time) => (time.unwrap_or(0.0) / app.dt()).round() as u64,
+        (None, time) => {
+            crate::run::steps_for(time.unwrap_or(0.0), app.dt()).map_err(Error::Invalid)?
+        }
     };
     if steps > super::MAX_SNAPSHOT_STEPS {
         return Err(Error::Invalid(format!(

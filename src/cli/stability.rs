@@ -24,10 +24,17 @@ struct Result {
     theory_dt: Option<f64>,
 }
 
-pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> std::result::Result<(), Error> {
+pub(super) fn stability(
+    args: &StabilityArgs,
+    out: &mut impl Write,
+) -> std::result::Result<(), Error> {
     let lesson = Lesson::find(&args.lesson)?;
     let criterion = Criterion::for_lesson(&lesson);
-    let found = limits(&lesson, &args.integrator.integrators(VerletStart::Taylor), criterion);
+    let found = limits(
+        &lesson,
+        &args.integrator.integrators(VerletStart::Taylor),
+        criterion,
+    );
     match args.format {
         BenchFormat::Json => {
             let document = Document {
@@ -35,17 +42,36 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> std::resu
                 criterion: criterion.describe(),
                 results: found
                     .iter()
-                    .map(|l| Result { integrator: l.integrator.name(), max_stable_dt: l.max_stable_dt, theory_dt: l.theory_dt })
+                    .map(|l| Result {
+                        integrator: l.integrator.name(),
+                        max_stable_dt: l.max_stable_dt,
+                        theory_dt: l.theory_dt,
+                    })
                     .collect(),
             };
-            writeln!(out, "{}", serde_json::to_string_pretty(&document).map_err(std::io::Error::from)?)?;
+            writeln!(
+                out,
+                "{}",
+                serde_json::to_string_pretty(&document).map_err(std::io::Error::from)?
+            )?;
         }
         BenchFormat::Text => {
-            writeln!(out, "{}: the largest dt at which each run stays bounded", lesson.id)?;
+            writeln!(
+                out,
+                "{}: the largest dt at which each run stays bounded",
+                lesson.id
+            )?;
             writeln!(out, "criterion: {}\n", criterion.describe())?;
-            writeln!(out, "{:<14}{:>18}{:>18}{:>12}", "integrator", "largest stable dt", "theory", "ratio")?;
+            writeln!(
+                out,
+                "{:<14}{:>18}{:>18}{:>12}",
+                "integrator", "largest stable dt", "theory", "ratio"
+            )?;
             for l in &found {
-                let measured = l.max_stable_dt.map_or_else(|| "every dt tried".to_owned(), |dt| format!("{} s", significant(dt, 6)));
+                let measured = l.max_stable_dt.map_or_else(
+                    || "every dt tried".to_owned(),
+                    |dt| format!("{} s", significant(dt, 6)),
+                );
                 let theory = match l.theory_dt {
                     Some(0.0) => "none (never)".to_owned(),
                     Some(dt) => format!("{} s", number(dt)),
@@ -55,7 +81,11 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> std::resu
                     (Some(m), Some(t)) if t > 0.0 => format!("{:.5}", m / t),
                     _ => String::new(),
                 };
-                writeln!(out, "{:<14}{measured:>18}{theory:>18}{ratio:>12}", l.integrator.name())?;
+                writeln!(
+                    out,
+                    "{:<14}{measured:>18}{theory:>18}{ratio:>12}",
+                    l.integrator.name()
+                )?;
             }
             if found.iter().any(|l| l.theory_dt == Some(0.0)) {
                 writeln!(

@@ -64,13 +64,25 @@ pub struct EnergyTrace {
     stride: u64,
     pushed: u64,
     initial: EnergySample,
+    /// What errors are divided by: |E₀|, or the scene's energy scale when E₀ is about zero.
+    reference: f64,
     latest: EnergySample,
     worst_error: f64,
 }
 
 impl EnergyTrace {
-    /// An empty trace holding at most `capacity` points per series (at least 2).
-    pub fn new(initial: EnergySample, capacity: usize) -> Self {
+    /// An empty trace holding at most `capacity` points per series (at least 2). `scale` is an
+    /// energy typical of the scene (see [`Scene::energy_scale`](crate::scene::Scene::energy_scale)):
+    /// errors are relative to E₀ unless E₀ is below a millionth of it, then relative to `scale`.
+    pub fn new(initial: EnergySample, scale: f64, capacity: usize) -> Self {
+        let e0 = initial.conserved().abs();
+        let reference = if e0 >= 1e-6 * scale && e0 > 0.0 {
+            e0
+        } else if scale > 0.0 {
+            scale
+        } else {
+            1.0
+        };
         let capacity = capacity.max(2);
         let series = || Vec::with_capacity(capacity);
         let mut trace = Self {
@@ -82,6 +94,7 @@ impl EnergyTrace {
             stride: 1,
             pushed: 0,
             initial,
+            reference,
             latest: initial,
             worst_error: 0.0,
         };
@@ -91,7 +104,13 @@ impl EnergyTrace {
 
     pub fn push(&mut self, sample: EnergySample) {
         self.latest = sample;
-        self.worst_error = self.worst_error.max(self.error(&sample));
+        // NaN (an infinite kinetic against an infinite potential energy) is the worst error.
+        let error = self.error(&sample);
+        self.worst_error = if error.is_nan() {
+            f64::INFINITY
+        } else {
+            self.worst_error.max(error)
+        };
         if self.pushed.is_multiple_of(self.stride) {
             if self.total.len() == self.capacity {
                 for series in [
@@ -127,18 +146,14 @@ impl EnergyTrace {
         &self.latest
     }
 
-    /// |E − E₀| / |E₀| of total + dissipated; the absolute error when E₀ is zero.
+    /// |E − E₀| of total + dissipated, relative to |E₀| (or to the scene's scale, see `new`).
     pub fn error(&self, sample: &EnergySample) -> f64 {
-        let e0 = self.initial.conserved();
-        let scale = if self.is_relative() { e0.abs() } else { 1.0 };
-        (sample.conserved() - e0).abs() / scale
+        (sample.conserved() - self.initial.conserved()).abs() / self.reference
     }
 
-    /// Whether [`EnergyTrace::error`] is relative: E₀ is not zero, nor roundoff left over from
-    /// energies that cancel (a rope at rest at height 0 has E₀ of order 1e-30).
+    /// Whether [`EnergyTrace::error`] is relative to E₀ (rather than to the scene's scale).
     pub fn is_relative(&self) -> bool {
-        let i = &self.initial;
-        i.conserved().abs() > 1e-9 * i.kinetic.abs().max(i.potential.abs()).max(1.0)
+        self.reference == self.initial.conserved().abs()
     }
 
     /// The largest error of any step pushed so far.
@@ -162,7 +177,7 @@ mod tests {
 
     #[test]
     fn a_full_trace_halves_and_stays_evenly_spaced() {
-        let mut trace = EnergyTrace::new(sample(0.0), 8);
+        let mut trace = EnergyTrace::new(sample(0.0), 1.0, 8);
         for n in 1..=100 {
             trace.push(sample(n as f64));
         }

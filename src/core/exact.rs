@@ -67,30 +67,31 @@ impl<const D: usize> Oscillator<D> {
     pub fn state(&self, t: f64) -> (Vector<D>, Vector<D>) {
         // y(t) = e^{−βt}·(y₀·C(t) + (ẏ₀ + β·y₀)·S(t)), β = γ/2, with C and S the cos/sin,
         // 1/t or cosh/sinh pair of the under-, critically or over-damped case.
+        // All four come multiplied by e^{−βt} already, so that nothing overflows.
         let beta = self.gamma / 2.0;
         let discriminant = self.omega * self.omega - beta * beta;
-        let (c, s, dc, ds) = if discriminant > 0.0 {
-            let w = discriminant.sqrt();
-            let (sin, cos) = (w * t).sin_cos();
-            (cos, sin / w, -w * sin, cos)
-        } else if discriminant == 0.0 {
-            (1.0, t, 0.0, 1.0)
+        let (c, s, dc, ds) = if discriminant >= 0.0 {
+            let decay = (-beta * t).exp();
+            let (c, s, dc, ds) = if discriminant > 0.0 {
+                let w = discriminant.sqrt();
+                let (sin, cos) = (w * t).sin_cos();
+                (cos, sin / w, -w * sin, cos)
+            } else {
+                (1.0, t, 0.0, 1.0)
+            };
+            (c * decay, s * decay, dc * decay, ds * decay)
         } else {
+            // e^{−βt}·cosh(wt) = (e^{(w−β)t} + e^{−(w+β)t})/2 with w < β: both exponents ≤ 0.
             let w = (-discriminant).sqrt();
-            let (sinh, cosh) = ((w * t).sinh(), (w * t).cosh());
+            let (slow, fast) = (((w - beta) * t).exp(), (-(w + beta) * t).exp());
+            let (cosh, sinh) = ((slow + fast) / 2.0, (slow - fast) / 2.0);
             (cosh, sinh / w, w * sinh, cosh)
         };
-        let decay = (-beta * t).exp();
         let y0 = self.displacement;
         let b = self.velocity + y0 * beta;
-        let y = (y0 * c + b * s) * decay;
-        let dy = (y0 * dc + b * ds) * decay - y * beta;
+        let y = y0 * c + b * s;
+        let dy = y0 * dc + b * ds - y * beta;
         (self.equilibrium + y, dy)
-    }
-
-    /// The period of the undamped motion, 2π/ω.
-    pub fn period(&self) -> f64 {
-        std::f64::consts::TAU / self.omega
     }
 }
 
@@ -110,6 +111,19 @@ mod tests {
     }
 
     /// Every regime satisfies the initial conditions and ÿ + γẏ + ω²y = 0 (by central differences).
+    /// Heavy damping decays without overflowing cosh: the late state is finite and near rest.
+    #[test]
+    fn heavy_damping_stays_finite() {
+        let o = oscillator(2.0, 100.0);
+        for t in [14.5, 16.0, 20.0, 1e4] {
+            let (r, v) = o.state(t);
+            assert!(r.x.is_finite() && v.x.is_finite(), "t = {t}");
+        }
+        // The slow root ≈ −ω²/γ = −0.04: after 20 s the displacement is ~e^{−0.8} of its start.
+        let y = o.state(20.0).0.x - 0.5;
+        assert!((0.3..0.6).contains(&y), "{y}");
+    }
+
     #[test]
     fn every_damping_regime_solves_the_equation() {
         for (omega, gamma) in [(2.0, 0.0), (2.0, 0.4), (2.0, 4.0), (2.0, 9.0)] {

@@ -96,7 +96,7 @@ impl Integrator {
     }
 
     /// Advances `state` from step n to n+1 and evaluates the forces there; returns whether the
-    /// new positions and velocities are all finite. With `DISSIPATION = false` the work of the
+    /// new positions and velocities are all tame (finite and below [`DIVERGED_BEYOND`]). With `DISSIPATION = false` the work of the
     /// dissipative forces is not tracked (see [`Forces::accumulate`]).
     pub fn step<const D: usize, const DISSIPATION: bool>(
         self,
@@ -120,14 +120,14 @@ impl Integrator {
                 for (r, v, f, w) in zipped(r, v, f, w) {
                     *r += *v * dt;
                     *v += f * (w * dt);
-                    finite &= is_finite(&(*r + *v));
+                    finite &= is_tame(r) & is_tame(v);
                 }
             }
             Self::EulerCromer => {
                 for (r, v, f, w) in zipped(r, v, f, w) {
                     *v += f * (w * dt);
                     *r += *v * dt;
-                    finite &= is_finite(&(*r + *v));
+                    finite &= is_tame(r) & is_tame(v);
                 }
             }
             Self::Verlet(_) => {
@@ -149,7 +149,7 @@ impl Integrator {
                 .zip(r.iter())
             {
                 *v = u + f * (w * dt / 2.0); // v_{n+1} = u_{n+1/2} + a_{n+1}·dt/2
-                finite &= is_finite(&(*r + *v));
+                finite &= is_tame(r) & is_tame(v);
             }
         }
         if DISSIPATION {
@@ -175,13 +175,16 @@ fn zipped<'a, const D: usize>(
         .map(|((r, v), (f, w))| (r, v, f, *w))
 }
 
-/// Whether every component is finite: x − x is 0 for a finite x and NaN otherwise. Applied to
-/// r + v it checks both at once (a sum that overflows is a divergence too). No early exit, so
-/// the loops around it vectorise.
+/// The largest position or velocity component a state may have: beyond it the energy, a sum of
+/// squares, would overflow, and the run has diverged in all but name.
+pub const DIVERGED_BEYOND: f64 = 1e150;
+
+/// Whether every component is a number of magnitude below [`DIVERGED_BEYOND`] (NaN fails the
+/// comparison). No early exit, so the loops around it vectorise.
 #[inline]
-#[allow(clippy::eq_op)] // c − c is the point: it is NaN exactly when c is not finite
-fn is_finite<const D: usize>(x: &Vector<D>) -> bool {
-    x.iter().fold(true, |ok, c| ok & (c - c == 0.0))
+fn is_tame<const D: usize>(x: &Vector<D>) -> bool {
+    x.iter()
+        .fold(true, |ok, c| ok & (c.abs() < DIVERGED_BEYOND))
 }
 
 impl fmt::Display for Integrator {

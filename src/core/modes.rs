@@ -65,8 +65,10 @@ fn stiffness_block<const D: usize>(s: &Spring, d: Vector<D>) -> nalgebra::SMatri
     }
     let u = d / length;
     let along = u * u.transpose();
-    along * law.stiffness
-        + (identity - along) * (law.stiffness * (length - law.rest_length) / length)
+    // A compressed spring's negative cross term would send the power iteration after a negative
+    // eigenvalue (a buckling mode, not an oscillation): it is left out.
+    let tension = (law.stiffness * (length - law.rest_length) / length).max(0.0);
+    along * law.stiffness + (identity - along) * tension
 }
 
 #[cfg(test)]

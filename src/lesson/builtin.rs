@@ -6,10 +6,22 @@ use super::Lesson;
 pub const BUILTIN: &[(&str, &str)] = &[
     ("free-fall", include_str!("../../lessons/free-fall.toml")),
     ("oscillator", include_str!("../../lessons/oscillator.toml")),
-    ("spring-chain", include_str!("../../lessons/spring-chain.toml")),
-    ("damped-oscillator", include_str!("../../lessons/damped-oscillator.toml")),
-    ("stability-limit", include_str!("../../lessons/stability-limit.toml")),
-    ("elastic-pendulum", include_str!("../../lessons/elastic-pendulum.toml")),
+    (
+        "spring-chain",
+        include_str!("../../lessons/spring-chain.toml"),
+    ),
+    (
+        "damped-oscillator",
+        include_str!("../../lessons/damped-oscillator.toml"),
+    ),
+    (
+        "stability-limit",
+        include_str!("../../lessons/stability-limit.toml"),
+    ),
+    (
+        "elastic-pendulum",
+        include_str!("../../lessons/elastic-pendulum.toml"),
+    ),
     ("braid", include_str!("../../lessons/braid.toml")),
     ("goo-bridge", include_str!("../../lessons/goo-bridge.toml")),
     ("jelly-cube", include_str!("../../lessons/jelly-cube.toml")),

@@ -157,19 +157,19 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
         None => View::Xy,
     };
 
-    let generated: i64 = file
+    // Counted in u64 with saturation before anything is allocated: `count = 9223372036854775807`
+    // is an error, not an overflow.
+    let generated = file
         .chain
         .iter()
-        .map(|c| (*c.get_ref().count.get_ref()).max(0))
-        .sum();
-    if file.body.len() as i64 + generated > MAX_BODIES as i64 {
+        .map(|c| u64::try_from(*c.get_ref().count.get_ref()).unwrap_or(0))
+        .fold(0u64, u64::saturating_add);
+    let total = generated.saturating_add(file.body.len() as u64);
+    if total > MAX_BODIES as u64 {
         let span = file.chain.first().map_or(0..0, |c| c.span());
         return Err(src.error(
             span,
-            format!(
-                "the lesson would have {} bodies; at most {MAX_BODIES} are allowed",
-                file.body.len() as i64 + generated
-            ),
+            format!("the lesson would have {total} bodies; at most {MAX_BODIES} are allowed"),
         ));
     }
 

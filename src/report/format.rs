@@ -4,7 +4,7 @@ use std::io::{self, Write};
 
 use serde::Serialize;
 
-use super::{LessonReport, ROUNDOFF, Row};
+use super::{LessonReport, Row};
 
 /// The exact CSV header of the report's rows.
 pub const CSV_HEADER: &str =
@@ -87,14 +87,9 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
         )?;
         writeln!(out, "| --- | ---: | ---: |")?;
         for order in &report.orders {
-            let exact = report
-                .rows
-                .iter()
-                .filter(|r| r.integrator == order.integrator && !r.diverged)
-                .all(|r| r.position_error.is_some_and(|e| e <= ROUNDOFF));
             let fitted = match order.order {
                 Some(p) => format!("{p:.2}"),
-                None if exact => "exact to roundoff".into(),
+                None if order.exact_to_roundoff => "exact to roundoff".into(),
                 None => "—".into(),
             };
             writeln!(

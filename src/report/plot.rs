@@ -83,18 +83,14 @@ where
         .collect();
     let x = range(points.iter().map(|(_, p)| p.0));
     let y = range(points.iter().map(|(_, p)| p.1));
-    let exact: Vec<&str> = Integrator::all(VerletStart::Taylor)
+    let exact: Vec<&str> = report
+        .orders
         .iter()
-        .filter(|i| {
-            let own: Vec<&Row> = report
-                .rows
-                .iter()
-                .filter(|r| r.integrator == i.name() && !r.diverged)
-                .collect();
-            !own.is_empty()
-                && own
-                    .iter()
-                    .all(|r| r.position_error.is_some_and(|e| e <= ROUNDOFF))
+        .filter(|o| o.exact_to_roundoff)
+        .filter_map(|o| {
+            Integrator::all(VerletStart::Taylor)
+                .into_iter()
+                .find(|i| i.name() == o.integrator)
         })
         .map(|i| i.label())
         .collect();

@@ -6,7 +6,7 @@ use std::time::Instant;
 use super::{LessonReport, Reference, Row, orders, verdict};
 use crate::core::{EnergySample, EnergyTrace, Integrator, Vector, VerletStart};
 use crate::lesson::Lesson;
-use crate::run::Run;
+use crate::run::{MAX_STEPS, Run, steps_for};
 use crate::scene::Scene;
 use crate::with_dimension;
 
@@ -28,6 +28,9 @@ impl Default for Timing {
     }
 }
 
+/// What a sweep returns when its progress callback asked it to stop.
+pub const CANCELLED: &str = "cancelled";
+
 /// Where a sweep is: rows measured out of all.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Progress {
@@ -35,13 +38,14 @@ pub struct Progress {
     pub total: usize,
 }
 
-/// The full report of one lesson; `duration` overrides the lesson's, `progress` hears of every row.
+/// The full report of one lesson; `duration` overrides the lesson's, `progress` hears of every
+/// row and stops the sweep by returning false.
 pub fn sweep(
     lesson: &Lesson,
     duration: Option<f64>,
     timing: Timing,
-    progress: &mut dyn FnMut(Progress),
-) -> LessonReport {
+    progress: &mut dyn FnMut(Progress) -> bool,
+) -> Result<LessonReport, String> {
     let duration = duration.unwrap_or(lesson.duration);
     with_dimension!(lesson.dimensions, D => sweep_in::<D>(lesson, duration, timing, progress))
 }
@@ -50,8 +54,8 @@ fn sweep_in<const D: usize>(
     lesson: &Lesson,
     duration: f64,
     timing: Timing,
-    progress: &mut dyn FnMut(Progress),
-) -> LessonReport {
+    progress: &mut dyn FnMut(Progress) -> bool,
+) -> Result<LessonReport, String> {
     let scene = lesson.scene::<D>();
     // From twice the lesson's dt if that is still well inside the symplectic limit ω·dt < 2.
     let top = match scene.highest_frequency() {
@@ -60,15 +64,32 @@ fn sweep_in<const D: usize>(
     };
     // Every row ends at the same time T = N·top: halving dt is exact in binary, so 2^k·N steps of
     // top/2^k land exactly on T.
-    let base_steps = ((duration / top).round() as u64).max(1);
+    let base_steps = steps_for(duration, top)?.max(1);
+    // The reference takes 2^(rows − 1 + 6) times as many steps as the coarsest row.
+    let reference_steps = base_steps
+        .checked_mul(1 << (SWEEP_ROWS - 1 + 6))
+        .filter(|&n| n <= MAX_STEPS);
+    if reference_steps.is_none() {
+        return Err(format!(
+            "{}: {duration} s is too long for a sweep down to dt = {} s",
+            lesson.id,
+            top / f64::powi(2.0, SWEEP_ROWS as i32 + 5)
+        ));
+    }
     let integrators = Integrator::all(VerletStart::Taylor);
     let total = integrators.len() * SWEEP_ROWS as usize + usize::from(scene.exact.is_none());
     let mut done = 0;
-    let mut tick = |progress: &mut dyn FnMut(Progress)| {
+    let mut tick = |progress: &mut dyn FnMut(Progress) -> bool| {
         done += 1;
-        progress(Progress { done, total });
+        if progress(Progress { done, total }) {
+            Ok(())
+        } else {
+            Err(CANCELLED.to_owned())
+        }
     };
-    progress(Progress { done: 0, total });
+    if !progress(Progress { done: 0, total }) {
+        return Err(CANCELLED.to_owned());
+    }
 
     let finest = top / f64::powi(2.0, SWEEP_ROWS as i32 - 1);
     let (reference, target) = match &scene.exact {
@@ -83,7 +104,7 @@ fn sweep_in<const D: usize>(
         }
         None => {
             let dt = finest / 64.0;
-            let steps = base_steps << (SWEEP_ROWS - 1 + 6);
+            let steps = reference_steps.unwrap_or(MAX_STEPS);
             let mut run = Run::new(
                 scene.clone(),
                 &[Integrator::Verlet(VerletStart::Taylor)],
@@ -93,7 +114,7 @@ fn sweep_in<const D: usize>(
             for _ in 0..steps {
                 run.step();
             }
-            tick(progress);
+            tick(progress)?;
             (
                 Reference::Verlet { dt },
                 run.lanes[0].state.position.clone(),
@@ -110,10 +131,10 @@ fn sweep_in<const D: usize>(
             let row = measure(&scene, integrator, dt, steps, &target, &lesson.id, timing);
             let diverged = row.diverged;
             rows.push(row);
-            tick(progress);
+            tick(progress)?;
             if diverged {
                 for _ in 0..k {
-                    tick(progress);
+                    tick(progress)?;
                 }
                 break;
             }
@@ -123,7 +144,7 @@ fn sweep_in<const D: usize>(
         integrators.iter().map(|i| (i.name(), i.label())).collect();
     let rank = |r: &Row| labels.iter().position(|(name, _)| *name == r.integrator);
     rows.sort_by(|a, b| rank(a).cmp(&rank(b)).then(b.dt.total_cmp(&a.dt)));
-    LessonReport {
+    Ok(LessonReport {
         lesson: lesson.id.clone(),
         title: lesson.title.clone(),
         duration: base_steps as f64 * top,
@@ -131,7 +152,7 @@ fn sweep_in<const D: usize>(
         orders: orders(&lesson.id, &rows),
         verdict: verdict(base_steps as f64 * top, &rows, &labels),
         rows,
-    }
+    })
 }
 
 /// One row: the errors from a checked run, the time from the fastest of several unchecked ones.
@@ -146,7 +167,7 @@ fn measure<const D: usize>(
 ) -> Row {
     let mut run = Run::new(scene.clone(), &[integrator], dt);
     let energy = |run: &Run<D>| -> EnergySample { run.energy(&run.lanes[0]) };
-    let mut trace = EnergyTrace::new(energy(&run), 2);
+    let mut trace = EnergyTrace::new(energy(&run), scene.energy_scale(), 2);
     let mut diverged = false;
     for _ in 0..steps {
         run.step();

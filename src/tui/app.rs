@@ -196,7 +196,9 @@ impl App {
         let lesson = &self.lessons[self.current];
         let dt = lesson.dt * f64::powi(2.0, self.dt_doublings);
         self.sim = simulate(lesson, &Integrator::all(VerletStart::Taylor), dt);
-        self.steps_per_run = ((lesson.duration / dt).round() as u64).max(1);
+        self.steps_per_run = crate::run::steps_for(lesson.duration, dt)
+            .unwrap_or(crate::run::MAX_STEPS)
+            .max(1);
         self.histories = (0..3)
             .map(|lane| LaneHistory::new(self.sim.as_ref(), lane, self.steps_per_run))
             .collect();
@@ -211,7 +213,8 @@ impl App {
     fn toggle_critical_damping(&mut self) {
         let lesson = &mut self.lessons[self.current];
         let Some(ExactFit::Harmonic { body, spring }) = lesson.exact else {
-            self.message = Some("c sets critical damping on a single oscillator (damped-oscillator)".into());
+            self.message =
+                Some("c sets critical damping on a single oscillator (damped-oscillator)".into());
             return;
         };
         let mass = lesson.bodies[body].mass.unwrap_or(1.0);
@@ -224,9 +227,16 @@ impl App {
             }
         };
         spring.damping = damping;
-        let state = if self.own_damping.is_some() { "critical damping" } else { "the lesson's damping" };
+        let state = if self.own_damping.is_some() {
+            "critical damping"
+        } else {
+            "the lesson's damping"
+        };
         self.restart();
-        self.message = Some(format!("{state}: c = {} N·s/m; the run restarted", view::short(damping)));
+        self.message = Some(format!(
+            "{state}: c = {} N·s/m; the run restarted",
+            view::short(damping)
+        ));
     }
 
     fn switch_lesson(&mut self, index: usize) {
@@ -443,7 +453,7 @@ impl App {
     }
 
     fn scroll_text(&mut self, lines: i64) {
-        let last = self.lesson().text.lines().count().min(u16::MAX as usize) as i64;
+        let last = view::text_scroll_limit(self) as i64;
         self.text_scroll = (self.text_scroll as i64 + lines).clamp(0, last) as u16;
     }
 

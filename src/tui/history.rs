@@ -91,7 +91,7 @@ impl LaneHistory {
         let mut trail = Trail::new(sim, steps_per_run);
         trail.record(sim, lane, 0, 0.0);
         Self {
-            energy: EnergyTrace::new(sim.energy(lane), ENERGY_POINTS),
+            energy: EnergyTrace::new(sim.energy(lane), sim.energy_scale(), ENERGY_POINTS),
             trail,
         }
     }

@@ -1,36 +1,41 @@
 //! The report of the current lesson, measured on a background thread while the app runs on.
 
-use std::sync::mpsc::{Receiver, TryRecvError, channel};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, channel};
 
 use crate::lesson::Lesson;
 use crate::report::{self, LessonReport, Progress};
 
 enum Message {
     Progress(Progress),
-    Done(Box<LessonReport>),
+    Done(Result<Box<LessonReport>, String>),
 }
 
-/// A report being measured, or measured.
+/// A report being measured, or measured. Dropping it stops the measuring thread.
 pub struct ReportJob {
     /// Index of the lesson in the app's list.
     pub lesson: usize,
     pub progress: Progress,
-    pub result: Option<LessonReport>,
+    pub result: Option<Result<LessonReport, String>>,
     /// Per integrator, log₁₀ of (position error, seconds) of the rows that did not diverge.
     pub series: Vec<(&'static str, Vec<(f64, f64)>)>,
     messages: Receiver<Message>,
+    cancelled: Arc<AtomicBool>,
 }
 
 impl ReportJob {
     pub fn start(lesson: &Lesson, index: usize) -> Self {
         let (sender, messages) = channel();
-        let lesson = lesson.clone();
+        let cancelled = Arc::new(AtomicBool::new(false));
+        let (lesson, stop) = (lesson.clone(), Arc::clone(&cancelled));
         std::thread::spawn(move || {
             let report = report::sweep(&lesson, None, report::Timing::default(), &mut |p| {
                 let _ = sender.send(Message::Progress(p));
+                !stop.load(Ordering::Relaxed)
             });
             // The app may have gone (or moved on); nobody is left to tell.
-            let _ = sender.send(Message::Done(Box::new(report)));
+            let _ = sender.send(Message::Done(report.map(Box::new)));
         });
         Self {
             lesson: index,
@@ -38,6 +43,7 @@ impl ReportJob {
             result: None,
             series: Vec::new(),
             messages,
+            cancelled,
         }
     }
 
@@ -47,16 +53,23 @@ impl ReportJob {
 
     /// Takes in what the thread has sent so far.
     pub fn poll(&mut self) {
-        loop {
-            match self.messages.try_recv() {
-                Ok(Message::Progress(p)) => self.progress = p,
-                Ok(Message::Done(report)) => {
-                    self.series = series(&report);
-                    self.result = Some(*report);
+        while let Ok(message) = self.messages.try_recv() {
+            match message {
+                Message::Progress(p) => self.progress = p,
+                Message::Done(report) => {
+                    if let Ok(report) = &report {
+                        self.series = series(report);
+                    }
+                    self.result = Some(report.map(|r| *r));
                 }
-                Err(TryRecvError::Empty | TryRecvError::Disconnected) => return,
             }
         }
+    }
+}
+
+impl Drop for ReportJob {
+    fn drop(&mut self) {
+        self.cancelled.store(true, Ordering::Relaxed);
     }
 }
 

@@ -6,7 +6,7 @@ mod pane;
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Direction, Layout, Rect};
-use ratatui::style::{Color, Modifier, Style, Stylize};
+use ratatui::style::{Color, Style, Stylize};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 
@@ -418,24 +418,40 @@ fn footer(app: &App) -> Line<'_> {
     }
 }
 
-fn lesson_text(app: &App, area: Rect, buf: &mut Buffer) {
+/// The lesson text panel, not yet scrolled.
+fn lesson_paragraph(app: &App) -> Paragraph<'_> {
     let lesson = app.lesson();
     let text = reflow(if lesson.text.is_empty() {
         &lesson.summary
     } else {
         &lesson.text
     });
-    let lines = text.len() as u16;
-    Paragraph::new(text)
-        .wrap(Wrap { trim: false })
-        .scroll((app.text_scroll.min(lines.saturating_sub(1)), 0))
-        .block(
-            Block::bordered()
-                .title(format!(" {} ", lesson.id))
-                .title_bottom(Line::from(" i hide · PgUp/PgDn ").right_aligned())
-                .border_style(Style::new().fg(Color::DarkGray)),
-        )
-        .style(Style::new().add_modifier(Modifier::empty()))
+    Paragraph::new(text).wrap(Wrap { trim: false }).block(
+        Block::bordered()
+            .title(format!(" {} ", lesson.id))
+            .title_bottom(Line::from(" i hide · PgUp/PgDn ").right_aligned())
+            .border_style(Style::new().fg(Color::DarkGray)),
+    )
+}
+
+/// How far the lesson text can scroll: its wrapped lines less the panel's height.
+pub fn text_scroll_limit(app: &App) -> u16 {
+    let Some(area) = Screen::layout(app).text else {
+        return 0;
+    };
+    let inner = Block::bordered().inner(area);
+    // line_count wraps at the width it is given and adds the block's borders.
+    let lines = lesson_paragraph(app)
+        .line_count(inner.width)
+        .saturating_sub(2);
+    lines
+        .saturating_sub(inner.height as usize)
+        .min(u16::MAX as usize) as u16
+}
+
+fn lesson_text(app: &App, area: Rect, buf: &mut Buffer) {
+    lesson_paragraph(app)
+        .scroll((app.text_scroll.min(text_scroll_limit(app)), 0))
         .render(area, buf);
 }
 

@@ -86,16 +86,24 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
     let inner = block.inner(area);
     Clear.render(area, buf);
     block.render(area, buf);
-    let Some(report) = &job.result else {
-        let [_, line, gauge, _] = Layout::vertical([
-            Constraint::Fill(1),
-            Constraint::Length(1),
-            Constraint::Length(1),
-            Constraint::Fill(1),
-        ])
-        .areas(inner);
-        let (done, total) = (job.progress.done, job.progress.total.max(1));
-        Paragraph::new(format!(
+    let report = match &job.result {
+        Some(Ok(report)) => report,
+        Some(Err(why)) => {
+            Paragraph::new(format!("the report could not be measured: {why}"))
+                .centered()
+                .render(inner, buf);
+            return;
+        }
+        None => {
+            let [_, line, gauge, _] = Layout::vertical([
+                Constraint::Fill(1),
+                Constraint::Length(1),
+                Constraint::Length(1),
+                Constraint::Fill(1),
+            ])
+            .areas(inner);
+            let (done, total) = (job.progress.done, job.progress.total.max(1));
+            Paragraph::new(format!(
             "measuring {} integrators × {} time steps, each timed for ≥ {} s: {done}/{total} rows",
             3,
             crate::report::sweep::SWEEP_ROWS,
@@ -103,11 +111,12 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
         ))
         .centered()
         .render(line, buf);
-        Gauge::default()
-            .ratio(done as f64 / total as f64)
-            .gauge_style(Style::new().cyan())
-            .render(gauge.inner(ratatui::layout::Margin::new(4, 0)), buf);
-        return;
+            Gauge::default()
+                .ratio(done as f64 / total as f64)
+                .gauge_style(Style::new().cyan())
+                .render(gauge.inner(ratatui::layout::Margin::new(4, 0)), buf);
+            return;
+        }
     };
     let [chart_area, text_area] =
         Layout::vertical([Constraint::Min(3), Constraint::Length(4)]).areas(inner);

@@ -290,7 +290,7 @@ impl Pane<'_> {
         let label = if energy.is_relative() {
             "ΔE/E₀"
         } else {
-            "|ΔE|"
+            "ΔE/E*"
         };
         let diverged = self.app.sim.diverged_at(self.lane);
         let lines = match diverged {
