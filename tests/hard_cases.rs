@@ -1,0 +1,301 @@
+//! Where each method breaks, found exactly, and scenes at the edge that must neither panic nor
+//! produce NaN.
+
+mod common;
+
+use common::{lesson, oscillator, run_1d};
+use ruch::core::{Integrator, VerletStart};
+use ruch::run::Run;
+use ruch::stability::{Criterion, is_bounded, limits, oscillator_limit, perturbed, theory};
+
+const EULER: Integrator = Integrator::Euler;
+const CROMER: Integrator = Integrator::EulerCromer;
+const VERLET: Integrator = Integrator::Verlet(VerletStart::Taylor);
+
+/// N = 10 equal masses on 11 equal linear springs between two fixed ends, in 1-D.
+fn chain10() -> ruch::lesson::Lesson {
+    let mut text = String::from(
+        "[lesson]\nid = \"c\"\ntitle = \"t\"\nsummary = \"s\"\n[sim]\ndimensions = 1\ndt = 0.01\n",
+    );
+    for i in 0..12 {
+        let kind = if i == 0 || i == 11 {
+            "fixed = true".to_owned()
+        } else {
+            "mass = 0.2".to_owned()
+        };
+        text += &format!("[[body]]\nname = \"b{i}\"\n{kind}\nposition = [{i}.0]\n");
+    }
+    for i in 0..11 {
+        text += &format!(
+            "[[spring]]\nbetween = [\"b{i}\", \"b{}\"]\nstiffness = 50.0\nrest_length = 0.0\n",
+            i + 1
+        );
+    }
+    lesson(&text)
+}
+
+#[test]
+fn the_fixed_fixed_chain_breaks_exactly_at_two_over_omega_max() {
+    let chain = chain10();
+    let omega_max = 2.0 * (50.0_f64 / 0.2).sqrt() * (10.0 * std::f64::consts::PI / 22.0).sin();
+    let dt_c = 2.0 / omega_max;
+    assert!((theory(&chain, VERLET).unwrap() / dt_c - 1.0).abs() < 1e-12);
+    let scene = perturbed(chain.scene::<1>());
+    let criterion = Criterion::for_lesson(&chain);
+    for integrator in [CROMER, VERLET] {
+        assert!(
+            is_bounded(&scene, integrator, 0.999 * dt_c, criterion),
+            "{integrator:?} at 0.999 dt_c"
+        );
+        assert!(
+            !is_bounded(&scene, integrator, 1.001 * dt_c, criterion),
+            "{integrator:?} at 1.001 dt_c"
+        );
+    }
+    for limit in limits(&chain, &[CROMER, VERLET], criterion) {
+        let found = limit.max_stable_dt.unwrap();
+        assert!(
+            (found / dt_c - 1.0).abs() < 0.005,
+            "{:?}: {found} vs {dt_c}",
+            limit.integrator
+        );
+    }
+    assert_eq!(
+        theory(&chain, EULER),
+        Some(0.0),
+        "undamped, Euler has no stable dt"
+    );
+}
+
+#[test]
+fn damped_limits_are_found_within_one_percent() {
+    let lesson = ruch::lesson::builtin("damped-oscillator").unwrap();
+    let (omega, zeta) = (2.0, 0.05);
+    let found = limits(
+        &lesson,
+        &[EULER, CROMER, VERLET],
+        Criterion::for_lesson(&lesson),
+    );
+    for limit in found {
+        let theory = oscillator_limit(limit.integrator, omega, zeta);
+        assert_eq!(limit.theory_dt, Some(theory));
+        let measured = limit.max_stable_dt.unwrap();
+        assert!(
+            (measured / theory - 1.0).abs() < 0.01,
+            "{:?}: {measured} vs {theory}",
+            limit.integrator
+        );
+    }
+    assert!((oscillator_limit(EULER, omega, zeta) - 2.0 * zeta / omega).abs() < 1e-15);
+    let ec = 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega;
+    assert!((oscillator_limit(CROMER, omega, zeta) - ec).abs() < 1e-15);
+}
+
+/// At ω·dt = 2 exactly the amplification matrix is a Jordan block (linear growth); 2 itself
+/// rounds, so test on either side: bounded by x₀ at 1.999, growing at exactly |λ| per step at 2.001.
+#[test]
+fn verlet_on_either_side_of_omega_dt_2() {
+    let omega: f64 = 3.0;
+    let lesson = oscillator(1.0, omega * omega, 0.0, 1.0, 0.0);
+    let mut run = run_1d(&lesson, &[VERLET], 1.999 / omega, 0);
+    let mut largest: f64 = 0.0;
+    for _ in 0..100_000 {
+        run.step();
+        largest = largest.max(run.lanes[0].state.position[1].x.abs());
+    }
+    assert!(
+        largest <= 1.0 + 1e-9,
+        "from rest Verlet never passes x₀: {largest}"
+    );
+
+    let p: f64 = 2.001;
+    let half_trace = (2.0 - p * p) / 2.0;
+    let growth = -half_trace + (half_trace * half_trace - 1.0).sqrt(); // |λ| of the growing root
+    let mut run = run_1d(&lesson, &[VERLET], p / omega, 0);
+    let log_x = |run: &Run<1>| run.lanes[0].state.position[1].x.abs().ln();
+    for _ in 0..2_000 {
+        run.step();
+    }
+    let early = log_x(&run);
+    for _ in 0..2_000 {
+        run.step();
+    }
+    let rate = (log_x(&run) - early) / 2_000.0;
+    assert!(
+        (rate / growth.ln() - 1.0).abs() < 1e-3,
+        "growth per step e^{rate} vs {growth}"
+    );
+}
+
+#[test]
+fn ten_million_verlet_steps_keep_the_energy_bound_without_drift() {
+    let (omega, dt) = (2.0, 0.05);
+    let q = (omega * dt) * (omega * dt) / 4.0;
+    let mut run = run_1d(
+        &oscillator(1.0, omega * omega, 0.0, 1.0, 0.0),
+        &[VERLET],
+        dt,
+        0,
+    );
+    let e0 = run.energy(&run.lanes[0]).total();
+    // The worst error of the first and of the last million steps: equal if nothing drifts.
+    let (mut first, mut last) = (0.0_f64, 0.0_f64);
+    let window = 1_000_000;
+    for n in 0..10_000_000 {
+        run.step();
+        let error = (run.energy(&run.lanes[0]).total() / e0 - 1.0).abs();
+        if n < window {
+            first = first.max(error);
+        } else if n >= 10_000_000 - window {
+            last = last.max(error);
+        }
+    }
+    assert!(
+        first.max(last) <= q * (1.0 + 1e-9),
+        "worst {} vs (ω·dt)²/4 = {q}",
+        first.max(last)
+    );
+    assert!(
+        (last - first).abs() < 1e-9 * q,
+        "the envelope drifted from {first} to {last}"
+    );
+}
+
+#[test]
+fn euler_cromer_stays_inside_its_modified_energy_bound() {
+    let (omega, dt) = (2.0, 0.3);
+    let p: f64 = omega * dt;
+    let (low, high) = (-(p / 2.0) / (1.0 + p / 2.0), (p / 2.0) / (1.0 - p / 2.0));
+    let mut run = run_1d(
+        &oscillator(1.0, omega * omega, 0.0, 1.0, 0.0),
+        &[CROMER],
+        dt,
+        0,
+    );
+    let e0 = run.energy(&run.lanes[0]).total();
+    let (mut lowest, mut highest) = (0.0_f64, 0.0_f64);
+    for _ in 0..1_000_000 {
+        run.step();
+        let error = run.energy(&run.lanes[0]).total() / e0 - 1.0;
+        (lowest, highest) = (lowest.min(error), highest.max(error));
+    }
+    let roundoff = 1e-10;
+    assert!(
+        lowest >= low - roundoff && highest <= high + roundoff,
+        "[{lowest}, {highest}] vs [{low}, {high}]"
+    );
+    assert!(
+        highest > 0.9 * high,
+        "the bound is nearly reached: {highest} of {high}"
+    );
+}
+
+fn finite_or_diverged<const D: usize>(run: &Run<D>) {
+    for lane in &run.lanes {
+        if lane.is_running() {
+            let state = &lane.state;
+            assert!(
+                state
+                    .position
+                    .iter()
+                    .chain(&state.velocity)
+                    .all(|x| x.iter().all(|c| c.is_finite()))
+            );
+            assert!(run.energy(lane).total().is_finite());
+        }
+    }
+}
+
+const HEADER: &str =
+    "[lesson]\nid = \"e\"\ntitle = \"t\"\nsummary = \"s\"\n[sim]\ndimensions = 2\n";
+
+#[test]
+fn a_mass_ratio_of_a_million_between_neighbours() {
+    let mut text = format!("{HEADER}dt = 1e-4\ngravity = [0.0, -9.81]\n");
+    text += "[[body]]\nname = \"top\"\nfixed = true\nposition = [0, 0]\n";
+    for i in 1..=6 {
+        let m = if i % 2 == 0 { 1e-6 } else { 1.0 };
+        text += &format!("[[body]]\nname = \"b{i}\"\nmass = {m:e}\nposition = [0, -{i}]\n");
+    }
+    for i in 1..=6 {
+        let a = if i == 1 {
+            "top".to_owned()
+        } else {
+            format!("b{}", i - 1)
+        };
+        text += &format!("[[spring]]\nbetween = [\"{a}\", \"b{i}\"]\nstiffness = 100\n");
+    }
+    let lesson = lesson(&text);
+    let mut run = Run::new(
+        lesson.scene::<2>(),
+        &Integrator::all(VerletStart::Taylor),
+        lesson.dt,
+    );
+    for _ in 0..20_000 {
+        run.step();
+    }
+    finite_or_diverged(&run);
+    // ω of a 1e-6 kg bead between 100 N/m springs is 1.4e4 rad/s: ω·dt = 1.4 < 2, so the symplectic
+    // pair survive and undamped Euler does not.
+    assert!(run.lanes[1].is_running() && run.lanes[2].is_running());
+    assert!(run.lanes[0].diverged_at.is_some());
+}
+
+#[test]
+fn zero_length_springs_between_coincident_bodies() {
+    let text = format!(
+        "{HEADER}dt = 0.01\n[[body]]\nname = \"a\"\nmass = 1\nposition = [0, 0]\n[[body]]\nname = \"b\"\nmass = 1\n\
+         position = [0, 0]\nvelocity = [1, 0]\n[[spring]]\nbetween = [\"a\", \"b\"]\nstiffness = 10\nrest_length = 0.5\n\
+         damping = 1\n[[spring]]\nbetween = [\"a\", \"b\"]\nstiffness = 10\ndamping = 1\n"
+    );
+    let lesson = lesson(&text);
+    let mut run = Run::new(
+        lesson.scene::<2>(),
+        &Integrator::all(VerletStart::Taylor),
+        lesson.dt,
+    );
+    for _ in 0..1000 {
+        run.step();
+    }
+    finite_or_diverged(&run);
+    assert!(run.lanes.iter().all(|l| l.is_running()));
+}
+
+#[test]
+fn very_heavy_damping_is_reported_as_divergence_where_it_diverges() {
+    // c/m = 1e6 at dt = 1e-3: explicit damping is stable only for dt ≤ 2m/c = 2e-6.
+    let lesson = oscillator(1.0, 4.0, 1e6, 1.0, 0.0);
+    let run = run_1d(&lesson, &Integrator::all(VerletStart::Taylor), 1e-3, 2000);
+    finite_or_diverged(&run);
+    assert!(
+        run.lanes.iter().all(|l| l.diverged_at.is_some()),
+        "every explicit method diverges"
+    );
+    let run = run_1d(&lesson, &Integrator::all(VerletStart::Taylor), 1e-7, 2000);
+    assert!(
+        run.lanes.iter().all(|l| l.is_running()),
+        "and none does at dt = 1e-7"
+    );
+    finite_or_diverged(&run);
+}
+
+#[test]
+fn a_million_bodies_and_a_nanosecond_step() {
+    let text = format!(
+        "{HEADER}dt = 1e-9\ngravity = [0.0, -9.81]\n[[body]]\nname = \"l\"\nfixed = true\nposition = [0, 0]\n\
+         [[body]]\nname = \"r\"\nfixed = true\nposition = [1000, 0]\n[[chain]]\nfrom = \"l\"\nto = \"r\"\ncount = 999998\n\
+         mass = 0.001\nstiffness = 100\ndamping = 0.1\n"
+    );
+    let lesson = lesson(&text);
+    assert_eq!(lesson.bodies.len(), 1_000_000);
+    let mut run = Run::new(
+        lesson.scene::<2>(),
+        &Integrator::all(VerletStart::Taylor),
+        lesson.dt,
+    );
+    for _ in 0..3 {
+        run.step();
+    }
+    finite_or_diverged(&run);
+    assert!(run.lanes.iter().all(|l| l.is_running()));
+}
