@@ -95,6 +95,9 @@ pub struct RunArgs {
     /// How Verlet takes its first step.
     #[arg(long, value_enum, default_value_t = VerletStartArg::Taylor)]
     pub verlet_start: VerletStartArg,
+    /// Compensated (Kahan) summation of Verlet's velocity and position updates.
+    #[arg(long)]
+    pub compensated: bool,
     /// Output format.
     #[arg(long, value_enum, default_value_t = FormatArg::Csv)]
     pub format: FormatArg,
@@ -155,6 +158,10 @@ pub struct ReportArgs {
     /// Simulated seconds per run (default: each lesson's duration).
     #[arg(long, value_name = "S", value_parser = positive_seconds)]
     pub duration: Option<f64>,
+    /// Add a tiny-dt sweep (1e-3 … 1e-7 s over 1 s) of Verlet with and without compensated
+    /// summation, for lessons with an exact solution: where roundoff takes over.
+    #[arg(long)]
+    pub compensated: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

@@ -7,7 +7,7 @@ pub mod sweep;
 
 use serde::Serialize;
 
-pub use sweep::{Progress, Timing, sweep};
+pub use sweep::{Progress, Timing, roundoff, sweep};
 
 /// Position errors below this are roundoff: a method that exact has no order to fit.
 pub const ROUNDOFF: f64 = 1e-11;
@@ -77,6 +77,8 @@ pub struct LessonReport {
     pub rows: Vec<Row>,
     pub orders: Vec<Order>,
     pub verdict: String,
+    /// The tiny-dt sweep of Verlet with and without compensated sums, when asked for.
+    pub roundoff: Vec<Row>,
 }
 
 /// The least-squares slope of log(error) against log(dt): the observed order of a method.

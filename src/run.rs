@@ -78,6 +78,19 @@ impl<const D: usize> Run<D> {
         self
     }
 
+    /// The same run with Verlet's sums compensated (see [`State::compensate`]); the other
+    /// integrators are unchanged.
+    pub fn compensated(mut self) -> Self {
+        for lane in self
+            .lanes
+            .iter_mut()
+            .filter(|l| matches!(l.integrator, Integrator::Verlet(_)))
+        {
+            lane.state.compensate();
+        }
+        self
+    }
+
     /// Advances every running lane by one step.
     pub fn step(&mut self) {
         let (scene, dt) = (&self.scene, self.dt);

@@ -298,3 +298,27 @@ fn a_diverged_lane_stops_and_the_others_go_on() {
     assert!(cromer.is_running() && verlet.is_running());
     assert_eq!((cromer.state.step, verlet.state.step), (5000, 5000));
 }
+
+/// Kahan's compensated sums carry the dt² line down to dt = 1e-7, where plain sums turn up.
+#[test]
+fn compensated_verlet_keeps_the_order_at_tiny_dt() {
+    let (omega, dt, steps) = (2.0_f64, 1e-7, 10_000_000_u64);
+    let lesson = oscillator(1.0, omega * omega, 0.0, 1.0, 0.0);
+    let error = |compensated: bool| {
+        let mut run = Run::new(lesson.scene::<1>(), &[VERLET], dt);
+        if compensated {
+            run = run.compensated();
+        }
+        for _ in 0..steps {
+            run.step();
+        }
+        (run.lanes[0].state.position[1].x - (omega * run.time(steps)).cos()).abs()
+    };
+    let (plain, compensated) = (error(false), error(true));
+    // The truncation error of Verlet here is ω³·dt²·t/24·… ≈ 3e-15.
+    assert!(compensated < 1e-14, "compensated {compensated:e}");
+    assert!(
+        plain > 10.0 * compensated,
+        "plain {plain:e} vs compensated {compensated:e}"
+    );
+}

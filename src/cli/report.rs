@@ -41,11 +41,17 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
         .iter()
         .map(|lesson| {
             bar.set_prefix(lesson.id.clone());
-            report::sweep(lesson, args.duration, report::Timing::default(), &mut |p| {
-                bar.set_length(p.total as u64);
-                bar.set_position(p.done as u64);
-                true
-            })
+            let mut report =
+                report::sweep(lesson, args.duration, report::Timing::default(), &mut |p| {
+                    bar.set_length(p.total as u64);
+                    bar.set_position(p.done as u64);
+                    true
+                })?;
+            if args.compensated {
+                bar.set_prefix(format!("{} tiny dt", lesson.id));
+                report.roundoff = report::roundoff(lesson, report::Timing::default());
+            }
+            Ok(report)
         })
         .collect::<Result<Vec<_>, _>>()
         .map_err(Error::Invalid)?;

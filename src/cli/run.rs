@@ -33,6 +33,9 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
     };
     let diverged = with_dimension!(lesson.dimensions, D => {
         let mut run = Run::new(lesson.scene::<D>(), &integrators, dt);
+        if args.compensated {
+            run = run.compensated();
+        }
         let mut exporter = Exporter::begin(out, args.format.into(), &header)?;
         for n in 0..=steps {
             if n % args.every == 0 || n == steps {

@@ -110,6 +110,7 @@ impl Integrator {
             velocity: v,
             half_step_velocity: u,
             force: f,
+            carry,
             ..
         } = state;
         let w = &bodies.inverse_mass;
@@ -130,12 +131,23 @@ impl Integrator {
                     finite &= is_tame(r) & is_tame(v);
                 }
             }
-            Self::Verlet(_) => {
+            Self::Verlet(_) if carry.is_empty() => {
                 for ((r, v, f, w), u) in zipped(r, v, f, w).zip(u.iter_mut()) {
                     let a = f * w;
                     *u += a * dt;
                     *r += *u * dt;
                     *v = *u + a * (dt / 2.0); // v̂_{n+1}, the prediction the forces see
+                }
+            }
+            Self::Verlet(_) => {
+                // The same two sums, compensated (State::compensate).
+                for (((r, v, f, w), u), (cu, cr)) in
+                    zipped(r, v, f, w).zip(u.iter_mut()).zip(carry.iter_mut())
+                {
+                    let a = f * w;
+                    compensated_add(u, a * dt, cu);
+                    compensated_add(r, *u * dt, cr);
+                    *v = *u + a * (dt / 2.0);
                 }
             }
         }
@@ -173,6 +185,15 @@ fn zipped<'a, const D: usize>(
         .zip(v.iter_mut())
         .zip(f.iter().zip(w))
         .map(|((r, v), (f, w))| (r, v, f, *w))
+}
+
+/// x += dx by Kahan's compensated summation: `carry` holds what earlier sums rounded away.
+#[inline]
+fn compensated_add<const D: usize>(x: &mut Vector<D>, dx: Vector<D>, carry: &mut Vector<D>) {
+    let y = dx - *carry;
+    let t = *x + y;
+    *carry = (t - *x) - y;
+    *x = t;
 }
 
 /// The largest position or velocity component a state may have: beyond it the energy, a sum of

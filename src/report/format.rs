@@ -100,6 +100,33 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
             )?;
         }
         writeln!(out, "\n**Verdict:** {}.\n", report.verdict)?;
+        if !report.roundoff.is_empty() {
+            writeln!(
+                out,
+                "Roundoff at tiny dt: Verlet over 1 s against the exact solution, with plain and with \
+                 compensated (Kahan) sums of its velocity and position updates.\n"
+            )?;
+            writeln!(
+                out,
+                "| dt (s) | steps | plain error | compensated error | plain time | compensated time |"
+            )?;
+            writeln!(out, "| ---: | ---: | ---: | ---: | ---: | ---: |")?;
+            for pair in report.roundoff.chunks(2) {
+                if let [plain, compensated] = pair {
+                    writeln!(
+                        out,
+                        "| {} | {} | {} | {} | {} | {} |",
+                        number(plain.dt),
+                        plain.steps,
+                        optional(plain.position_error),
+                        optional(compensated.position_error),
+                        duration(plain.seconds),
+                        duration(compensated.seconds)
+                    )?;
+                }
+            }
+            writeln!(out)?;
+        }
     }
     Ok(())
 }
@@ -110,7 +137,10 @@ fn csv_number(x: Option<f64>) -> String {
 
 pub fn csv(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
     writeln!(out, "{CSV_HEADER}")?;
-    for row in reports.iter().flat_map(|r| &r.rows) {
+    for row in reports
+        .iter()
+        .flat_map(|r| r.rows.iter().chain(&r.roundoff))
+    {
         writeln!(
             out,
             "{},{},{},{},{},{},{},{},{}",
@@ -145,7 +175,10 @@ struct ReferenceOf<'a> {
 
 pub fn json(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
     let document = Document {
-        rows: reports.iter().flat_map(|r| &r.rows).collect(),
+        rows: reports
+            .iter()
+            .flat_map(|r| r.rows.iter().chain(&r.roundoff))
+            .collect(),
         orders: reports.iter().flat_map(|r| &r.orders).collect(),
         verdicts: reports.iter().map(|r| r.verdict.as_str()).collect(),
         references: reports

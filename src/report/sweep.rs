@@ -128,7 +128,9 @@ fn sweep_in<const D: usize>(
         for k in (0..SWEEP_ROWS).rev() {
             let dt = top / f64::powi(2.0, k as i32);
             let steps = base_steps << k;
-            let row = measure(&scene, integrator, dt, steps, &target, &lesson.id, timing);
+            let row = measure(
+                &scene, integrator, false, dt, steps, &target, &lesson.id, timing,
+            );
             let diverged = row.diverged;
             rows.push(row);
             tick(progress)?;
@@ -152,20 +154,32 @@ fn sweep_in<const D: usize>(
         orders: orders(&lesson.id, &rows),
         verdict: verdict(base_steps as f64 * top, &rows, &labels),
         rows,
+        roundoff: Vec::new(),
     })
 }
 
 /// One row: the errors from a checked run, the time from the fastest of several unchecked ones.
+#[allow(clippy::too_many_arguments)]
 fn measure<const D: usize>(
     scene: &Scene<D>,
     integrator: Integrator,
+    compensated: bool,
     dt: f64,
     steps: u64,
     target: &[Vector<D>],
     lesson: &str,
     timing: Timing,
 ) -> Row {
-    let mut run = Run::new(scene.clone(), &[integrator], dt);
+    let new_run = |bookkeeping: bool| {
+        let run = Run::new(scene.clone(), &[integrator], dt);
+        let run = if compensated { run.compensated() } else { run };
+        if bookkeeping {
+            run
+        } else {
+            run.without_bookkeeping()
+        }
+    };
+    let mut run = new_run(true);
     let energy = |run: &Run<D>| -> EnergySample { run.energy(&run.lanes[0]) };
     let mut trace = EnergyTrace::new(energy(&run), scene.energy_scale(), 2);
     let mut diverged = false;
@@ -190,10 +204,14 @@ fn measure<const D: usize>(
             .map(|(r, t)| (r - t).norm())
             .fold(0.0, f64::max)
     });
-    let seconds = fastest_run(scene, integrator, dt, steps, timing);
+    let seconds = fastest_run(|| new_run(false), steps, timing);
     Row {
         lesson: lesson.to_owned(),
-        integrator: integrator.name(),
+        integrator: if compensated {
+            "verlet-compensated"
+        } else {
+            integrator.name()
+        },
         dt,
         steps,
         seconds,
@@ -205,15 +223,9 @@ fn measure<const D: usize>(
 }
 
 /// One warm-up, then the minimum over runs totalling at least `timing.min_seconds`.
-fn fastest_run<const D: usize>(
-    scene: &Scene<D>,
-    integrator: Integrator,
-    dt: f64,
-    steps: u64,
-    timing: Timing,
-) -> f64 {
+fn fastest_run<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing: Timing) -> f64 {
     let time_one = || {
-        let mut run = Run::new(scene.clone(), &[integrator], dt).without_bookkeeping();
+        let mut run = new_run();
         let start = Instant::now();
         for _ in 0..steps {
             run.step();
@@ -230,4 +242,24 @@ fn fastest_run<const D: usize>(
         runs += 1;
     }
     best
+}
+
+/// Verlet at dt = 1e-3 … 1e-7 s over 1 s, with and without compensated sums, against the exact
+/// solution: plain sums lose digits to roundoff once the steps are tiny, and the error curve
+/// turns up; compensated sums carry on down the dt² line. Empty for lessons without an exact
+/// solution.
+pub fn roundoff(lesson: &Lesson, timing: Timing) -> Vec<Row> {
+    with_dimension!(lesson.dimensions, D => {
+        let scene = lesson.scene::<D>();
+        let Some(exact) = &scene.exact else { return Vec::new() };
+        let target: Vec<_> = (0..scene.len()).map(|b| exact.state(b, 1.0).0).collect();
+        let verlet = Integrator::Verlet(VerletStart::Taylor);
+        (3..=7)
+            .flat_map(|k| [false, true].map(|compensated| (k, compensated)))
+            .map(|(k, compensated)| {
+                let dt = 10f64.powi(-k);
+                measure(&scene, verlet, compensated, dt, 10u64.pow(k as u32), &target, &lesson.id, timing)
+            })
+            .collect()
+    })
 }
