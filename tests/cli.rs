@@ -458,3 +458,35 @@ fn ruch_alone_opens_the_app_and_ascii_reaches_it() {
     let command = Cli::try_parse_from(["ruch"]).unwrap().into_command();
     assert!(matches!(command, Command::Tui(args) if !args.ascii));
 }
+
+#[test]
+fn stability_finds_the_limits_beside_theory() {
+    let o = ruch(&["stability", "stability-limit", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(doc["lesson"], "stability-limit");
+    assert!(
+        doc["criterion"]
+            .as_str()
+            .unwrap()
+            .contains("kinetic energy")
+    );
+    let results = doc["results"].as_array().unwrap();
+    assert_eq!(
+        results[0]["theory_dt"], 0.0,
+        "undamped Euler is never stable"
+    );
+    for r in &results[1..] {
+        let (found, theory) = (
+            r["max_stable_dt"].as_f64().unwrap(),
+            r["theory_dt"].as_f64().unwrap(),
+        );
+        assert!((found / theory - 1.0).abs() < 1e-4, "{r}");
+    }
+    let text = ruch(&["stability", "free-fall", "--integrator", "verlet"]);
+    assert!(
+        stdout(&text).contains("every dt tried"),
+        "a falling body is never unstable"
+    );
+    assert_eq!(ruch(&["stability", "nope"]).status.code(), Some(1));
+}

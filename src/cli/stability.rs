@@ -7,7 +7,7 @@ use serde::Serialize;
 use super::{BenchFormat, Error, StabilityArgs};
 use crate::core::VerletStart;
 use crate::lesson::Lesson;
-use crate::report::format::{number, significant};
+use crate::report::format::significant;
 use crate::stability::{Criterion, limits};
 
 #[derive(Serialize)]
@@ -74,7 +74,7 @@ pub(super) fn stability(
                 );
                 let theory = match l.theory_dt {
                     Some(0.0) => "none (never)".to_owned(),
-                    Some(dt) => format!("{} s", number(dt)),
+                    Some(dt) => format!("{} s", significant(dt, 6)),
                     None => "—".to_owned(),
                 };
                 let ratio = match (l.max_stable_dt, l.theory_dt) {
