@@ -117,7 +117,7 @@ pub struct SnapshotArgs {
     /// A built-in lesson id or a path to a lesson file.
     pub lesson: String,
     /// Simulated seconds before the frame is taken.
-    #[arg(long, value_name = "S", conflicts_with = "steps", value_parser = non_negative_seconds)]
+    #[arg(long, value_name = "S", conflicts_with = "steps", value_parser = non_negative)]
     pub time: Option<f64>,
     /// Steps before the frame is taken.
     #[arg(long, value_name = "N", value_parser = step_count)]
@@ -303,13 +303,6 @@ fn non_negative(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
         _ => Err("expected a finite number >= 0".into()),
-    }
-}
-
-fn non_negative_seconds(text: &str) -> Result<f64, String> {
-    match text.parse::<f64>() {
-        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
-        _ => Err("expected a finite number of seconds >= 0".into()),
     }
 }
 

@@ -44,10 +44,13 @@ pub struct Run<const D: usize> {
     integrators: Vec<Integrator>,
     /// Whether the work of the dissipative forces is tracked (on unless a timing run turns it off).
     bookkeeping: bool,
+    /// The bodies each spring joins, for drawing.
+    spring_pairs: Vec<(usize, usize)>,
 }
 
 impl<const D: usize> Run<D> {
     pub fn new(scene: Scene<D>, integrators: &[Integrator], dt: f64) -> Self {
+        let spring_pairs = scene.forces.springs().iter().map(|s| (s.a, s.b)).collect();
         let lanes = integrators
             .iter()
             .map(|&integrator| Lane {
@@ -68,6 +71,7 @@ impl<const D: usize> Run<D> {
             lanes,
             integrators: integrators.to_vec(),
             bookkeeping: true,
+            spring_pairs,
         }
     }
 
@@ -144,7 +148,7 @@ pub trait Simulation {
     /// Position and velocity of a body on the exact solution, if the scene has one.
     fn exact(&self, body: usize, t: f64) -> Option<([f64; 3], [f64; 3])>;
     /// The bodies each spring joins.
-    fn springs(&self) -> Vec<(usize, usize)>;
+    fn springs(&self) -> &[(usize, usize)];
     fn highest_frequency(&self) -> Option<f64>;
     fn energy_scale(&self) -> f64;
     /// Ties `body` to `target` in every lane with a damped spring, or lets go (`None`).
@@ -191,13 +195,8 @@ impl<const D: usize> Simulation for Run<D> {
         let (r, v) = self.scene.exact.as_ref()?.state(body, t);
         Some((padded(&r), padded(&v)))
     }
-    fn springs(&self) -> Vec<(usize, usize)> {
-        self.scene
-            .forces
-            .springs()
-            .iter()
-            .map(|s| (s.a, s.b))
-            .collect()
+    fn springs(&self) -> &[(usize, usize)] {
+        &self.spring_pairs
     }
     fn highest_frequency(&self) -> Option<f64> {
         self.scene.highest_frequency()

@@ -32,15 +32,13 @@ pub(super) fn check(files: &[String], out: &mut impl Write) -> Result<(), Error>
     for file in files {
         match Lesson::find(file) {
             Ok(l) => {
-                let plural =
-                    |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
                 writeln!(
                     out,
                     "{file}: ok: lesson {:?}, {}-D, {}, {}",
                     l.id,
                     l.dimensions,
-                    plural(l.bodies.len(), "body").replace("bodys", "bodies"),
-                    plural(l.springs.len(), "spring")
+                    count(l.bodies.len(), "body", "bodies"),
+                    count(l.springs.len(), "spring", "springs")
                 )?;
             }
             Err(e) => {
@@ -56,4 +54,9 @@ pub(super) fn check(files: &[String], out: &mut impl Write) -> Result<(), Error>
             files.len()
         ))),
     }
+}
+
+/// "1 body", "22 bodies".
+fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
 }

@@ -126,14 +126,14 @@ pub struct App {
 
 impl App {
     pub fn new(lessons: Vec<Lesson>, current: usize, options: Options, size: (u16, u16)) -> Self {
-        let placeholder = simulate(&lessons[current], &[], lessons[current].dt);
+        let (sim, histories, steps_per_run) = fresh_run(&lessons[current], lessons[current].dt);
         let mut app = Self {
             lessons,
             current,
-            sim: placeholder,
-            histories: Vec::new(),
+            sim,
+            histories,
             steps: 0,
-            steps_per_run: 0,
+            steps_per_run,
             generation: 0,
             dt_doublings: 0,
             speed_doublings: 0,
@@ -165,9 +165,14 @@ impl App {
             report: None,
             quit: false,
         };
-        app.bounds = view::bounds(app.lesson());
-        app.restart();
+        app.enter_lesson();
         app
+    }
+
+    /// What depends on the lesson but not on dt: the canvas bounds and ω_max.
+    fn enter_lesson(&mut self) {
+        self.bounds = view::bounds(self.lesson());
+        self.omega = self.sim.highest_frequency();
     }
 
     pub fn lesson(&self) -> &Lesson {
@@ -193,16 +198,8 @@ impl App {
 
     /// Starts the current lesson again at the current dt.
     pub fn restart(&mut self) {
-        let lesson = &self.lessons[self.current];
-        let dt = lesson.dt * f64::powi(2.0, self.dt_doublings);
-        self.sim = simulate(lesson, &Integrator::all(VerletStart::Taylor), dt);
-        self.steps_per_run = crate::run::steps_for(lesson.duration, dt)
-            .unwrap_or(crate::run::MAX_STEPS)
-            .max(1);
-        self.histories = (0..3)
-            .map(|lane| LaneHistory::new(self.sim.as_ref(), lane, self.steps_per_run))
-            .collect();
-        self.omega = self.sim.highest_frequency();
+        let dt = self.dt();
+        (self.sim, self.histories, self.steps_per_run) = fresh_run(&self.lessons[self.current], dt);
         self.steps = 0;
         self.accumulator = 0.0;
         self.grab = None;
@@ -248,8 +245,8 @@ impl App {
         self.current = index;
         self.dt_doublings = 0;
         self.text_scroll = 0;
-        self.bounds = view::bounds(self.lesson());
         self.restart();
+        self.enter_lesson();
         self.paused = false;
         self.message = Some(format!("lesson: {}", self.lesson().title));
     }
@@ -511,4 +508,17 @@ impl App {
     pub fn is_spatial(&self) -> bool {
         self.lesson().view == View::Xy
     }
+}
+
+/// A run of the lesson at `dt` under the three integrators, with empty histories, and the steps
+/// of the lesson's duration.
+fn fresh_run(lesson: &Lesson, dt: f64) -> (Box<dyn Simulation>, Vec<LaneHistory>, u64) {
+    let sim = simulate(lesson, &Integrator::all(VerletStart::Taylor), dt);
+    let steps_per_run = crate::run::steps_for(lesson.duration, dt)
+        .unwrap_or(crate::run::MAX_STEPS)
+        .max(1);
+    let histories = (0..3)
+        .map(|lane| LaneHistory::new(sim.as_ref(), lane, steps_per_run))
+        .collect();
+    (sim, histories, steps_per_run)
 }

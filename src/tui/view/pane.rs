@@ -173,7 +173,7 @@ impl Pane<'_> {
             let (r, v) = app.sim.body(self.lane, body);
             project(app, r, v, t)
         };
-        for (a, b) in app.sim.springs().into_iter().take(MAX_DRAWN) {
+        for &(a, b) in app.sim.springs().iter().take(MAX_DRAWN) {
             let ((x1, y1), (x2, y2)) = (at(a), at(b));
             ctx.draw(&Segment {
                 x1,
