@@ -57,6 +57,10 @@ pub struct Limit {
     pub theory_dt: Option<f64>,
 }
 
+/// The most force terms (bodies plus springs) a lesson may have for a stability search: beyond,
+/// some forty trials of thousands of steps each would take hours.
+pub const MAX_FORCE_TERMS: usize = 100_000;
+
 /// The limits of `integrators` on `lesson`.
 pub fn limits(lesson: &Lesson, integrators: &[Integrator], criterion: Criterion) -> Vec<Limit> {
     with_dimension!(lesson.dimensions, D => {

@@ -29,6 +29,15 @@ pub(super) fn stability(
     out: &mut impl Write,
 ) -> std::result::Result<(), Error> {
     let lesson = Lesson::find(&args.lesson)?;
+    let terms = lesson.bodies.len() + lesson.springs.len();
+    if terms > crate::stability::MAX_FORCE_TERMS {
+        return Err(Error::Invalid(format!(
+            "{}: {terms} bodies and springs; a stability search takes at most {} (some forty runs of \
+             thousands of steps each)",
+            lesson.origin,
+            crate::stability::MAX_FORCE_TERMS
+        )));
+    }
     let criterion = Criterion::for_lesson(&lesson);
     let found = limits(
         &lesson,
