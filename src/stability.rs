@@ -157,7 +157,7 @@ fn largest_bounded_dt<const D: usize>(
     } else {
         let mut hi = start;
         loop {
-            if hi < start * 2f64.powi(-40) {
+            if hi < start * 2f64.powi(-40) || hi / 2.0 == 0.0 {
                 return Some(0.0);
             }
             if bounded(hi / 2.0) {
@@ -168,6 +168,9 @@ fn largest_bounded_dt<const D: usize>(
     };
     while (hi - lo) > 1e-6 * hi {
         let mid = (lo + hi) / 2.0;
+        if mid <= lo || mid >= hi {
+            break; // no double between them
+        }
         if bounded(mid) { lo = mid } else { hi = mid }
     }
     Some(lo)
@@ -184,10 +187,11 @@ pub fn theory(lesson: &Lesson, integrator: Integrator) -> Option<f64> {
             let zeta = (s.damping + lesson.drag) / m / (2.0 * omega);
             Some(oscillator_limit(integrator, omega, zeta))
         }
-        _ => chain_frequency(lesson).map(|omega| match integrator {
-            Integrator::Euler => 0.0,
-            _ => 2.0 / omega,
-        }),
+        _ => match (integrator, chain_frequency(lesson)) {
+            (Integrator::Euler, _) if is_undamped_network(lesson) => Some(0.0),
+            (Integrator::Euler, _) => None,
+            (_, omega) => omega.map(|omega| 2.0 / omega),
+        },
     }
 }
 
@@ -203,6 +207,13 @@ pub fn oscillator_limit(integrator: Integrator, omega: f64, zeta: f64) -> f64 {
         Integrator::Verlet(_) => 2.0 * ((1.0 + 4.0 * zeta * zeta).sqrt() - 2.0 * zeta),
     };
     limit / omega
+}
+
+/// Springs and no dissipation at all: every oscillating mode grows under explicit Euler.
+fn is_undamped_network(lesson: &Lesson) -> bool {
+    !lesson.springs.is_empty()
+        && lesson.drag == 0.0
+        && lesson.springs.iter().all(|s| s.damping == 0.0)
 }
 
 /// ω_max = 2√(k/m)·sin(Nπ/(2(N+1))) if the lesson is an undamped line of N equal masses joined by
@@ -240,7 +251,29 @@ fn chain_frequency(lesson: &Lesson) -> Option<f64> {
         .springs
         .iter()
         .all(|s| lesson.bodies[s.a].mass.is_some() || lesson.bodies[s.b].mass.is_some());
-    path.then(|| {
+    // …and one path, not a path plus rings: walking from a fixed end visits every movable body.
+    let fixed = |b: usize| lesson.bodies[b].mass.is_none();
+    let mut visited = 0;
+    if let Some(first) = lesson.springs.iter().find(|s| fixed(s.a) || fixed(s.b)) {
+        let (mut previous, mut at) = if fixed(first.a) {
+            (first.a, first.b)
+        } else {
+            (first.b, first.a)
+        };
+        while !fixed(at) && visited <= n {
+            visited += 1;
+            let next = lesson.springs.iter().find_map(|s| match (s.a, s.b) {
+                (a, b) if a == at && b != previous => Some(b),
+                (a, b) if b == at && a != previous => Some(a),
+                _ => None,
+            });
+            match next {
+                Some(next) => (previous, at) = (at, next),
+                None => break,
+            }
+        }
+    }
+    (path && visited == n).then(|| {
         2.0 * (k / m).sqrt() * (n as f64 * std::f64::consts::PI / (2.0 * (n + 1) as f64)).sin()
     })
 }

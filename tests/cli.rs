@@ -490,3 +490,36 @@ fn stability_finds_the_limits_beside_theory() {
     );
     assert_eq!(ruch(&["stability", "nope"]).status.code(), Some(1));
 }
+
+#[test]
+fn run_compensated_changes_only_verlet() {
+    let args = |extra: &'static str| {
+        let mut a = vec![
+            "run",
+            "oscillator",
+            "--dt",
+            "1e-6",
+            "--steps",
+            "200000",
+            "--every",
+            "200000",
+        ];
+        if !extra.is_empty() {
+            a.push(extra);
+        }
+        stdout(&ruch(&a))
+    };
+    let (plain, compensated) = (args(""), args("--compensated"));
+    let last = |out: &str, who: &str| {
+        out.lines()
+            .rfind(|l| l.starts_with(&format!("{who},")))
+            .unwrap()
+            .to_owned()
+    };
+    assert_eq!(last(&plain, "euler"), last(&compensated, "euler"));
+    assert_ne!(
+        last(&plain, "verlet"),
+        last(&compensated, "verlet"),
+        "the compensated sums round differently"
+    );
+}

@@ -3,7 +3,7 @@
 //! `corpus` runs every file of `tests/fuzz-corpus/` (inputs that once broke something, kept so
 //! they never do again). `structured` builds random lessons from extreme values and is ignored in
 //! a plain `cargo test`; CI runs it with a bounded number of cases:
-//! `PROPTEST_CASES=2000 cargo test --locked --test fuzz -- --ignored`.
+//! `PROPTEST_CASES=20000 cargo test --locked --test fuzz -- --ignored`.
 
 use proptest::prelude::*;
 use ruch::core::{Integrator, VerletStart};
@@ -29,6 +29,14 @@ fn survives(text: &str, origin: &str) {
     }
     for lane in 0..3 {
         let _ = sim.energy(lane);
+    }
+    let quick = ruch::stability::Criterion {
+        steps: 200,
+        ratio: 10.0,
+    };
+    for limit in ruch::stability::limits(&lesson, &[Integrator::Verlet(VerletStart::Taylor)], quick)
+    {
+        assert!(limit.max_stable_dt.is_none_or(|dt| dt >= 0.0));
     }
     let (lessons, current) = lessons_with(Some(lesson));
     let mut app = App::new(lessons, current, Options::default(), (80, 24));

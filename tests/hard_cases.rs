@@ -70,15 +70,23 @@ fn the_fixed_fixed_chain_breaks_exactly_at_two_over_omega_max() {
 #[test]
 fn damped_limits_are_found_within_one_percent() {
     let lesson = ruch::lesson::builtin("damped-oscillator").unwrap();
-    let (omega, zeta) = (2.0, 0.05);
+    let (omega, zeta): (f64, f64) = (2.0, 0.05);
     let found = limits(
         &lesson,
         &[EULER, CROMER, VERLET],
         Criterion::for_lesson(&lesson),
     );
-    for limit in found {
-        let theory = oscillator_limit(limit.integrator, omega, zeta);
-        assert_eq!(limit.theory_dt, Some(theory));
+    let closed_forms = [
+        2.0 * zeta / omega,
+        2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega,
+        2.0 * ((1.0 + 4.0 * zeta * zeta).sqrt() - 2.0 * zeta) / omega,
+    ];
+    for (limit, theory) in found.into_iter().zip(closed_forms) {
+        assert!(
+            (limit.theory_dt.unwrap() / theory - 1.0).abs() < 1e-12,
+            "{:?}",
+            limit.integrator
+        );
         let measured = limit.max_stable_dt.unwrap();
         assert!(
             (measured / theory - 1.0).abs() < 0.01,
@@ -86,9 +94,30 @@ fn damped_limits_are_found_within_one_percent() {
             limit.integrator
         );
     }
-    assert!((oscillator_limit(EULER, omega, zeta) - 2.0 * zeta / omega).abs() < 1e-15);
-    let ec = 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega;
-    assert!((oscillator_limit(CROMER, omega, zeta) - ec).abs() < 1e-15);
+}
+
+/// Critical and heavy damping: Euler's limit leaves 2ζ/ω for 2/(ω(ζ + √(ζ² − 1))), and the
+/// measured limits follow every branch.
+#[test]
+fn critically_and_over_damped_limits_are_measured_too() {
+    let omega: f64 = 2.0;
+    for zeta in [1.0, 3.0] {
+        let lesson = oscillator(1.0, omega * omega, 2.0 * zeta * omega, 1.0, 0.0);
+        let euler = 2.0 / (omega * (zeta + (zeta * zeta - 1.0).sqrt()));
+        assert!((oscillator_limit(EULER, omega, zeta) / euler - 1.0).abs() < 1e-12);
+        for limit in limits(
+            &lesson,
+            &[EULER, CROMER, VERLET],
+            Criterion::for_lesson(&lesson),
+        ) {
+            let (found, theory) = (limit.max_stable_dt.unwrap(), limit.theory_dt.unwrap());
+            assert!(
+                (found / theory - 1.0).abs() < 0.01,
+                "ζ = {zeta}, {:?}: {found} vs {theory}",
+                limit.integrator
+            );
+        }
+    }
 }
 
 /// At ω·dt = 2 exactly the amplification matrix is a Jordan block (linear growth); 2 itself

@@ -299,7 +299,7 @@ fn a_diverged_lane_stops_and_the_others_go_on() {
     assert_eq!((cromer.state.step, verlet.state.step), (5000, 5000));
 }
 
-/// Kahan's compensated sums carry the dt² line down to dt = 1e-7, where plain sums turn up.
+/// Kahan's compensated sums carry the dt² line down to dt = 1e-7, where plain sums leave it.
 #[test]
 fn compensated_verlet_keeps_the_order_at_tiny_dt() {
     let (omega, dt, steps) = (2.0_f64, 1e-7, 10_000_000_u64);

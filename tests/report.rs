@@ -140,3 +140,27 @@ fn the_plot_is_an_svg_with_a_line_per_integrator() {
         assert!(svg.contains(label), "{label}");
     }
 }
+
+#[test]
+fn the_tiny_dt_sweep_shows_what_compensation_buys() {
+    let rows = report::roundoff(&builtin("oscillator").unwrap(), Timing { min_seconds: 0.0 });
+    assert_eq!(rows.len(), 10);
+    let finest: Vec<_> = rows.iter().filter(|r| r.dt < 2e-7).collect();
+    let (plain, compensated) = (finest[0], finest[1]);
+    assert_eq!(
+        (plain.integrator, compensated.integrator),
+        ("verlet", "verlet-compensated")
+    );
+    let (p, c) = (
+        plain.position_error.unwrap(),
+        compensated.position_error.unwrap(),
+    );
+    assert!(c < 1e-14 && p > 10.0 * c, "plain {p:e}, compensated {c:e}");
+    assert!(
+        report::roundoff(
+            &builtin("spring-chain").unwrap(),
+            Timing { min_seconds: 0.0 }
+        )
+        .is_empty()
+    );
+}

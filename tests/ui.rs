@@ -480,3 +480,12 @@ fn b_opens_the_report_and_the_app_goes_on() {
         "the same report goes on, not a new one"
     );
 }
+
+#[test]
+fn switching_lessons_restores_the_damping_c_changed() {
+    let mut app = app("damped-oscillator");
+    let index = app.current;
+    press(&mut app, "c");
+    app.update(&key(KeyCode::Tab));
+    assert_eq!(app.lessons[index].springs[0].damping, 0.2);
+}

@@ -83,7 +83,9 @@ impl<const D: usize> Oscillator<D> {
         } else {
             // e^{−βt}·cosh(wt) = (e^{(w−β)t} + e^{−(w+β)t})/2 with w < β: both exponents ≤ 0.
             let w = (-discriminant).sqrt();
-            let (slow, fast) = (((w - beta) * t).exp(), (-(w + beta) * t).exp());
+            // w − β = −ω²/(w + β), without the cancellation when ζ ≫ 1.
+            let slow_rate = -self.omega * self.omega / (w + beta);
+            let (slow, fast) = ((slow_rate * t).exp(), (-(w + beta) * t).exp());
             let (cosh, sinh) = ((slow + fast) / 2.0, (slow - fast) / 2.0);
             (cosh, sinh / w, w * sinh, cosh)
         };

@@ -50,8 +50,16 @@ impl Source<'_> {
         }
     }
 
+    /// A finite number > 0, and not so small that its inverse overflows (dt, masses).
     fn positive(&self, value: &Spanned<f64>, what: &str) -> Result<f64, LessonError> {
-        self.number(value, what, "> 0", |x| x > 0.0)
+        let x = self.number(value, what, "> 0", |x| x > 0.0)?;
+        if x < 1e-300 {
+            return Err(self.at(
+                value,
+                format!("{what} is {x:e}, too small to compute with: at least 1e-300"),
+            ));
+        }
+        Ok(x)
     }
 
     fn non_negative(&self, value: Option<&Spanned<f64>>, what: &str) -> Result<f64, LessonError> {

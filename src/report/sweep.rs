@@ -246,7 +246,7 @@ fn fastest_run<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing:
 
 /// Verlet at dt = 1e-3 … 1e-7 s over 1 s, with and without compensated sums, against the exact
 /// solution: plain sums lose digits to roundoff once the steps are tiny, and the error curve
-/// turns up; compensated sums carry on down the dt² line. Empty for lessons without an exact
+/// leaves the dt² line; compensated sums stay on it. Empty for lessons without an exact
 /// solution.
 pub fn roundoff(lesson: &Lesson, timing: Timing) -> Vec<Row> {
     with_dimension!(lesson.dimensions, D => {

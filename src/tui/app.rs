@@ -215,15 +215,21 @@ impl App {
             return;
         };
         let mass = lesson.bodies[body].mass.unwrap_or(1.0);
+        let critical = 2.0 * (lesson.springs[spring].stiffness * mass).sqrt();
+        if self.own_damping.is_none() && lesson.drag >= critical {
+            self.message = Some("the drag alone is already at or over critical damping".into());
+            return;
+        }
         let spring = &mut lesson.springs[spring];
         let damping = match self.own_damping.take() {
             Some(own) => own,
             None => {
                 self.own_damping = Some(spring.damping);
-                (2.0 * (spring.stiffness * mass).sqrt() - lesson.drag).max(0.0)
+                critical - lesson.drag
             }
         };
         spring.damping = damping;
+        self.report = None; // measured with the other damping
         let state = if self.own_damping.is_some() {
             "critical damping"
         } else {
