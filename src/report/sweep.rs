@@ -111,8 +111,12 @@ fn sweep_in<const D: usize>(
                 dt,
             )
             .without_bookkeeping();
-            for _ in 0..steps {
+            for n in 0..steps {
                 run.step();
+                // The reference can be long: hear a request to stop every 2¹⁶ steps.
+                if n % 65_536 == 65_535 && !progress(Progress { done: 0, total }) {
+                    return Err(CANCELLED.to_owned());
+                }
             }
             tick(progress)?;
             (
