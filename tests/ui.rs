@@ -157,33 +157,20 @@ fn a_tiny_terminal_asks_for_room() {
     );
 }
 
-const STIFF: &str = r#"
-[lesson]
-id = "stiff"
-title = "A stiff spring at ω·dt = 1.9"
-summary = "Euler overflows; the symplectic pair survive"
-[sim]
-dimensions = 1
-dt = 0.1
-duration = 200
-exact = "harmonic"
-view = "xt"
-[[body]]
-name = "anchor"
-fixed = true
-position = [0.0]
-[[body]]
-name = "bob"
-mass = 1.0
-position = [1.0]
-[[spring]]
-between = ["anchor", "bob"]
-stiffness = 361.0
-rest_length = 0.0
-"#;
-
+/// A stiff spring at ω·dt = 1.9: Euler overflows, the symplectic pair survive.
 fn stiff_app() -> App {
-    let lesson = common::lesson(STIFF);
+    let text = common::oscillator_text(1.0, 361.0, 0.0, 1.0, 0.0)
+        .replace("id = \"osc\"", "id = \"stiff\"")
+        .replace(
+            "title = \"oscillator\"",
+            "title = \"A stiff spring at ω·dt = 1.9\"",
+        )
+        .replace(
+            "summary = \"test\"",
+            "summary = \"Euler overflows; the symplectic pair survive\"",
+        )
+        .replace("dt = 0.01", "dt = 0.1\nduration = 200\nview = \"xt\"");
+    let lesson = common::lesson(&text);
     let (lessons, current) = lessons_with(Some(lesson));
     App::new(lessons, current, Options::default(), (120, 40))
 }
@@ -251,7 +238,10 @@ fn narrow_terminals_stack_the_panes() {
     insta::assert_snapshot!(frame(&app));
 }
 
-const CUBE: &str = r#"
+/// A spring tetrahedron in 3-D: three free corners, one fixed, a spring on every edge.
+fn tetrahedron() -> String {
+    let mut text = String::from(
+        r#"
 [lesson]
 id = "tetra"
 title = "A spring tetrahedron"
@@ -276,29 +266,20 @@ position = [0, 1, 0]
 name = "d"
 fixed = true
 position = [0, 0, 1]
-[[spring]]
-between = ["a", "b"]
-stiffness = 10
-[[spring]]
-between = ["a", "c"]
-stiffness = 10
-[[spring]]
-between = ["a", "d"]
-stiffness = 10
-[[spring]]
-between = ["b", "c"]
-stiffness = 10
-[[spring]]
-between = ["b", "d"]
-stiffness = 10
-[[spring]]
-between = ["c", "d"]
-stiffness = 10
-"#;
+"#,
+    );
+    let corners = ["a", "b", "c", "d"];
+    for (i, a) in corners.iter().enumerate() {
+        for b in &corners[i + 1..] {
+            text += &format!("[[spring]]\nbetween = [\"{a}\", \"{b}\"]\nstiffness = 10\n");
+        }
+    }
+    text
+}
 
 #[test]
 fn a_three_dimensional_scene_turns_with_the_arrows() {
-    let (lessons, current) = lessons_with(Some(common::lesson(CUBE)));
+    let (lessons, current) = lessons_with(Some(common::lesson(&tetrahedron())));
     let mut app = App::new(lessons, current, Options::default(), (120, 40));
     let before = frame(&app);
     app.update(&key(KeyCode::Left));

@@ -450,9 +450,13 @@ pub fn text_scroll_limit(app: &App) -> u16 {
 }
 
 fn lesson_text(app: &App, area: Rect, buf: &mut Buffer) {
-    lesson_paragraph(app)
-        .scroll((app.text_scroll.min(text_scroll_limit(app)), 0))
-        .render(area, buf);
+    // The limit wraps the whole text once more: only worth it once the text is scrolled (and a
+    // resize may have lowered the limit since).
+    let scroll = match app.text_scroll {
+        0 => 0,
+        n => n.min(text_scroll_limit(app)),
+    };
+    lesson_paragraph(app).scroll((scroll, 0)).render(area, buf);
 }
 
 /// Lesson text as written in TOML, with its soft line breaks joined so the panel can wrap it:

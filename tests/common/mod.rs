@@ -11,7 +11,12 @@ pub fn lesson(text: &str) -> Lesson {
 
 /// A 1-D mass m on a linear spring (stiffness k, damping c) to an anchor at 0.
 pub fn oscillator(mass: f64, stiffness: f64, damping: f64, x0: f64, v0: f64) -> Lesson {
-    lesson(&format!(
+    lesson(&oscillator_text(mass, stiffness, damping, x0, v0))
+}
+
+/// The lesson text of [`oscillator`], for tests that change a key or two.
+pub fn oscillator_text(mass: f64, stiffness: f64, damping: f64, x0: f64, v0: f64) -> String {
+    format!(
         r#"
 [lesson]
 id = "osc"
@@ -36,7 +41,7 @@ stiffness = {stiffness:?}
 rest_length = 0.0
 damping = {damping:?}
 "#
-    ))
+    )
 }
 
 /// Runs a 1-D lesson for `steps` steps and returns the run.
