@@ -284,8 +284,8 @@ fn damped_stability_limits() {
 
 #[test]
 fn a_diverged_lane_stops_and_the_others_go_on() {
-    // ω·dt = 2.2: all blow up, Euler slower than the symplectic pair at this dt... use a
-    // dt where only Euler is unstable instead: ω·dt = 1.5 over many periods.
+    // ω·dt = 1.5: Euler's amplitude grows by √(1 + (ω·dt)²) ≈ 1.8 per step, while Euler-Cromer
+    // and Verlet are stable below ω·dt = 2.
     let lesson = oscillator(1.0, 1.0, 0.0, 1.0, 0.0);
     let run = run_1d(&lesson, &[EULER, CROMER, VERLET], 1.5, 5000);
     let [euler, cromer, verlet] = &run.lanes[..] else {

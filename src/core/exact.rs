@@ -112,8 +112,8 @@ mod tests {
         }
     }
 
-    /// Every regime satisfies the initial conditions and ÿ + γẏ + ω²y = 0 (by central differences).
-    /// Heavy damping decays without overflowing cosh: the late state is finite and near rest.
+    /// Heavy damping (ζ = 25) evaluates cosh and sinh without overflow: the state stays finite out
+    /// to t = 1e4, and at 20 s the displacement has decayed at the slow rate ≈ ω²/γ only.
     #[test]
     fn heavy_damping_stays_finite() {
         let o = oscillator(2.0, 100.0);
@@ -126,6 +126,7 @@ mod tests {
         assert!((0.3..0.6).contains(&y), "{y}");
     }
 
+    /// Every regime satisfies the initial conditions and ÿ + γẏ + ω²y = 0 (by central differences).
     #[test]
     fn every_damping_regime_solves_the_equation() {
         for (omega, gamma) in [(2.0, 0.0), (2.0, 0.4), (2.0, 4.0), (2.0, 9.0)] {
