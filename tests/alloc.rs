@@ -1,25 +1,39 @@
 //! The step loop allocates nothing: counted by a global allocator around many steps.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use ruch::core::{Integrator, VerletStart};
 use ruch::run::Run;
 
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Allocations made by this thread: the harness's own threads allocate too, and must not count.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Counts one allocation on the current thread. `try_with`, because the allocator still runs while
+/// a thread's locals are torn down, where `with` would panic.
+fn count() {
+    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+}
+
+/// Allocations the current thread has made so far.
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -27,23 +41,20 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// Allocations made by `steps` steps of `run`.
+/// Allocations made on this thread by `steps` steps of `run`.
 fn allocations_of<const D: usize>(run: &mut Run<D>, steps: usize) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     for _ in 0..steps {
         run.step();
     }
-    ALLOCATIONS.load(Ordering::SeqCst) - before
+    allocations() - before
 }
 
 #[test]
 fn stepping_allocates_nothing() {
-    let probe = ALLOCATIONS.load(Ordering::SeqCst);
+    let probe = allocations();
     drop(std::hint::black_box(vec![0u8; 64]));
-    assert!(
-        ALLOCATIONS.load(Ordering::SeqCst) > probe,
-        "the counter sees allocations"
-    );
+    assert!(allocations() > probe, "the counter sees allocations");
     let integrators = Integrator::all(VerletStart::Taylor);
     for id in ["free-fall", "oscillator", "spring-chain"] {
         let lesson = ruch::lesson::builtin(id).unwrap();
