@@ -4,6 +4,7 @@
 mod common;
 
 use common::{lesson, oscillator, run_1d};
+use ruch::core::integrator::DIVERGED_BEYOND;
 use ruch::core::{Integrator, VerletStart};
 use ruch::run::Run;
 use ruch::stability::{Criterion, is_bounded, limits, oscillator_limit, perturbed, theory};
@@ -219,18 +220,32 @@ fn euler_cromer_stays_inside_its_modified_energy_bound() {
     );
 }
 
-fn finite_or_diverged<const D: usize>(run: &Run<D>) {
+/// After `steps` steps of `run`: a running lane has taken them all, its state is finite and below
+/// [`DIVERGED_BEYOND`] and its energy finite; a diverged lane stopped at the step it diverged.
+fn finite_or_diverged<const D: usize>(run: &Run<D>, steps: u64) {
     for lane in &run.lanes {
-        if lane.is_running() {
-            let state = &lane.state;
-            assert!(
-                state
-                    .position
-                    .iter()
-                    .chain(&state.velocity)
-                    .all(|x| x.iter().all(|c| c.is_finite()))
-            );
-            assert!(run.energy(lane).total().is_finite());
+        let (name, state) = (lane.integrator.name(), &lane.state);
+        match lane.diverged_at {
+            None => {
+                assert_eq!(state.step, steps, "{name} took every step");
+                assert!(
+                    state
+                        .position
+                        .iter()
+                        .chain(&state.velocity)
+                        .all(|x| x.iter().all(|c| c.is_finite() && c.abs() < DIVERGED_BEYOND)),
+                    "{name} is running, so its state is tame"
+                );
+                let energy = run.energy(lane).total();
+                assert!(energy.is_finite(), "{name}: energy {energy}");
+            }
+            Some(at) => {
+                assert_eq!(at, state.step, "{name} stops at the step it diverged");
+                assert!(
+                    (1..=steps).contains(&at),
+                    "{name} diverged at {at} of {steps}"
+                );
+            }
         }
     }
 }
@@ -263,7 +278,7 @@ fn a_mass_ratio_of_a_million_between_neighbours() {
     for _ in 0..20_000 {
         run.step();
     }
-    finite_or_diverged(&run);
+    finite_or_diverged(&run, 20_000);
     // ω of a 1e-6 kg bead between 100 N/m springs is 1.4e4 rad/s: ω·dt = 1.4 < 2, so the symplectic
     // pair survive and undamped Euler does not.
     assert!(run.lanes[1].is_running() && run.lanes[2].is_running());
@@ -286,7 +301,7 @@ fn zero_length_springs_between_coincident_bodies() {
     for _ in 0..1000 {
         run.step();
     }
-    finite_or_diverged(&run);
+    finite_or_diverged(&run, 1000);
     assert!(run.lanes.iter().all(|l| l.is_running()));
 }
 
@@ -295,7 +310,7 @@ fn very_heavy_damping_is_reported_as_divergence_where_it_diverges() {
     // c/m = 1e6 at dt = 1e-3: explicit damping is stable only for dt ≤ 2m/c = 2e-6.
     let lesson = oscillator(1.0, 4.0, 1e6, 1.0, 0.0);
     let run = run_1d(&lesson, &Integrator::all(VerletStart::Taylor), 1e-3, 2000);
-    finite_or_diverged(&run);
+    finite_or_diverged(&run, 2000);
     assert!(
         run.lanes.iter().all(|l| l.diverged_at.is_some()),
         "every explicit method diverges"
@@ -305,7 +320,7 @@ fn very_heavy_damping_is_reported_as_divergence_where_it_diverges() {
         run.lanes.iter().all(|l| l.is_running()),
         "and none does at dt = 1e-7"
     );
-    finite_or_diverged(&run);
+    finite_or_diverged(&run, 2000);
 }
 
 #[test]
@@ -325,6 +340,6 @@ fn a_million_bodies_and_a_nanosecond_step() {
     for _ in 0..3 {
         run.step();
     }
-    finite_or_diverged(&run);
+    finite_or_diverged(&run, 3);
     assert!(run.lanes.iter().all(|l| l.is_running()));
 }
