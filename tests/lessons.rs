@@ -76,18 +76,73 @@ fn valid_sources() -> Vec<String> {
     BUILTIN.iter().map(|(_, s)| s.to_string()).collect()
 }
 
+/// What `Lesson::parse(text, origin)` promises either way: a lesson that keeps validation's
+/// invariants, or an error that names `origin` and, where it has a place, points inside `text`.
+fn check_parse(text: &str, origin: &str) -> Result<(), TestCaseError> {
+    match Lesson::parse(text, origin) {
+        Ok(l) => {
+            let d = l.dimensions;
+            prop_assert!((1..=3).contains(&d), "dimensions {d}");
+            prop_assert!(l.dt.is_finite() && l.dt > 0.0, "dt {}", l.dt);
+            prop_assert!(l.duration.is_finite() && l.duration > 0.0);
+            prop_assert!(l.drag.is_finite() && l.drag >= 0.0);
+            prop_assert!(l.bodies.iter().any(|b| b.mass.is_some()), "a movable body");
+            // Finite, and padded with zeros beyond the lesson's dimension.
+            let tame = |v: &[f64; 3]| v.iter().all(|x| x.is_finite()) && v[d..] == [0.0; 3][d..];
+            prop_assert!(tame(&l.gravity));
+            for b in &l.bodies {
+                prop_assert!(tame(&b.position) && tame(&b.velocity), "{b:?}");
+                prop_assert!(b.mass.is_none_or(|m| m.is_finite() && m > 0.0), "{b:?}");
+            }
+            for s in &l.springs {
+                prop_assert!(s.a < l.bodies.len() && s.b < l.bodies.len() && s.a != s.b);
+                // A rest length taken from far-apart bodies may overflow to ∞, but is never NaN.
+                let finite = s.stiffness.is_finite() && s.damping.is_finite();
+                prop_assert!(
+                    finite && s.stiffness.min(s.damping).min(s.rest_length) >= 0.0,
+                    "{s:?}"
+                );
+            }
+            if let Some(ExactFit::Harmonic { body, spring }) = l.exact {
+                prop_assert!(body < l.bodies.len() && spring < l.springs.len());
+            }
+        }
+        Err(e) => {
+            let shown = e.to_string();
+            prop_assert_eq!(&e.origin, origin);
+            match e.location {
+                Some((line, column)) => {
+                    let prefix = format!("{origin}:{line}:{column}: ");
+                    prop_assert!(shown.starts_with(&prefix), "{shown}");
+                    let Some(at) = text.split('\n').nth(line.wrapping_sub(1)) else {
+                        return Err(TestCaseError::fail(format!("{shown}: no line {line}")));
+                    };
+                    let width = at.chars().count() + 1;
+                    prop_assert!(
+                        (1..=width).contains(&column),
+                        "{shown}: line {line} is {at:?}"
+                    );
+                }
+                None => prop_assert!(shown.starts_with(&format!("{origin}: ")), "{shown}"),
+            }
+        }
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
 
+    /// Arbitrary text: never a panic, and whatever comes back keeps [`check_parse`]'s promises.
     #[test]
-    fn the_parser_never_panics_on_arbitrary_text(text in "\\PC{0,400}") {
-        let _ = Lesson::parse(&text, "random.toml");
+    fn the_parser_keeps_its_promises_on_arbitrary_text(text in "\\PC{0,400}") {
+        check_parse(&text, "random.toml")?;
     }
 
-    /// Valid files with a slice cut out, a slice repeated or a byte replaced: errors, never panics,
-    /// and every error names the file.
+    /// Valid files with a slice cut out, a slice repeated or a byte replaced: never a panic, every
+    /// error names the file and points inside it, and every lesson that parses keeps the invariants.
     #[test]
-    fn the_parser_never_panics_on_mutated_lessons(
+    fn the_parser_keeps_its_promises_on_mutated_lessons(
         which in 0usize..3, at in 0.0f64..1.0, len in 0usize..40,
         mutation in 0u8..3, byte in proptest::sample::select(b"=[]{}\"',.-0123456789e \nabcxyz".to_vec()),
     ) {
@@ -100,10 +155,7 @@ proptest! {
             1 => { let copy = bytes[start..end].to_vec(); bytes.splice(start..start, copy); }
             _ => { if start < bytes.len() { bytes[start] = byte; } }
         }
-        let text = String::from_utf8_lossy(&bytes);
-        if let Err(e) = Lesson::parse(&text, "mutated.toml") {
-            prop_assert!(e.to_string().starts_with("mutated.toml"));
-        }
+        check_parse(&String::from_utf8_lossy(&bytes), "mutated.toml")?;
     }
 
     /// Springs only exchange momentum: a free chain without gravity keeps Σ m·v to roundoff.
