@@ -5,7 +5,7 @@ use std::ops::Range;
 
 use toml::Spanned;
 
-use super::schema::LessonFile;
+use super::schema::{self, LessonFile};
 use super::{BodyDef, ExactFit, ExactKind, Lesson, LessonError, MAX_BODIES, SpringDef, View};
 
 /// Builds errors that point into one source text.
@@ -96,17 +96,72 @@ impl Source<'_> {
     }
 }
 
+/// The body names, each with its index in the lesson's bodies.
+type Index = HashMap<String, usize>;
+
+/// What `[sim]` settles for the rest of the file and for the [`Lesson`].
+struct Sim {
+    dimensions: usize,
+    dt: f64,
+    duration: f64,
+    gravity: [f64; 3],
+    drag: f64,
+    view: View,
+}
+
+/// Validates lesson text table by table, in the order its errors are reported.
 pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
     let src = Source { text, origin };
-    let file: LessonFile = toml::from_str(text).map_err(|e| match e.span() {
+    let file = parse(&src)?;
+    meta(&src, &file.lesson)?;
+    let sim = sim(&src, file.sim.get_ref())?;
+    let capacity = body_count(&src, &file)?;
+    let (mut bodies, mut index) = bodies(&src, &file.body, sim.dimensions, capacity)?;
+    let mut springs = springs(&src, &file.spring, &index, &bodies)?;
+    for c in &file.chain {
+        chain(&src, c, &mut index, &mut bodies, &mut springs)?;
+    }
+    any_movable(&src, &bodies, &file.sim)?;
+    let exact = exact(
+        &src,
+        file.sim.get_ref().exact.as_ref(),
+        &bodies,
+        &springs,
+        sim.drag,
+    )?;
+    let meta = file.lesson;
+    Ok(Lesson {
+        id: meta.id.into_inner(),
+        title: meta.title.into_inner(),
+        summary: meta.summary.into_inner(),
+        text: meta.text,
+        origin: origin.to_owned(),
+        dimensions: sim.dimensions,
+        dt: sim.dt,
+        duration: sim.duration,
+        gravity: sim.gravity,
+        drag: sim.drag,
+        view: sim.view,
+        exact,
+        bodies,
+        springs,
+    })
+}
+
+/// The TOML text as the schema's tables: bad syntax, unknown keys and wrong types end here.
+fn parse(src: &Source) -> Result<LessonFile, LessonError> {
+    toml::from_str(src.text).map_err(|e| match e.span() {
         Some(span) => src.error(span, e.message().trim_end()),
         None => LessonError {
-            origin: origin.to_owned(),
+            origin: src.origin.to_owned(),
             location: None,
             message: e.message().trim_end().to_owned(),
         },
-    })?;
-    let meta = &file.lesson;
+    })
+}
+
+/// `[lesson]`: an id of a-z, 0-9 and '-', and a title and summary that are not blank.
+fn meta(src: &Source, meta: &schema::Meta) -> Result<(), LessonError> {
     let id = meta.id.get_ref();
     if id.is_empty()
         || !id
@@ -123,8 +178,11 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
             return Err(src.at(field, format!("the lesson {name} must not be empty")));
         }
     }
+    Ok(())
+}
 
-    let sim = file.sim.get_ref();
+/// `[sim]` but for `exact`, which needs the bodies and springs: see [`exact`].
+fn sim(src: &Source, sim: &schema::Sim) -> Result<Sim, LessonError> {
     let dimensions = match *sim.dimensions.get_ref() {
         d @ 1..=3 => d as usize,
         d => {
@@ -164,9 +222,20 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
         None if dimensions == 1 => View::Xt,
         None => View::Xy,
     };
+    Ok(Sim {
+        dimensions,
+        dt,
+        duration,
+        gravity,
+        drag,
+        view,
+    })
+}
 
-    // Counted in u64 with saturation before anything is allocated: `count = 9223372036854775807`
-    // is an error, not an overflow.
+/// The bodies the lesson will have, `[[body]]` and those its `[[chain]]`s generate, refused
+/// beyond [`MAX_BODIES`] before anything is allocated.
+fn body_count(src: &Source, file: &LessonFile) -> Result<usize, LessonError> {
+    // Counted in u64 with saturation: `count = 9223372036854775807` is an error, not an overflow.
     let generated = file
         .chain
         .iter()
@@ -180,47 +249,78 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
             format!("the lesson would have {total} bodies; at most {MAX_BODIES} are allowed"),
         ));
     }
+    Ok(total as usize)
+}
 
-    let mut bodies = Vec::with_capacity(file.body.len() + generated as usize);
-    let mut index = HashMap::new();
-    for spanned in &file.body {
-        let b = spanned.get_ref();
-        let name = b.name.get_ref();
-        check_name(&src, &b.name)?;
-        let at = |what: &str| format!("body {name:?}: {what}");
-        let mass = match (&b.mass, b.fixed) {
-            (Some(m), false) => Some(src.positive(m, &at("mass"))?),
-            (Some(m), true) => {
-                src.positive(m, &at("mass"))?;
-                None
-            }
-            (None, true) => None,
-            (None, false) => return Err(src.at(spanned, at("needs a mass (or fixed = true)"))),
-        };
-        let position = src.vector(&b.position, &at("position"), dimensions)?;
-        let velocity = match &b.velocity {
-            Some(v) => src.vector(v, &at("velocity"), dimensions)?,
-            None => [0.0; 3],
-        };
-        if b.fixed && velocity != [0.0; 3] {
-            return Err(src.at(
-                b.velocity.as_ref().unwrap_or(&b.position),
-                at("a fixed body cannot have a velocity"),
-            ));
+/// `[[body]]`, in a vector with room for `capacity` bodies, and the index of their names.
+fn bodies(
+    src: &Source,
+    file: &[Spanned<schema::Body>],
+    dimensions: usize,
+    capacity: usize,
+) -> Result<(Vec<BodyDef>, Index), LessonError> {
+    let mut bodies = Vec::with_capacity(capacity);
+    let mut index = Index::new();
+    for spanned in file {
+        let body = body(src, spanned, dimensions)?;
+        let name = &spanned.get_ref().name;
+        if index.insert(body.name.clone(), bodies.len()).is_some() {
+            return Err(src.at(name, format!("two bodies are named {:?}", name.get_ref())));
         }
-        if index.insert(name.clone(), bodies.len()).is_some() {
-            return Err(src.at(&b.name, format!("two bodies are named {name:?}")));
-        }
-        bodies.push(BodyDef {
-            name: name.clone(),
-            mass,
-            position,
-            velocity,
-        });
+        bodies.push(body);
     }
+    Ok((bodies, index))
+}
 
+/// One `[[body]]`: its name, a mass unless fixed, and vectors of the lesson's dimension.
+fn body(
+    src: &Source,
+    spanned: &Spanned<schema::Body>,
+    dimensions: usize,
+) -> Result<BodyDef, LessonError> {
+    let b = spanned.get_ref();
+    let name = b.name.get_ref();
+    check_name(src, &b.name)?;
+    let at = |what: &str| format!("body {name:?}: {what}");
+    let mass = match (&b.mass, b.fixed) {
+        (Some(m), false) => Some(src.positive(m, &at("mass"))?),
+        // A fixed body's mass is unused, but a wrong one is still an error.
+        (Some(m), true) => {
+            src.positive(m, &at("mass"))?;
+            None
+        }
+        (None, true) => None,
+        (None, false) => return Err(src.at(spanned, at("needs a mass (or fixed = true)"))),
+    };
+    let position = src.vector(&b.position, &at("position"), dimensions)?;
+    let velocity = match &b.velocity {
+        Some(v) => src.vector(v, &at("velocity"), dimensions)?,
+        None => [0.0; 3],
+    };
+    if b.fixed && velocity != [0.0; 3] {
+        return Err(src.at(
+            b.velocity.as_ref().unwrap_or(&b.position),
+            at("a fixed body cannot have a velocity"),
+        ));
+    }
+    Ok(BodyDef {
+        name: name.clone(),
+        mass,
+        position,
+        velocity,
+    })
+}
+
+/// `[[spring]]`: each between two different named bodies, its rest length by default their
+/// distance.
+fn springs(
+    src: &Source,
+    file: &[Spanned<schema::Spring>],
+    index: &Index,
+    bodies: &[BodyDef],
+) -> Result<Vec<SpringDef>, LessonError> {
     let mut springs = Vec::new();
-    for spanned in &file.spring {
+    for spanned in file {
         let s = spanned.get_ref();
         let ends = s.between.get_ref();
         let [a, b] = ends.as_slice() else {
@@ -232,7 +332,7 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
                 ),
             ));
         };
-        let (ia, ib) = (lookup(&src, &index, a)?, lookup(&src, &index, b)?);
+        let (ia, ib) = (lookup(src, index, a)?, lookup(src, index, b)?);
         if ia == ib {
             return Err(src.at(
                 &s.between,
@@ -257,70 +357,96 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
             damping,
         });
     }
+    Ok(springs)
+}
 
-    for spanned in &file.chain {
-        let c = spanned.get_ref();
-        let (from, to) = (lookup(&src, &index, &c.from)?, lookup(&src, &index, &c.to)?);
-        let label = format!("chain {:?}–{:?}", c.from.get_ref(), c.to.get_ref());
-        let count = match *c.count.get_ref() {
-            n @ 1.. => n as usize,
-            n => {
-                return Err(src.at(
-                    &c.count,
-                    format!("{label}: count must be at least 1 (it is {n})"),
-                ));
-            }
-        };
-        let mass = src.positive(&c.mass, &format!("{label}: mass"))?;
-        let stiffness = src.non_negative(Some(&c.stiffness), &format!("{label}: stiffness"))?;
-        let damping = src.non_negative(c.damping.as_ref(), &format!("{label}: damping"))?;
-        let (start, end) = (bodies[from].position, bodies[to].position);
-        let rest_length = distance(&start, &end) / (count + 1) as f64;
-        let mut previous = from;
-        for i in 1..=count {
-            let name = format!("{}-{}.{i}", c.from.get_ref(), c.to.get_ref());
-            let f = i as f64 / (count + 1) as f64;
-            let position = std::array::from_fn(|k| start[k] + (end[k] - start[k]) * f);
-            if index.insert(name.clone(), bodies.len()).is_some() {
-                return Err(src.at(
-                    spanned,
-                    format!("{label}: generated body {name:?} clashes with a body of that name"),
-                ));
-            }
-            bodies.push(BodyDef {
-                name,
-                mass: Some(mass),
-                position,
-                velocity: [0.0; 3],
-            });
-            springs.push(SpringDef {
-                a: previous,
-                b: bodies.len() - 1,
-                stiffness,
-                rest_length,
-                damping,
-            });
-            previous = bodies.len() - 1;
+/// One `[[chain]]`: `count` equal bodies evenly spaced from `from` to `to`, added to `bodies` and
+/// `index`, and the `count + 1` equal springs that join them, added to `springs`.
+fn chain(
+    src: &Source,
+    spanned: &Spanned<schema::Chain>,
+    index: &mut Index,
+    bodies: &mut Vec<BodyDef>,
+    springs: &mut Vec<SpringDef>,
+) -> Result<(), LessonError> {
+    let c = spanned.get_ref();
+    let (from, to) = (lookup(src, index, &c.from)?, lookup(src, index, &c.to)?);
+    let label = format!("chain {:?}–{:?}", c.from.get_ref(), c.to.get_ref());
+    let count = match *c.count.get_ref() {
+        n @ 1.. => n as usize,
+        n => {
+            return Err(src.at(
+                &c.count,
+                format!("{label}: count must be at least 1 (it is {n})"),
+            ));
         }
-        springs.push(SpringDef {
-            a: previous,
-            b: to,
-            stiffness,
-            rest_length,
-            damping,
+    };
+    let mass = src.positive(&c.mass, &format!("{label}: mass"))?;
+    let stiffness = src.non_negative(Some(&c.stiffness), &format!("{label}: stiffness"))?;
+    let damping = src.non_negative(c.damping.as_ref(), &format!("{label}: damping"))?;
+    let (start, end) = (bodies[from].position, bodies[to].position);
+    let rest_length = distance(&start, &end) / (count + 1) as f64;
+    let spring = |a, b| SpringDef {
+        a,
+        b,
+        stiffness,
+        rest_length,
+        damping,
+    };
+    let mut previous = from;
+    for i in 1..=count {
+        let name = format!("{}-{}.{i}", c.from.get_ref(), c.to.get_ref());
+        let f = i as f64 / (count + 1) as f64;
+        let position = std::array::from_fn(|k| start[k] + (end[k] - start[k]) * f);
+        if index.insert(name.clone(), bodies.len()).is_some() {
+            return Err(src.at(
+                spanned,
+                format!("{label}: generated body {name:?} clashes with a body of that name"),
+            ));
+        }
+        bodies.push(BodyDef {
+            name,
+            mass: Some(mass),
+            position,
+            velocity: [0.0; 3],
         });
+        springs.push(spring(previous, bodies.len() - 1));
+        previous = bodies.len() - 1;
     }
+    springs.push(spring(previous, to));
+    Ok(())
+}
 
-    if !bodies.iter().any(|b| b.mass.is_some()) {
-        return Err(src.at(
-            &file.sim,
+/// At least one body, declared or generated, that can move; checked once the chains are in.
+fn any_movable(
+    src: &Source,
+    bodies: &[BodyDef],
+    sim: &Spanned<schema::Sim>,
+) -> Result<(), LessonError> {
+    if bodies.iter().any(|b| b.mass.is_some()) {
+        Ok(())
+    } else {
+        Err(src.at(
+            sim,
             "the lesson needs at least one movable body (one with a mass and not fixed)",
-        ));
+        ))
     }
+}
 
-    let exact = match &sim.exact {
-        None => None,
-        Some(kind) => Some(fit(kind.get_ref(), &bodies, &springs, drag).map_err(|why| {
+/// `exact` of `[sim]`: the closed form asked for, if any, fitted to the finished scene.
+fn exact(
+    src: &Source,
+    kind: Option<&Spanned<ExactKind>>,
+    bodies: &[BodyDef],
+    springs: &[SpringDef],
+    drag: f64,
+) -> Result<Option<ExactFit>, LessonError> {
+    let Some(kind) = kind else {
+        return Ok(None);
+    };
+    fit(kind.get_ref(), bodies, springs, drag)
+        .map(Some)
+        .map_err(|why| {
             src.at(
                 kind,
                 format!(
@@ -328,25 +454,7 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
                     kind_name(kind.get_ref())
                 ),
             )
-        })?),
-    };
-
-    Ok(Lesson {
-        id: id.clone(),
-        title: meta.title.get_ref().clone(),
-        summary: meta.summary.get_ref().clone(),
-        text: meta.text.clone(),
-        origin: origin.to_owned(),
-        dimensions,
-        dt,
-        duration,
-        gravity,
-        drag,
-        view,
-        exact,
-        bodies,
-        springs,
-    })
+        })
 }
 
 fn check_name(src: &Source, name: &Spanned<String>) -> Result<(), LessonError> {
