@@ -15,7 +15,7 @@ fn main() {
 fn warmed_up(id: &str) -> App {
     let (lessons, current) = lessons_with(ruch::lesson::builtin(id));
     let mut app = App::new(lessons, current, Options::default(), (200, 60));
-    let steps = app.steps_per_run - 1;
+    let steps = app.steps_per_run() - 1;
     for _ in 0..steps {
         app.step();
     }

@@ -2,7 +2,7 @@
 //! `cargo bench --bench step`
 
 use divan::Bencher;
-use ruch::core::{Integrator, VerletStart};
+use ruch::core::Integrator;
 use ruch::run::Run;
 
 fn main() {
@@ -12,7 +12,7 @@ fn main() {
 const INTEGRATORS: [Integrator; 3] = [
     Integrator::Euler,
     Integrator::EulerCromer,
-    Integrator::Verlet(VerletStart::Taylor),
+    Integrator::VERLET,
 ];
 
 /// 100 steps of the damped benchmark chain; divan reports time per 100 steps, so divide by
@@ -30,18 +30,14 @@ fn chain_100_steps<const N: usize>(bencher: Bencher, integrator: Integrator) {
         });
 }
 
-/// The oscillator over 1000 periods at dt = 0.01: 628,319 Verlet steps.
+/// The oscillator (ω = 2 rad/s) over 1000 periods at dt = 0.01: 314,159 Verlet steps.
 #[divan::bench(sample_count = 20)]
 fn oscillator_1000_periods(bencher: Bencher) {
     let lesson = ruch::lesson::builtin("oscillator").unwrap();
     let steps = (1000.0 * std::f64::consts::TAU / 2.0 / 0.01).round() as u64;
     bencher.bench_local(|| {
-        let mut run = Run::new(
-            lesson.scene::<1>(),
-            &[Integrator::Verlet(VerletStart::Taylor)],
-            0.01,
-        )
-        .without_bookkeeping();
+        let mut run =
+            Run::new(lesson.scene::<1>(), &[Integrator::VERLET], 0.01).without_bookkeeping();
         for _ in 0..steps {
             run.step();
         }

@@ -10,6 +10,7 @@ mod stability;
 use std::fmt;
 use std::io;
 
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use crate::core::{Integrator, VerletStart};
@@ -78,8 +79,8 @@ pub struct RunArgs {
     /// A built-in lesson id or a path to a lesson file.
     pub lesson: String,
     /// Which integrator to run; `all` runs the three in lockstep.
-    #[arg(long, value_enum, default_value_t = IntegratorChoice::All)]
-    pub integrator: IntegratorChoice,
+    #[arg(long, default_value = "all", value_parser = method_choice())]
+    pub integrator: MethodChoice,
     /// Time step in seconds (default: the lesson's).
     #[arg(long, value_name = "S", value_parser = positive_seconds)]
     pub dt: Option<f64>,
@@ -105,7 +106,7 @@ pub struct RunArgs {
 
 #[derive(Debug, Default, Args)]
 pub struct TuiArgs {
-    /// A built-in lesson id or a path to a lesson file (default: the first built-in lesson).
+    /// A built-in lesson id or a path to a lesson file (default: the oscillator lesson).
     pub lesson: Option<String>,
     /// Draw with plain ASCII markers, for terminals without Braille.
     #[arg(long)]
@@ -128,21 +129,14 @@ pub struct SnapshotArgs {
     /// Panes to show, comma-separated.
     #[arg(
         long,
-        value_enum,
         value_delimiter = ',',
-        default_value = "euler,euler-cromer,verlet"
+        default_value = "euler,euler-cromer,verlet",
+        value_parser = method()
     )]
-    pub integrators: Vec<PaneChoice>,
+    pub integrators: Vec<Integrator>,
     /// Draw with plain ASCII markers.
     #[arg(long)]
     pub ascii: bool,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum PaneChoice {
-    Euler,
-    EulerCromer,
-    Verlet,
 }
 
 #[derive(Debug, Args)]
@@ -176,11 +170,11 @@ pub struct StabilityArgs {
     /// A built-in lesson id or a path to a lesson file.
     pub lesson: String,
     /// Which integrator; `all` measures the three.
-    #[arg(long, value_enum, default_value_t = IntegratorChoice::All)]
-    pub integrator: IntegratorChoice,
+    #[arg(long, default_value = "all", value_parser = method_choice())]
+    pub integrator: MethodChoice,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = BenchFormat::Text)]
-    pub format: BenchFormat,
+    #[arg(long, value_enum, default_value_t = TableFormat::Text)]
+    pub format: TableFormat,
 }
 
 #[derive(Debug, Args)]
@@ -192,18 +186,19 @@ pub struct BenchArgs {
     #[arg(long, value_name = "S", default_value_t = 10_000, value_parser = bench_steps)]
     pub steps: u64,
     /// Which integrator to run; `all` runs the three one after another.
-    #[arg(long, value_enum, default_value_t = IntegratorChoice::All)]
-    pub integrator: IntegratorChoice,
+    #[arg(long, default_value = "all", value_parser = method_choice())]
+    pub integrator: MethodChoice,
     /// Damping of each spring, along the spring.
     #[arg(long, value_name = "C", default_value_t = 0.5, allow_negative_numbers = true, value_parser = non_negative)]
     pub damping: f64,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = BenchFormat::Text)]
-    pub format: BenchFormat,
+    #[arg(long, value_enum, default_value_t = TableFormat::Text)]
+    pub format: TableFormat,
 }
 
+/// A table for people, or the same numbers as JSON (`bench` and `stability`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum BenchFormat {
+pub enum TableFormat {
     Text,
     Json,
 }
@@ -212,24 +207,44 @@ pub use crate::run::MAX_STEPS;
 /// The most steps before a snapshot: the app records every step, so this bounds its time.
 pub const MAX_SNAPSHOT_STEPS: u64 = 100_000_000;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum IntegratorChoice {
-    Euler,
-    EulerCromer,
-    Verlet,
+/// One method named on the command line, or `all` of them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MethodChoice {
+    One(Integrator),
     All,
 }
 
-impl IntegratorChoice {
+impl MethodChoice {
+    /// The chosen methods, Verlet started by `start`.
     pub fn integrators(self, start: VerletStart) -> Vec<Integrator> {
-        let all = Integrator::all(start);
         match self {
-            Self::Euler => vec![all[0]],
-            Self::EulerCromer => vec![all[1]],
-            Self::Verlet => vec![all[2]],
-            Self::All => all.to_vec(),
+            Self::One(integrator) => vec![integrator.starting(start)],
+            Self::All => Integrator::all(start).to_vec(),
         }
     }
+}
+
+/// The methods by their contract names: the list of methods is the list of names.
+fn method() -> impl TypedValueParser<Value = Integrator> {
+    let methods = Integrator::all(VerletStart::Taylor);
+    PossibleValuesParser::new(methods.map(Integrator::name)).map(move |name| {
+        *methods
+            .iter()
+            .find(|m| m.name() == name)
+            .expect("the parser admits only listed names")
+    })
+}
+
+/// A method by name, or `all`.
+fn method_choice() -> impl TypedValueParser<Value = MethodChoice> {
+    let methods = Integrator::all(VerletStart::Taylor);
+    let names = methods.map(Integrator::name).into_iter().chain(["all"]);
+    PossibleValuesParser::new(names).map(move |name| {
+        methods
+            .iter()
+            .find(|m| m.name() == name)
+            .map_or(MethodChoice::All, |&m| MethodChoice::One(m))
+    })
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

@@ -8,12 +8,13 @@ pub mod exact;
 pub mod forces;
 pub mod integrator;
 pub mod modes;
+pub mod random;
 pub mod state;
 
 pub use energy::{EnergySample, EnergyTrace};
 pub use exact::{Exact, Oscillator};
 pub use forces::{Chain, ForceTerm, Forces, Spring, SpringLaw, Tether};
-pub use integrator::{Integrator, VerletStart};
+pub use integrator::{DIVERGED_BEYOND, Integrator, Swatch, Verlet, VerletStart};
 pub use state::{Bodies, State};
 
 /// A position, velocity or force in `D` dimensions.

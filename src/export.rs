@@ -4,6 +4,7 @@ use std::io::{self, Write};
 
 use serde::Serialize;
 
+use crate::core::Integrator;
 use crate::run::Run;
 
 /// The exact CSV header; the column order is a public contract.
@@ -18,7 +19,7 @@ pub enum Format {
 /// One body of one integrator's state at one step; the energies are the whole system's.
 #[derive(Debug, Serialize)]
 struct Row<'a> {
-    integrator: &'static str,
+    integrator: Integrator,
     step: u64,
     t: f64,
     body: &'a str,
@@ -42,12 +43,12 @@ pub struct Header<'a> {
     pub steps: u64,
     pub every: u64,
     pub verlet_start: &'a str,
-    pub integrators: Vec<&'static str>,
+    pub integrators: Vec<Integrator>,
 }
 
 #[derive(Debug, Serialize)]
 struct Divergence {
-    integrator: &'static str,
+    integrator: Integrator,
     step: u64,
     t: f64,
 }
@@ -85,7 +86,7 @@ impl<W: Write> Exporter<W> {
             for (i, body) in run.scene.names.iter().enumerate() {
                 let (r, v) = (&state.position[i], &state.velocity[i]);
                 self.row(&Row {
-                    integrator: lane.integrator.name(),
+                    integrator: lane.integrator,
                     step: state.step,
                     t: energy.t,
                     body,
@@ -109,7 +110,7 @@ impl<W: Write> Exporter<W> {
             Format::Csv => writeln!(
                 self.out,
                 "{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                row.integrator,
+                row.integrator.name(),
                 row.step,
                 row.t,
                 csv_field(row.body),
@@ -142,7 +143,7 @@ impl<W: Write> Exporter<W> {
                 .iter()
                 .filter_map(|lane| {
                     lane.diverged_at.map(|step| Divergence {
-                        integrator: lane.integrator.name(),
+                        integrator: lane.integrator,
                         step,
                         t: run.time(step),
                     })

@@ -3,6 +3,7 @@
 
 mod builtin;
 mod schema;
+mod source;
 mod validate;
 
 use std::fmt;
@@ -10,8 +11,12 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::core::{Bodies, Exact, ForceTerm, Forces, Oscillator, Spring, SpringLaw, Vector};
+use crate::core::{
+    Bodies, Exact, ForceTerm, Forces, Integrator, Oscillator, Spring, SpringLaw, Vector,
+};
+use crate::run::Run;
 use crate::scene::Scene;
+use crate::simulation::{Simulated, Simulation};
 
 pub use builtin::{BUILTIN, builtin};
 
@@ -89,6 +94,23 @@ pub enum ExactFit {
     },
 }
 
+/// What the app changes in a lesson's scene without changing the lesson: it is applied where the
+/// lesson becomes a scene, so the lesson itself stays as written.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SceneOverride {
+    /// A damper value for one spring: (spring index, damping in N·s/m).
+    pub spring_damping: Option<(usize, f64)>,
+}
+
+/// Why a lesson has no critical damping to switch to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NoCriticalDamping {
+    /// Critical damping is defined here for a single oscillator only.
+    NotAnOscillator,
+    /// The drag alone already damps the oscillator critically or more.
+    DragSuffices,
+}
+
 /// What is wrong with a lesson, and where.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct LessonError {
@@ -161,6 +183,22 @@ impl Lesson {
         crate::run::steps_for(self.duration, self.dt).unwrap_or(crate::run::MAX_STEPS)
     }
 
+    /// The override that damps a single oscillator critically (ζ = 1): its spring's damper set to
+    /// c = 2√(k·m) − drag.
+    pub fn critical_damping(&self) -> Result<SceneOverride, NoCriticalDamping> {
+        let Some(ExactFit::Harmonic { body, spring }) = self.exact else {
+            return Err(NoCriticalDamping::NotAnOscillator);
+        };
+        let mass = self.bodies[body].mass.unwrap_or(1.0);
+        let critical = 2.0 * (self.springs[spring].stiffness * mass).sqrt();
+        if self.drag >= critical {
+            return Err(NoCriticalDamping::DragSuffices);
+        }
+        Ok(SceneOverride {
+            spring_damping: Some((spring, critical - self.drag)),
+        })
+    }
+
     /// Whether any force dissipates energy (drag or a spring damper).
     pub fn is_damped(&self) -> bool {
         self.drag > 0.0 || self.springs.iter().any(|s| s.damping > 0.0)
@@ -172,16 +210,24 @@ impl Lesson {
 
     /// The scene in `D` dimensions; `D` must be [`Lesson::dimensions`].
     pub fn scene<const D: usize>(&self) -> Scene<D> {
+        self.scene_with(SceneOverride::default())
+    }
+
+    /// The scene in `D` dimensions with `changes` applied.
+    pub fn scene_with<const D: usize>(&self, changes: SceneOverride) -> Scene<D> {
         assert_eq!(
             D, self.dimensions,
             "a lesson becomes a scene in its own dimension"
         );
+        let mut spring_defs = self.springs.clone();
+        if let Some((spring, damping)) = changes.spring_damping {
+            spring_defs[spring].damping = damping;
+        }
         let vector = |v: &[f64; 3]| Vector::<D>::from_fn(|i, _| v[i]);
         let bodies = Bodies::new(self.bodies.iter().map(|b| b.mass));
         let position: Vec<_> = self.bodies.iter().map(|b| vector(&b.position)).collect();
         let velocity: Vec<_> = self.bodies.iter().map(|b| vector(&b.velocity)).collect();
-        let springs = self
-            .springs
+        let springs = spring_defs
             .iter()
             .map(|s| Spring {
                 a: s.a,
@@ -207,7 +253,7 @@ impl Lesson {
                 fixed: (0..bodies.len()).map(|i| bodies.is_fixed(i)).collect(),
             },
             ExactFit::Harmonic { body, spring } => {
-                let s = &self.springs[spring];
+                let s = &spring_defs[spring];
                 let anchor = if s.a == body { s.b } else { s.a };
                 let mass = bodies.mass[body];
                 let equilibrium = position[anchor] + gravity * (mass / s.stiffness);
@@ -235,8 +281,8 @@ impl Lesson {
     }
 }
 
-/// Runs `$body` with `const $d: usize` bound to the lesson's dimension: the one place where the
-/// dimension stops being data and becomes a type.
+/// Runs `$body` with `const $d: usize` bound to the lesson's dimension: where the dimension stops
+/// being data and becomes a type (each caller that needs a typed scene says so here).
 #[macro_export]
 macro_rules! with_dimension {
     ($dimensions:expr, $d:ident => $body:expr) => {
@@ -255,4 +301,19 @@ macro_rules! with_dimension {
             }
         }
     };
+}
+
+/// The lesson's scene, with `changes`, under `integrators` at `dt`, its dimension hidden behind
+/// [`Simulation`].
+pub fn simulate(
+    lesson: &Lesson,
+    changes: SceneOverride,
+    integrators: &[Integrator],
+    dt: f64,
+) -> Box<dyn Simulation> {
+    with_dimension!(lesson.dimensions, D => Box::new(Simulated::new(Run::new(
+        lesson.scene_with::<D>(changes),
+        integrators,
+        dt
+    ))))
 }

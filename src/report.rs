@@ -7,7 +7,10 @@ pub mod sweep;
 
 use serde::Serialize;
 
-pub use sweep::{Progress, Timing, roundoff, sweep};
+use crate::core::Integrator;
+use crate::units;
+
+pub use sweep::{Progress, SweepError, Timing, roundoff, sweep};
 
 /// Position errors below this are roundoff: a method that exact has no order to fit.
 pub const ROUNDOFF: f64 = 1e-11;
@@ -19,7 +22,7 @@ pub const VERDICT_ENERGY_ERROR: f64 = 1e-3;
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Row {
     pub lesson: String,
-    pub integrator: &'static str,
+    pub integrator: Integrator,
     pub dt: f64,
     pub steps: u64,
     /// The fastest of several timed runs, without energy bookkeeping.
@@ -48,7 +51,7 @@ impl std::fmt::Display for Reference {
             Self::Verlet { dt } => write!(
                 f,
                 "a Verlet run at dt = {} s (1/64 of the finest step)",
-                format::number(*dt)
+                units::number(*dt)
             ),
         }
     }
@@ -58,7 +61,7 @@ impl std::fmt::Display for Reference {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Order {
     pub lesson: String,
-    pub integrator: &'static str,
+    pub integrator: Integrator,
     /// Least-squares slope of log(position error) against log(dt) over the rows that did not diverge.
     pub order: Option<f64>,
     pub max_stable_dt: Option<f64>,
@@ -103,11 +106,16 @@ pub fn observed_order(points: &[(f64, f64)]) -> Option<f64> {
     Some(sxy / sxx)
 }
 
+/// The methods that have rows, in the order their rows come.
+fn methods(rows: &[Row]) -> Vec<Integrator> {
+    let mut methods: Vec<Integrator> = rows.iter().map(|r| r.integrator).collect();
+    methods.dedup();
+    methods
+}
+
 /// Orders and stable limits of each integrator that has rows.
 pub fn orders(lesson: &str, rows: &[Row]) -> Vec<Order> {
-    let mut names: Vec<&'static str> = rows.iter().map(|r| r.integrator).collect();
-    names.dedup();
-    names
+    methods(rows)
         .into_iter()
         .map(|integrator| {
             let stable: Vec<&Row> = rows
@@ -136,14 +144,12 @@ pub fn orders(lesson: &str, rows: &[Row]) -> Vec<Order> {
 
 /// "for energy error ≤ 1e-3 over 20 s, Verlet needs 0.8 ms, Euler-Cromer 2.9 ms, Euler: not
 /// reached before it diverged" — computed from the rows, fastest first.
-pub fn verdict(duration: f64, rows: &[Row], labels: &[(&'static str, &'static str)]) -> String {
+pub fn verdict(duration: f64, rows: &[Row]) -> String {
     let mut reached = Vec::new();
     let mut missed = Vec::new();
-    for &(name, label) in labels {
-        let own: Vec<&Row> = rows.iter().filter(|r| r.integrator == name).collect();
-        if own.is_empty() {
-            continue;
-        }
+    for integrator in methods(rows) {
+        let label = integrator.label();
+        let own: Vec<&Row> = rows.iter().filter(|r| r.integrator == integrator).collect();
         let best = own
             .iter()
             .filter(|r| !r.diverged && r.energy_error.is_some_and(|e| e <= VERDICT_ENERGY_ERROR))
@@ -158,20 +164,20 @@ pub fn verdict(duration: f64, rows: &[Row], labels: &[(&'static str, &'static st
         match (best, first_diverged) {
             (Some(seconds), _) => reached.push((
                 seconds,
-                format!("{label} needs {}", format::duration(seconds)),
+                format!("{label} needs {}", units::duration(seconds)),
             )),
             (None, Some(dt)) if dt == finest => missed.push(format!(
                 "{label}: diverged at every dt down to {} s",
-                format::number(finest)
+                units::number(finest)
             )),
             (None, Some(dt)) => missed.push(format!(
                 "{label}: not reached down to dt = {} s, diverged from dt = {} s",
-                format::number(finest),
-                format::number(dt)
+                units::number(finest),
+                units::number(dt)
             )),
             (None, None) => missed.push(format!(
                 "{label}: not reached down to dt = {} s",
-                format::number(finest)
+                units::number(finest)
             )),
         }
     }
@@ -179,7 +185,7 @@ pub fn verdict(duration: f64, rows: &[Row], labels: &[(&'static str, &'static st
     let parts: Vec<String> = reached.into_iter().map(|(_, s)| s).chain(missed).collect();
     format!(
         "for energy error ≤ {VERDICT_ENERGY_ERROR:e} over {} s, {}",
-        format::number(duration),
+        units::number(duration),
         parts.join(", ")
     )
 }
@@ -199,7 +205,7 @@ mod tests {
     }
 
     fn row(
-        integrator: &'static str,
+        integrator: Integrator,
         dt: f64,
         seconds: f64,
         energy_error: f64,
@@ -221,24 +227,19 @@ mod tests {
     #[test]
     fn the_verdict_is_computed_from_the_rows() {
         let rows = [
-            row("verlet", 0.1, 0.0008, 1e-4, false),
-            row("verlet", 0.2, 0.0004, 5e-3, false),
-            row("euler-cromer", 0.05, 0.0029, 9e-4, false),
-            row("euler", 0.1, 0.001, 2.0, true),
-            row("euler", 0.05, 0.002, 0.5, false),
-        ];
-        let labels = [
-            ("euler", "Euler"),
-            ("euler-cromer", "Euler-Cromer"),
-            ("verlet", "Verlet"),
+            row(Integrator::Euler, 0.1, 0.001, 2.0, true),
+            row(Integrator::Euler, 0.05, 0.002, 0.5, false),
+            row(Integrator::EulerCromer, 0.05, 0.0029, 9e-4, false),
+            row(Integrator::VERLET, 0.1, 0.0008, 1e-4, false),
+            row(Integrator::VERLET, 0.2, 0.0004, 5e-3, false),
         ];
         assert_eq!(
-            verdict(20.0, &rows, &labels),
+            verdict(20.0, &rows),
             "for energy error ≤ 1e-3 over 20 s, Verlet needs 800 µs, Euler-Cromer needs 2.9 ms, \
              Euler: not reached down to dt = 0.05 s, diverged from dt = 0.1 s"
         );
         let orders = orders("l", &rows);
-        assert_eq!(orders[0].max_stable_dt, Some(0.2));
-        assert_eq!(orders[2].max_stable_dt, Some(0.05));
+        assert_eq!(orders[2].max_stable_dt, Some(0.2));
+        assert_eq!(orders[0].max_stable_dt, Some(0.05));
     }
 }

@@ -26,18 +26,7 @@ impl<const D: usize> Scene<D> {
     /// height of zero potential): every body's kinetic energy and its weight lifted across the
     /// scene, plus every spring stretched by its own length.
     pub fn energy_scale(&self) -> f64 {
-        let (lo, hi) = self.position.iter().fold(
-            (
-                Vector::<D>::repeat(f64::INFINITY),
-                Vector::<D>::repeat(f64::NEG_INFINITY),
-            ),
-            |(lo, hi), r| (lo.inf(r), hi.sup(r)),
-        );
-        let size = if self.is_empty() {
-            0.0
-        } else {
-            (hi - lo).norm()
-        };
+        let size = self.size();
         let gravity = self.forces.terms().iter().find_map(|t| match t {
             crate::core::ForceTerm::Gravity(g) => Some(g.norm()),
             _ => None,
@@ -61,6 +50,21 @@ impl<const D: usize> Scene<D> {
             })
             .sum();
         bodies + springs
+    }
+
+    /// The diagonal of the box around the initial positions; 0 for an empty scene.
+    pub fn size(&self) -> f64 {
+        if self.is_empty() {
+            return 0.0;
+        }
+        let (lo, hi) = self.position.iter().fold(
+            (
+                Vector::<D>::repeat(f64::INFINITY),
+                Vector::<D>::repeat(f64::NEG_INFINITY),
+            ),
+            |(lo, hi), r| (lo.inf(r), hi.sup(r)),
+        );
+        (hi - lo).norm()
     }
 
     /// ω_max of the springs about the initial state (see [`modes`](crate::core::modes)).

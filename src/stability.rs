@@ -4,6 +4,7 @@
 //! Near a limit the growth can be as slow as 1.0001 per step, so "bounded" is judged from the
 //! growth of the kinetic-energy envelope over many steps, not from overflow.
 
+use crate::core::random::Lcg;
 use crate::core::{Integrator, Vector};
 use crate::lesson::{ExactFit, Lesson};
 use crate::run::Run;
@@ -79,22 +80,10 @@ pub fn limits(lesson: &Lesson, integrators: &[Integrator], criterion: Criterion)
 /// The scene with every movable body nudged by 1e-4 of the scene's size in a fixed pseudo-random
 /// direction, so that no mode, the unstable one least of all, starts at zero.
 pub fn perturbed<const D: usize>(mut scene: Scene<D>) -> Scene<D> {
-    let (lo, hi) = scene.position.iter().fold(
-        (
-            Vector::<D>::repeat(f64::INFINITY),
-            Vector::<D>::repeat(f64::NEG_INFINITY),
-        ),
-        |(lo, hi), r| (lo.inf(r), hi.sup(r)),
-    );
-    let size = (hi - lo).norm().max(1.0);
-    let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+    let size = scene.size().max(1.0);
+    let mut random = Lcg::new(0x9e37_79b9_7f4a_7c15);
     for (i, r) in scene.position.iter_mut().enumerate() {
-        let nudge = Vector::<D>::from_fn(|_, _| {
-            seed = seed
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        });
+        let nudge = Vector::<D>::from_fn(|_, _| random.centred());
         if !scene.bodies.is_fixed(i) {
             *r += nudge * (1e-4 * size);
         }

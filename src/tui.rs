@@ -1,12 +1,17 @@
 //! The terminal app: one lesson under the three integrators, side by side, live.
 //!
-//! [`app`] holds the state and changes it (`update` for input, `tick` for time), [`input`] maps
-//! keys to actions, [`view`] draws; this module owns the terminal and the frame loop.
+//! Data flows one way: [`input`] maps a terminal event to an [`Action`](input::Action),
+//! [`update`] applies it to the [`app`] state (and advances time), and [`view`] draws the state,
+//! with [`layout`] and [`camera`] as pure geometry. This module owns the terminal and the frame
+//! loop.
 
 pub mod app;
+pub mod camera;
 pub mod history;
 pub mod input;
+pub mod layout;
 pub mod report;
+pub mod update;
 pub mod view;
 
 use std::io::{self, Stdout};

@@ -517,9 +517,17 @@ fn run_compensated_changes_only_verlet() {
             .to_owned()
     };
     assert_eq!(last(&plain, "euler"), last(&compensated, "euler"));
-    assert_ne!(
+    assert!(
+        !compensated.lines().any(|l| l.starts_with("verlet,")),
+        "the compensated method has its own name"
+    );
+    let (plain, compensated) = (
         last(&plain, "verlet"),
-        last(&compensated, "verlet"),
+        last(&compensated, "verlet-compensated"),
+    );
+    assert_ne!(
+        plain.split_once(',').unwrap().1,
+        compensated.split_once(',').unwrap().1,
         "the compensated sums round differently"
     );
 }

@@ -8,7 +8,7 @@
 use proptest::prelude::*;
 use ruch::core::{Integrator, VerletStart};
 use ruch::lesson::Lesson;
-use ruch::run::simulate;
+use ruch::lesson::{SceneOverride, simulate};
 use ruch::tui::{App, Options, lessons_with, render_text};
 
 /// Whatever the lesson, nothing panics: it is refused with a located error, or it runs and draws.
@@ -23,7 +23,12 @@ fn survives(text: &str, origin: &str) {
     if lesson.bodies.len() > 2_000 {
         return; // big but valid: the hard-case tests run a million bodies
     }
-    let mut sim = simulate(&lesson, &Integrator::all(VerletStart::Taylor), lesson.dt);
+    let mut sim = simulate(
+        &lesson,
+        SceneOverride::default(),
+        &Integrator::all(VerletStart::Taylor),
+        lesson.dt,
+    );
     for _ in 0..50 {
         sim.step();
     }
@@ -34,8 +39,7 @@ fn survives(text: &str, origin: &str) {
         steps: 200,
         ratio: 10.0,
     };
-    for limit in ruch::stability::limits(&lesson, &[Integrator::Verlet(VerletStart::Taylor)], quick)
-    {
+    for limit in ruch::stability::limits(&lesson, &[Integrator::VERLET], quick) {
         assert!(limit.max_stable_dt.is_none_or(|dt| dt >= 0.0));
     }
     let (lessons, current) = lessons_with(Some(lesson));

@@ -11,7 +11,7 @@ use ruch::stability::{Criterion, is_bounded, limits, oscillator_limit, perturbed
 
 const EULER: Integrator = Integrator::Euler;
 const CROMER: Integrator = Integrator::EulerCromer;
-const VERLET: Integrator = Integrator::Verlet(VerletStart::Taylor);
+const VERLET: Integrator = Integrator::VERLET;
 
 /// N = 10 equal masses on 11 equal linear springs between two fixed ends, in 1-D.
 fn chain10() -> ruch::lesson::Lesson {

@@ -3,14 +3,17 @@
 mod common;
 
 use common::{lesson, oscillator, run_1d};
-use ruch::core::{EnergySample, Integrator, Vector, VerletStart};
+use ruch::core::{EnergySample, Integrator, Vector, Verlet, VerletStart};
 use ruch::report::observed_order;
 use ruch::run::Run;
 
 const EULER: Integrator = Integrator::Euler;
 const CROMER: Integrator = Integrator::EulerCromer;
-const VERLET: Integrator = Integrator::Verlet(VerletStart::Taylor);
-const VERLET_EULER_START: Integrator = Integrator::Verlet(VerletStart::Euler);
+const VERLET: Integrator = Integrator::VERLET;
+const VERLET_EULER_START: Integrator = Integrator::Verlet(Verlet {
+    start: VerletStart::Euler,
+    compensated: false,
+});
 
 fn free_fall_run(integrators: &[Integrator], dt: f64, steps: u64) -> Run<2> {
     let lesson = lesson(
@@ -305,10 +308,12 @@ fn compensated_verlet_keeps_the_order_at_tiny_dt() {
     let (omega, dt, steps) = (2.0_f64, 1e-7, 10_000_000_u64);
     let lesson = oscillator(1.0, omega * omega, 0.0, 1.0, 0.0);
     let error = |compensated: bool| {
-        let mut run = Run::new(lesson.scene::<1>(), &[VERLET], dt);
-        if compensated {
-            run = run.compensated();
-        }
+        let verlet = if compensated {
+            VERLET.compensated()
+        } else {
+            VERLET
+        };
+        let mut run = Run::new(lesson.scene::<1>(), &[verlet], dt);
         for _ in 0..steps {
             run.step();
         }

@@ -1,12 +1,13 @@
 //! The report's numbers: orders, stable limits and formats, from sweeps measured without the
 //! timing repeats (time is measured in reports, never asserted in tests).
 
-use ruch::lesson::builtin;
+use ruch::lesson::{SceneOverride, builtin};
 use ruch::report::{self, LessonReport, ROUNDOFF, Reference, Timing, format};
 
 fn sweep(id: &str, duration: Option<f64>) -> LessonReport {
     report::sweep(
         &builtin(id).unwrap(),
+        SceneOverride::default(),
         duration,
         Timing { min_seconds: 0.0 },
         &mut |_| true,
@@ -18,7 +19,7 @@ fn order(report: &LessonReport, integrator: &str) -> Option<f64> {
     report
         .orders
         .iter()
-        .find(|o| o.integrator == integrator)
+        .find(|o| o.integrator.name() == integrator)
         .unwrap()
         .order
 }
@@ -30,7 +31,7 @@ fn oscillator_orders_and_energy_bound() {
     assert_eq!(
         r.rows
             .iter()
-            .filter(|row| row.integrator == "verlet")
+            .filter(|row| row.integrator.name() == "verlet")
             .count(),
         8
     );
@@ -42,7 +43,7 @@ fn oscillator_orders_and_energy_bound() {
     let top = r
         .rows
         .iter()
-        .find(|row| row.integrator == "verlet")
+        .find(|row| row.integrator.name() == "verlet")
         .unwrap();
     let bound = (2.0 * top.dt).powi(2) / 4.0;
     let e = top.energy_error.unwrap();
@@ -51,7 +52,7 @@ fn oscillator_orders_and_energy_bound() {
     let euler: Vec<_> = r
         .rows
         .iter()
-        .filter(|row| row.integrator == "euler")
+        .filter(|row| row.integrator.name() == "euler")
         .collect();
     assert!(euler[0].diverged && euler[1..].iter().all(|row| !row.diverged));
     assert!(
@@ -69,7 +70,7 @@ fn verlet_is_exact_on_free_fall() {
     assert!(
         r.rows
             .iter()
-            .filter(|row| row.integrator == "verlet")
+            .filter(|row| row.integrator.name() == "verlet")
             .all(|row| row.position_error.unwrap() <= ROUNDOFF)
     );
     assert!((order(&r, "euler").unwrap() - 1.0).abs() < 0.02);
@@ -85,13 +86,21 @@ fn the_chain_is_measured_against_a_fine_verlet_run() {
         .fold(f64::INFINITY, f64::min);
     assert_eq!(r.reference, Reference::Verlet { dt: finest / 64.0 });
     // Damped explicit Euler is stable only for dt ≤ c/k = 0.5 ms on the chain's fast modes.
-    let euler = r.orders.iter().find(|o| o.integrator == "euler").unwrap();
+    let euler = r
+        .orders
+        .iter()
+        .find(|o| o.integrator.name() == "euler")
+        .unwrap();
     assert!(
         euler.max_stable_dt.unwrap() < 5e-4,
         "{:?}",
         euler.max_stable_dt
     );
-    let verlet = r.orders.iter().find(|o| o.integrator == "verlet").unwrap();
+    let verlet = r
+        .orders
+        .iter()
+        .find(|o| o.integrator.name() == "verlet")
+        .unwrap();
     assert_eq!(verlet.max_stable_dt, Some(0.005));
     assert!(
         (verlet.order.unwrap() - 2.0).abs() < 0.15,
@@ -148,7 +157,7 @@ fn the_tiny_dt_sweep_shows_what_compensation_buys() {
     let finest: Vec<_> = rows.iter().filter(|r| r.dt < 2e-7).collect();
     let (plain, compensated) = (finest[0], finest[1]);
     assert_eq!(
-        (plain.integrator, compensated.integrator),
+        (plain.integrator.name(), compensated.integrator.name()),
         ("verlet", "verlet-compensated")
     );
     let (p, c) = (

@@ -9,7 +9,6 @@ use ratatui::backend::TestBackend;
 use ratatui::crossterm::event::{
     Event, KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
-use ruch::tui::view::{self, Screen, canvas_bounds, project};
 use ruch::tui::{App, Options, buffer_text, lessons_with};
 
 fn app_for(lesson: &str, options: Options, size: (u16, u16)) -> App {
@@ -24,7 +23,7 @@ fn app(lesson: &str) -> App {
 
 /// The frame as the terminal would show it.
 fn frame(app: &App) -> String {
-    let mut terminal = Terminal::new(TestBackend::new(app.size.0, app.size.1)).unwrap();
+    let mut terminal = Terminal::new(TestBackend::new(app.size().0, app.size().1)).unwrap();
     terminal.draw(|f| f.render_widget(app, f.area())).unwrap();
     buffer_text(terminal.backend().buffer())
 }
@@ -84,31 +83,32 @@ fn builtin_lessons_after_a_few_seconds() {
 fn critical_damping_with_c() {
     let mut app = app("damped-oscillator");
     press(&mut app, "c");
-    let spring = &app.lesson().springs[0];
-    assert_eq!(spring.damping, 4.0, "c = 2√(k·m) for k = 4, m = 1");
-    assert!(
-        app.message
-            .as_deref()
-            .unwrap()
-            .starts_with("critical damping")
+    assert_eq!(
+        app.critical_damping(),
+        Some(4.0),
+        "c = 2√(k·m) for k = 4, m = 1"
     );
+    assert_eq!(
+        app.lesson().springs[0].damping,
+        0.2,
+        "the lesson itself is not changed"
+    );
+    assert!(app.message().unwrap().starts_with("critical damping"));
     advance(&mut app, 10.0);
     insta::assert_snapshot!(frame(&app));
     press(&mut app, "c");
     assert_eq!(
-        app.lesson().springs[0].damping,
-        0.2,
+        app.critical_damping(),
+        None,
         "c again restores the lesson's damping"
+    );
+    assert_eq!(
+        app.message(),
+        Some("the lesson's damping: c = 0.2 N·s/m; the run restarted")
     );
     let mut other = app_for("spring-chain", Options::default(), (120, 40));
     press(&mut other, "c");
-    assert!(
-        other
-            .message
-            .as_deref()
-            .unwrap()
-            .contains("single oscillator")
-    );
+    assert!(other.message().unwrap().contains("single oscillator"));
 }
 
 #[test]
@@ -118,7 +118,7 @@ fn help_overlay() {
     insta::assert_snapshot!(frame(&app));
     app.update(&key(KeyCode::Esc));
     assert!(
-        app.overlay.is_none() && !app.quit,
+        app.overlay().is_none() && !app.quit(),
         "Esc closes the overlay first"
     );
 }
@@ -179,8 +179,8 @@ fn stiff_app() -> App {
 fn euler_diverges_and_the_other_panes_go_on() {
     let mut app = stiff_app();
     advance(&mut app, 100.0);
-    assert!(app.sim.diverged_at(0).is_some());
-    assert!(app.sim.diverged_at(1).is_none() && app.sim.diverged_at(2).is_none());
+    assert!(app.sim().diverged_at(0).is_some());
+    assert!(app.sim().diverged_at(1).is_none() && app.sim().diverged_at(2).is_none());
     insta::assert_snapshot!(frame(&app));
 }
 
@@ -208,14 +208,14 @@ fn a_key_sequence_pause_step_toggle_and_dt() {
     let mut app = app("oscillator");
     advance(&mut app, 1.0);
     press(&mut app, " ");
-    assert!(app.paused);
+    assert!(app.paused());
     press(&mut app, "...");
-    assert_eq!(app.steps, 23);
+    assert_eq!(app.steps(), 23);
     press(&mut app, "1");
-    assert_eq!(app.panes, [false, true, true]);
+    assert_eq!(app.panes(), [false, true, true]);
     press(&mut app, "+");
     assert_eq!(
-        (app.dt(), app.steps),
+        (app.dt(), app.steps()),
         (0.1, 0),
         "doubling dt restarts the run"
     );
@@ -227,8 +227,8 @@ fn a_key_sequence_pause_step_toggle_and_dt() {
 fn at_least_one_pane_stays_on() {
     let mut app = app("oscillator");
     press(&mut app, "123");
-    assert_eq!(app.panes, [false, false, true]);
-    assert_eq!(app.message.as_deref(), Some("at least one pane stays on"));
+    assert_eq!(app.panes(), [false, false, true]);
+    assert_eq!(app.message(), Some("at least one pane stays on"));
 }
 
 #[test]
@@ -289,66 +289,68 @@ fn a_three_dimensional_scene_turns_with_the_arrows() {
     insta::assert_snapshot!(after);
 }
 
-/// The cell where a body of a lane is drawn.
-fn cell_of(app: &App, lane: usize, body: usize) -> (u16, u16) {
-    let screen = Screen::layout(app);
-    let &(_, outer) = screen.panes.iter().find(|(l, _)| *l == lane).unwrap();
-    let canvas = view::PaneRects::new(outer).canvas;
-    let (xb, yb) = canvas_bounds(app, canvas);
-    let (r, v) = app.sim.body(lane, body);
-    let (x, y) = project(app, r, v, app.time());
-    let column = canvas.x as f64 + (x - xb[0]) / (xb[1] - xb[0]) * canvas.width as f64;
-    let row = canvas.y as f64 + (yb[1] - y) / (yb[1] - yb[0]) * canvas.height as f64;
-    (column as u16, row as u16)
+/// A cell of a lane's canvas where the rendered frame shows a movable body (●), the one nearest
+/// the canvas's middle column: found on the screen, not by the app's own projection.
+fn drawn_body(app: &App, lane: usize) -> (u16, u16) {
+    let canvas = app.screen().pane(lane).unwrap().canvas;
+    let middle = canvas.x + canvas.width / 2;
+    let text = frame(app);
+    let rows: Vec<Vec<char>> = text.lines().map(|l| l.chars().collect()).collect();
+    (canvas.y..canvas.bottom())
+        .flat_map(|row| (canvas.x..canvas.right()).map(move |column| (column, row)))
+        .filter(|&(column, row)| rows[row as usize][column as usize] == '●')
+        .min_by_key(|&(column, _)| column.abs_diff(middle))
+        .expect("the canvas shows the beads")
 }
 
 #[test]
 fn the_mouse_drags_a_body_in_every_pane() {
     let mut app = app("spring-chain");
-    let (column, row) = cell_of(&app, 2, 12);
+    let (column, row) = drawn_body(&app, 2);
     app.update(&mouse(MouseEventKind::Down(MouseButton::Left), column, row));
-    let grab = app.grab.expect("pressing on a bead grabs it");
+    let grab = app.grab().expect("pressing on a bead grabs it");
     assert_eq!(grab.lane, 2);
+    assert!(!app.sim().is_fixed(grab.body), "a bead, not an anchor");
     app.update(&mouse(
         MouseEventKind::Drag(MouseButton::Left),
         column,
         row.saturating_sub(6),
     ));
-    let target = app.grab.unwrap().target;
+    let target = app.grab().unwrap().target;
     assert!(
         target[1] > grab.target[1] + 1.0,
         "dragging up moves the target up"
     );
     advance(&mut app, 1.0);
     for lane in 1..3 {
-        let (r, _) = app.sim.body(lane, grab.body);
+        let (r, _) = app.sim().body(lane, grab.body);
         assert!(
             (r[1] - target[1]).abs() < 0.5,
             "lane {lane}: the bead follows the cursor ({r:?} vs {target:?})"
         );
     }
     app.update(&mouse(MouseEventKind::Up(MouseButton::Left), column, row));
-    assert!(app.grab.is_none());
+    assert!(app.grab().is_none());
 }
 
 #[test]
 fn pressing_on_empty_space_grabs_nothing() {
     let mut app = app("spring-chain");
     app.update(&mouse(MouseEventKind::Down(MouseButton::Left), 0, 0));
-    assert!(app.grab.is_none());
+    assert!(app.grab().is_none());
 }
 
 #[test]
 fn time_only_advances_while_running() {
     let mut app = app("oscillator");
     app.tick(std::time::Duration::from_millis(50));
-    assert_eq!(app.steps, 1);
+    assert_eq!(app.steps(), 1);
     press(&mut app, " ");
     app.tick(std::time::Duration::from_secs(10));
-    assert_eq!(app.steps, 1, "paused, time stands still");
+    assert_eq!(app.steps(), 1, "paused, time stands still");
     press(&mut app, " ");
     app.tick(std::time::Duration::from_secs(10));
-    assert_eq!(app.steps, 3, "a stall of 10 s simulates at most 0.1 s");
+    assert_eq!(app.steps(), 3, "a stall of 10 s simulates at most 0.1 s");
 }
 
 #[test]
@@ -357,8 +359,8 @@ fn the_run_pauses_at_the_end_of_the_lesson() {
     for _ in 0..100 {
         app.tick(std::time::Duration::from_millis(100));
     }
-    assert!(app.paused);
-    assert_eq!(app.steps, 24);
+    assert!(app.paused());
+    assert_eq!(app.steps(), 24);
 }
 
 #[test]
@@ -370,7 +372,7 @@ fn quitting_keys() {
     ] {
         let mut app = app("oscillator");
         app.update(&event);
-        assert!(app.quit, "{event:?}");
+        assert!(app.quit(), "{event:?}");
     }
 }
 
@@ -419,15 +421,15 @@ proptest! {
         let id = ["free-fall", "oscillator", "spring-chain"][lesson];
         let mut app = app(id);
         for (event, millis) in events {
-            let (time, generation) = (app.time(), app.generation);
+            let (time, generation) = (app.time(), app.generation());
             app.update(&event);
             app.tick(std::time::Duration::from_millis(millis));
-            prop_assert!(app.panes.contains(&true));
+            prop_assert!(app.panes().contains(&true));
             prop_assert!(app.dt() > 0.0 && app.dt().is_finite());
-            prop_assert!(app.time() >= time || app.generation > generation, "t went back without a reset");
+            prop_assert!(app.time() >= time || app.generation() > generation, "t went back without a reset");
             let text = frame(&app);
-            prop_assert_eq!(text.lines().count(), app.size.1 as usize);
-            if app.quit {
+            prop_assert_eq!(text.lines().count(), app.size().1 as usize);
+            if app.quit() {
                 break;
             }
         }
@@ -438,26 +440,32 @@ proptest! {
 fn b_opens_the_report_and_the_app_goes_on() {
     let mut app = app("free-fall");
     press(&mut app, "b");
-    assert_eq!(app.overlay, Some(ruch::tui::app::Overlay::Report));
-    let job = app.report.as_ref().expect("a report is being measured");
-    assert_eq!(job.lesson, app.current);
-    app.paused = true;
-    assert!(
-        !app.is_idle(),
-        "paused, the app still wakes for the report's progress"
-    );
+    assert_eq!(app.overlay(), Some(ruch::tui::app::Overlay::Report));
+    let job = app.report().expect("a report is being measured");
+    assert_eq!(job.lesson, app.current());
     let text = frame(&app);
     assert!(text.contains("speed against error: Free fall"), "{text}");
     app.update(&key(KeyCode::Esc));
-    assert!(app.overlay.is_none() && !app.quit);
-    while app.report.as_ref().unwrap().progress.done == 0 {
+    assert!(app.overlay().is_none() && !app.quit());
+    press(&mut app, " ");
+    assert!(
+        app.paused() && !app.is_idle(),
+        "paused, the app still wakes for the report's progress"
+    );
+    // The first row takes a fraction of a second; a minute means the thread is stuck.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    while app.report().unwrap().progress.done == 0 {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "no report row within a minute"
+        );
         std::thread::sleep(std::time::Duration::from_millis(20));
         app.tick(std::time::Duration::ZERO);
     }
     press(&mut app, "b");
     app.tick(std::time::Duration::ZERO);
     assert!(
-        app.report.as_ref().unwrap().progress.done > 0,
+        app.report().unwrap().progress.done > 0,
         "the same report goes on, not a new one"
     );
 }
@@ -465,8 +473,13 @@ fn b_opens_the_report_and_the_app_goes_on() {
 #[test]
 fn switching_lessons_restores_the_damping_c_changed() {
     let mut app = app("damped-oscillator");
-    let index = app.current;
     press(&mut app, "c");
     app.update(&key(KeyCode::Tab));
-    assert_eq!(app.lessons[index].springs[0].damping, 0.2);
+    assert_eq!(app.critical_damping(), None);
+    app.update(&key(KeyCode::BackTab));
+    assert_eq!(
+        (app.lesson().id.as_str(), app.critical_damping()),
+        ("damped-oscillator", None),
+        "back on the lesson, its own damping runs"
+    );
 }

@@ -4,40 +4,40 @@ use std::io::Write;
 
 use serde::Serialize;
 
-use super::{BenchArgs, BenchFormat, Error};
+use super::{BenchArgs, Error, TableFormat};
 use crate::bench::measure;
-use crate::core::VerletStart;
+use crate::core::{Integrator, VerletStart};
 
 #[derive(Serialize)]
 struct Report {
     bodies: usize,
     steps: u64,
-    results: Vec<Result>,
+    results: Vec<Timing>,
 }
 
 #[derive(Serialize)]
-struct Result {
-    integrator: &'static str,
+struct Timing {
+    integrator: Integrator,
     ns_per_body_step: f64,
     checksum: f64,
 }
 
-pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> std::result::Result<(), Error> {
-    let results: Vec<Result> = args
+pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error> {
+    let results: Vec<Timing> = args
         .integrator
         .integrators(VerletStart::Taylor)
         .into_iter()
         .map(|integrator| {
             let m = measure(args.bodies, args.steps, args.damping, integrator);
-            Result {
-                integrator: integrator.name(),
+            Timing {
+                integrator,
                 ns_per_body_step: m.ns_per_body_step,
                 checksum: m.checksum,
             }
         })
         .collect();
     match args.format {
-        BenchFormat::Json => {
+        TableFormat::Json => {
             let report = Report {
                 bodies: args.bodies,
                 steps: args.steps,
@@ -49,7 +49,7 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> std::result::Resu
                 serde_json::to_string(&report).map_err(std::io::Error::from)?
             )?;
         }
-        BenchFormat::Text => {
+        TableFormat::Text => {
             writeln!(
                 out,
                 "chain of {} bodies, {} steps of dt = {} s, damping {}",
@@ -67,7 +67,9 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> std::result::Resu
                 writeln!(
                     out,
                     "{:<14}{:>18.3}  {}",
-                    r.integrator, r.ns_per_body_step, r.checksum
+                    r.integrator.name(),
+                    r.ns_per_body_step,
+                    r.checksum
                 )?;
             }
         }

@@ -5,7 +5,7 @@ use std::io::{IsTerminal, Write};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::{Error, ReportArgs, ReportFormat};
-use crate::lesson::{BUILTIN, Lesson};
+use crate::lesson::{BUILTIN, Lesson, SceneOverride};
 use crate::report::{self, format};
 
 pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Error> {
@@ -41,12 +41,17 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
         .iter()
         .map(|lesson| {
             bar.set_prefix(lesson.id.clone());
-            let mut report =
-                report::sweep(lesson, args.duration, report::Timing::default(), &mut |p| {
+            let mut report = report::sweep(
+                lesson,
+                SceneOverride::default(),
+                args.duration,
+                report::Timing::default(),
+                &mut |p| {
                     bar.set_length(p.total as u64);
                     bar.set_position(p.done as u64);
                     true
-                })?;
+                },
+            )?;
             if args.compensated {
                 bar.set_prefix(format!("{} tiny dt", lesson.id));
                 report.roundoff = report::roundoff(lesson, report::Timing::default());
@@ -54,7 +59,7 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
             Ok(report)
         })
         .collect::<Result<Vec<_>, _>>()
-        .map_err(Error::Invalid)?;
+        .map_err(|e: report::SweepError| Error::Invalid(e.to_string()))?;
     bar.finish_and_clear();
     match args.format {
         ReportFormat::Md => format::markdown(&reports, out)?,

@@ -3,7 +3,7 @@
 use std::io::Write;
 
 use super::{Error, RunArgs};
-use crate::core::VerletStart;
+use crate::core::{Integrator, VerletStart};
 use crate::export::{Exporter, Header};
 use crate::lesson::Lesson;
 use crate::run::Run;
@@ -15,10 +15,15 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
     let steps = match (args.steps, args.duration) {
         (Some(steps), _) => steps,
         (None, duration) => crate::run::steps_for(duration.unwrap_or(lesson.duration), dt)
-            .map_err(Error::Invalid)?,
+            .map_err(|e| Error::Invalid(e.to_string()))?,
     };
     let start = VerletStart::from(args.verlet_start);
-    let integrators = args.integrator.integrators(start);
+    let integrators: Vec<Integrator> = args
+        .integrator
+        .integrators(start)
+        .into_iter()
+        .map(|i| if args.compensated { i.compensated() } else { i })
+        .collect();
     let header = Header {
         lesson: &lesson.id,
         dimensions: lesson.dimensions,
@@ -29,13 +34,10 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
             VerletStart::Taylor => "taylor",
             VerletStart::Euler => "euler",
         },
-        integrators: integrators.iter().map(|i| i.name()).collect(),
+        integrators: integrators.clone(),
     };
     let diverged = with_dimension!(lesson.dimensions, D => {
         let mut run = Run::new(lesson.scene::<D>(), &integrators, dt);
-        if args.compensated {
-            run = run.compensated();
-        }
         let mut exporter = Exporter::begin(out, args.format.into(), &header)?;
         for n in 0..=steps {
             if n % args.every == 0 || n == steps {

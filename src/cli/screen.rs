@@ -2,7 +2,7 @@
 
 use std::io::Write;
 
-use super::{Error, PaneChoice, SnapshotArgs, TuiArgs};
+use super::{Error, SnapshotArgs, TuiArgs};
 use crate::lesson::Lesson;
 use crate::tui::{self, App, Options};
 
@@ -32,28 +32,19 @@ pub(super) fn tui(args: &TuiArgs) -> Result<(), Error> {
 
 pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), Error> {
     let (lessons, current) = lessons(Some(&args.lesson))?;
-    let mut panes = [false; 3];
-    for choice in &args.integrators {
-        panes[match choice {
-            PaneChoice::Euler => 0,
-            PaneChoice::EulerCromer => 1,
-            PaneChoice::Verlet => 2,
-        }] = true;
-    }
     let mut app = App::new(
         lessons,
         current,
         Options {
             ascii: args.ascii,
-            panes,
+            panes: args.integrators.clone(),
         },
         args.size,
     );
     let steps = match (args.steps, args.time) {
         (Some(steps), _) => steps,
-        (None, time) => {
-            crate::run::steps_for(time.unwrap_or(0.0), app.dt()).map_err(Error::Invalid)?
-        }
+        (None, time) => crate::run::steps_for(time.unwrap_or(0.0), app.dt())
+            .map_err(|e| Error::Invalid(e.to_string()))?,
     };
     if steps > super::MAX_SNAPSHOT_STEPS {
         return Err(Error::Invalid(format!(

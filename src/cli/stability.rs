@@ -4,30 +4,27 @@ use std::io::Write;
 
 use serde::Serialize;
 
-use super::{BenchFormat, Error, StabilityArgs};
-use crate::core::VerletStart;
+use super::{Error, StabilityArgs, TableFormat};
+use crate::core::{Integrator, VerletStart};
 use crate::lesson::Lesson;
-use crate::report::format::significant;
 use crate::stability::{Criterion, limits};
+use crate::units::significant;
 
 #[derive(Serialize)]
 struct Document<'a> {
     lesson: &'a str,
     criterion: String,
-    results: Vec<Result>,
+    results: Vec<LimitRow>,
 }
 
 #[derive(Serialize)]
-struct Result {
-    integrator: &'static str,
+struct LimitRow {
+    integrator: Integrator,
     max_stable_dt: Option<f64>,
     theory_dt: Option<f64>,
 }
 
-pub(super) fn stability(
-    args: &StabilityArgs,
-    out: &mut impl Write,
-) -> std::result::Result<(), Error> {
+pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<(), Error> {
     let lesson = Lesson::find(&args.lesson)?;
     let terms = lesson.bodies.len() + lesson.springs.len();
     if terms > crate::stability::MAX_FORCE_TERMS {
@@ -45,14 +42,14 @@ pub(super) fn stability(
         criterion,
     );
     match args.format {
-        BenchFormat::Json => {
+        TableFormat::Json => {
             let document = Document {
                 lesson: &lesson.id,
                 criterion: criterion.describe(),
                 results: found
                     .iter()
-                    .map(|l| Result {
-                        integrator: l.integrator.name(),
+                    .map(|l| LimitRow {
+                        integrator: l.integrator,
                         max_stable_dt: l.max_stable_dt,
                         theory_dt: l.theory_dt,
                     })
@@ -64,7 +61,7 @@ pub(super) fn stability(
                 serde_json::to_string_pretty(&document).map_err(std::io::Error::from)?
             )?;
         }
-        BenchFormat::Text => {
+        TableFormat::Text => {
             writeln!(
                 out,
                 "{}: the largest dt at which each run stays bounded",

@@ -72,7 +72,7 @@ pub struct EnergyTrace {
 
 impl EnergyTrace {
     /// An empty trace holding at most `capacity` points per series (at least 2). `scale` is an
-    /// energy typical of the scene (see [`Scene::energy_scale`](crate::scene::Scene::energy_scale)):
+    /// energy typical of the scene (see `Scene::energy_scale`):
     /// errors are relative to E₀ unless E₀ is below a millionth of it, then relative to `scale`.
     pub fn new(initial: EnergySample, scale: f64, capacity: usize) -> Self {
         let e0 = initial.conserved().abs();

@@ -158,6 +158,21 @@ pub struct Tether<const D: usize> {
     pub damping: f64,
 }
 
+impl<const D: usize> Tether<D> {
+    /// A tether that holds `body` (of mass `mass`) firmly without destabilising any method at
+    /// `dt`: ω·dt = 0.5 and damping ratio 0.7 for the held body alone, well inside every
+    /// integrator's stability limit.
+    pub fn holding(body: usize, target: Vector<D>, mass: f64, dt: f64) -> Self {
+        let omega = 0.5 / dt;
+        Self {
+            body,
+            target,
+            stiffness: mass * omega * omega,
+            damping: 2.0 * 0.7 * mass * omega,
+        }
+    }
+}
+
 /// One term of the total force.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ForceTerm<const D: usize> {

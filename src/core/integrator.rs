@@ -7,7 +7,8 @@ use std::fmt;
 
 use super::{Bodies, Forces, State, Vector};
 
-/// An explicit method for m·r̈ = F(r, ṙ). Write a = F/m for the acceleration at step n.
+/// A method for m·r̈ = F(r, ṙ): an integrator with its options, one value per pane, lane and
+/// report row, with one contract name and one colour. Write a = F/m for the acceleration at step n.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Integrator {
     /// Explicit Euler: v_{n+1} = v_n + a_n·dt; r_{n+1} = r_n + v_n·dt (the old velocity).
@@ -27,7 +28,16 @@ pub enum Integrator {
     /// Velocity-dependent forces (drag, spring damping) at step n+1 see the prediction
     /// v̂_{n+1} = u_{n+1/2} + a_n·dt/2, which differs from v_{n+1} by O(dt²): the method stays second
     /// order, and stays explicit.
-    Verlet(VerletStart),
+    Verlet(Verlet),
+}
+
+/// Verlet's options.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Verlet {
+    pub start: VerletStart,
+    /// Kahan-compensated sums of the velocity and position updates: the low-order bits each sum
+    /// drops are kept and fed back, so that 10⁷ tiny steps lose no digits.
+    pub compensated: bool,
 }
 
 /// How Verlet, a two-step method, obtains r_1.
@@ -41,10 +51,56 @@ pub enum VerletStart {
     Euler,
 }
 
+/// A method's colour: a terminal colour for the app, and print colours for the SVG plot and the
+/// app's dimmed trails.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Swatch {
+    /// ANSI colour number (1 red, 2 green, 3 yellow …): the terminal's theme decides the shade.
+    pub ansi: u8,
+    /// Dark enough to read on white.
+    pub print: [u8; 3],
+    /// The same hue dimmed, for the older half of a trail.
+    pub dim: [u8; 3],
+}
+
 impl Integrator {
-    /// The three methods, in the order they are shown everywhere.
+    /// Verlet with the Taylor start and plain sums.
+    pub const VERLET: Self = Self::Verlet(Verlet {
+        start: VerletStart::Taylor,
+        compensated: false,
+    });
+
+    /// The methods every lesson is shown with, in the order they are shown everywhere; Verlet
+    /// starts with `start`.
     pub fn all(start: VerletStart) -> [Integrator; 3] {
-        [Self::Euler, Self::EulerCromer, Self::Verlet(start)]
+        [
+            Self::Euler,
+            Self::EulerCromer,
+            Self::Verlet(Verlet {
+                start,
+                compensated: false,
+            }),
+        ]
+    }
+
+    /// The same method with Verlet started by `start`; the one-step methods need no start.
+    pub fn starting(self, start: VerletStart) -> Self {
+        match self {
+            Self::Verlet(options) => Self::Verlet(Verlet { start, ..options }),
+            other => other,
+        }
+    }
+
+    /// The same method with Verlet's sums compensated (see [`Verlet::compensated`]); the other
+    /// methods have nothing to compensate and stay as they are.
+    pub fn compensated(self) -> Self {
+        match self {
+            Self::Verlet(options) => Self::Verlet(Verlet {
+                compensated: true,
+                ..options
+            }),
+            other => other,
+        }
     }
 
     /// The name used on the command line and in exported files.
@@ -52,6 +108,9 @@ impl Integrator {
         match self {
             Self::Euler => "euler",
             Self::EulerCromer => "euler-cromer",
+            Self::Verlet(Verlet {
+                compensated: true, ..
+            }) => "verlet-compensated",
             Self::Verlet(_) => "verlet",
         }
     }
@@ -61,7 +120,31 @@ impl Integrator {
         match self {
             Self::Euler => "Euler",
             Self::EulerCromer => "Euler-Cromer",
+            Self::Verlet(Verlet {
+                compensated: true, ..
+            }) => "Verlet (compensated)",
             Self::Verlet(_) => "Verlet",
+        }
+    }
+
+    /// The colour of the method, the same in every pane, chart and plot.
+    pub fn swatch(self) -> Swatch {
+        match self {
+            Self::Euler => Swatch {
+                ansi: 1,
+                print: [205, 30, 30],
+                dim: [110, 30, 30],
+            },
+            Self::EulerCromer => Swatch {
+                ansi: 3,
+                print: [200, 150, 0],
+                dim: [110, 100, 20],
+            },
+            Self::Verlet(_) => Swatch {
+                ansi: 2,
+                print: [20, 150, 50],
+                dim: [25, 100, 40],
+            },
         }
     }
 
@@ -78,7 +161,7 @@ impl Integrator {
         let mut state = State::new(position, velocity);
         state.dissipated_power =
             forces.accumulate::<true>(bodies, &state.position, &state.velocity, &mut state.force);
-        if let Self::Verlet(start) = self {
+        if let Self::Verlet(Verlet { start, compensated }) = self {
             // u_{1/2} = u_{−1/2} + a_0·dt must be v_0 + a_0·dt/2 (Taylor) or v_0 + a_0·dt (Euler).
             let back = match start {
                 VerletStart::Taylor => dt / 2.0,
@@ -91,6 +174,9 @@ impl Integrator {
                 .zip(&bodies.inverse_mass)
                 .map(|((v, f), w)| v - f * (w * back))
                 .collect();
+            if compensated {
+                state.carry = vec![(Vector::zeros(), Vector::zeros()); state.position.len()];
+            }
         }
         state
     }
@@ -131,7 +217,9 @@ impl Integrator {
                     finite &= is_tame(r) & is_tame(v);
                 }
             }
-            Self::Verlet(_) if carry.is_empty() => {
+            Self::Verlet(Verlet {
+                compensated: false, ..
+            }) => {
                 for ((r, v, f, w), u) in zipped(r, v, f, w).zip(u.iter_mut()) {
                     let a = f * w;
                     *u += a * dt;
@@ -139,8 +227,10 @@ impl Integrator {
                     *v = *u + a * (dt / 2.0); // v̂_{n+1}, the prediction the forces see
                 }
             }
-            Self::Verlet(_) => {
-                // The same two sums, compensated (State::compensate).
+            Self::Verlet(Verlet {
+                compensated: true, ..
+            }) => {
+                // The same two sums, compensated (see Verlet::compensated).
                 for (((r, v, f, w), u), (cu, cr)) in
                     zipped(r, v, f, w).zip(u.iter_mut()).zip(carry.iter_mut())
                 {
@@ -211,5 +301,12 @@ fn is_tame<const D: usize>(x: &Vector<D>) -> bool {
 impl fmt::Display for Integrator {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.label())
+    }
+}
+
+/// A method is written by its contract name in every exported file.
+impl serde::Serialize for Integrator {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
     }
 }

@@ -1,6 +1,7 @@
 //! The fastest normal mode of a spring network: its ω_max·dt decides whether the symplectic
 //! methods are stable (ω_max·dt < 2).
 
+use super::random::Lcg;
 use super::{Bodies, Spring, Vector};
 
 /// ω_max of the springs linearised about `position`, by power iteration on M^{−1/2}·K·M^{−1/2}.
@@ -14,14 +15,11 @@ pub fn highest_frequency<const D: usize>(
 ) -> Option<f64> {
     let scale: Vec<f64> = bodies.inverse_mass.iter().map(|w| w.sqrt()).collect();
     // Deterministic, irregular start so no mode is missed by symmetry.
-    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+    let mut random = Lcg::new(0x2545_f491_4f6c_dd1d);
     let mut z: Vec<Vector<D>> = (0..bodies.len())
         .map(|i| {
             Vector::from_fn(|_, _| {
-                seed = seed
-                    .wrapping_mul(6_364_136_223_846_793_005)
-                    .wrapping_add(1_442_695_040_888_963_407);
-                let unit = (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+                let unit = random.centred();
                 if scale[i] > 0.0 { unit } else { 0.0 }
             })
         })

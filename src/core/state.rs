@@ -43,8 +43,8 @@ pub struct State<const D: usize> {
     pub velocity: Vec<Vector<D>>,
     /// Verlet's u_{n−1/2} = (r_n − r_{n−1})/dt; empty for the other integrators.
     pub(crate) half_step_velocity: Vec<Vector<D>>,
-    /// Kahan's compensation terms of Verlet's two sums (u and r), when it runs compensated;
-    /// empty otherwise.
+    /// Kahan's compensation terms of Verlet's two sums (u and r), when it runs compensated
+    /// (see [`Verlet::compensated`](super::integrator::Verlet)); empty otherwise.
     pub(crate) carry: Vec<(Vector<D>, Vector<D>)>,
     /// F(r_n, v_n): evaluated once per step, at the end of the previous one.
     pub(crate) force: Vec<Vector<D>>,
@@ -69,11 +69,5 @@ impl<const D: usize> State<D> {
             dissipated: 0.0,
             dissipated_power: 0.0,
         }
-    }
-
-    /// Turns on compensated (Kahan) summation of Verlet's updates of u and r: the low-order bits
-    /// each sum drops are kept and fed back, so that 10⁷ tiny steps lose no digits.
-    pub fn compensate(&mut self) {
-        self.carry = vec![(Vector::zeros(), Vector::zeros()); self.position.len()];
     }
 }

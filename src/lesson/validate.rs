@@ -1,100 +1,12 @@
 //! From the file as written to a [`Lesson`]: every check, each error pointing at its value.
 
 use std::collections::HashMap;
-use std::ops::Range;
 
 use toml::Spanned;
 
 use super::schema::{self, LessonFile};
+use super::source::Source;
 use super::{BodyDef, ExactFit, ExactKind, Lesson, LessonError, MAX_BODIES, SpringDef, View};
-
-/// Builds errors that point into one source text.
-struct Source<'a> {
-    text: &'a str,
-    origin: &'a str,
-}
-
-impl Source<'_> {
-    fn error(&self, span: Range<usize>, message: impl Into<String>) -> LessonError {
-        let offset = span.start.min(self.text.len());
-        let before = &self.text[..self.text.floor_char_boundary(offset)];
-        let line = before.matches('\n').count() + 1;
-        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        LessonError {
-            origin: self.origin.to_owned(),
-            location: Some((line, column)),
-            message: message.into(),
-        }
-    }
-
-    fn at<T>(&self, value: &Spanned<T>, message: impl Into<String>) -> LessonError {
-        self.error(value.span(), message)
-    }
-
-    /// A finite number that satisfies `ok`, which `rule` describes ("> 0", ">= 0").
-    fn number(
-        &self,
-        value: &Spanned<f64>,
-        what: &str,
-        rule: &str,
-        ok: fn(f64) -> bool,
-    ) -> Result<f64, LessonError> {
-        let x = *value.get_ref();
-        if x.is_finite() && ok(x) {
-            Ok(x)
-        } else {
-            Err(self.at(
-                value,
-                format!("{what} must be a finite number {rule} (it is {x})"),
-            ))
-        }
-    }
-
-    /// A finite number > 0, and not so small that its inverse overflows (dt, masses).
-    fn positive(&self, value: &Spanned<f64>, what: &str) -> Result<f64, LessonError> {
-        let x = self.number(value, what, "> 0", |x| x > 0.0)?;
-        if x < 1e-300 {
-            return Err(self.at(
-                value,
-                format!("{what} is {x:e}, too small to compute with: at least 1e-300"),
-            ));
-        }
-        Ok(x)
-    }
-
-    fn non_negative(&self, value: Option<&Spanned<f64>>, what: &str) -> Result<f64, LessonError> {
-        value.map_or(Ok(0.0), |v| self.number(v, what, ">= 0", |x| x >= 0.0))
-    }
-
-    /// A vector of exactly `dimensions` finite numbers, padded to three.
-    fn vector(
-        &self,
-        value: &Spanned<Vec<f64>>,
-        what: &str,
-        dimensions: usize,
-    ) -> Result<[f64; 3], LessonError> {
-        let v = value.get_ref();
-        if v.len() != dimensions {
-            let s = if dimensions == 1 { "" } else { "s" };
-            return Err(self.at(
-                value,
-                format!(
-                    "{what} needs {dimensions} number{s} (the lesson is {dimensions}-D), it has {}",
-                    v.len()
-                ),
-            ));
-        }
-        if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-            return Err(self.at(
-                value,
-                format!("{what} must hold finite numbers (it holds {x})"),
-            ));
-        }
-        let mut padded = [0.0; 3];
-        padded[..dimensions].copy_from_slice(v);
-        Ok(padded)
-    }
-}
 
 /// The body names, each with its index in the lesson's bodies.
 type Index = HashMap<String, usize>;

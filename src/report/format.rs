@@ -5,44 +5,11 @@ use std::io::{self, Write};
 use serde::Serialize;
 
 use super::{LessonReport, Row};
+use crate::units::{duration, number};
 
 /// The exact CSV header of the report's rows.
 pub const CSV_HEADER: &str =
     "lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,diverged";
-
-/// A number for people: 3 significant digits, scientific when very large or small.
-pub fn number(x: f64) -> String {
-    significant(x, 3)
-}
-
-/// `x` to `digits` significant digits (at least 2), scientific below 1e-3 and from 1e5 on.
-pub fn significant(x: f64, digits: usize) -> String {
-    let a = x.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if !(1e-3..1e5).contains(&a) {
-        let decimals = digits.max(2) - 1;
-        format!("{x:.decimals$e}")
-    } else {
-        let decimals = (digits as i32 - 1 - a.log10().floor() as i32).max(0) as usize;
-        let s = format!("{x:.decimals$}");
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_owned()
-        } else {
-            s
-        }
-    }
-}
-
-/// Seconds in the unit that reads best: "0.8 ms", "12.5 µs", "1.2 s".
-pub fn duration(seconds: f64) -> String {
-    match seconds {
-        s if s >= 1.0 => format!("{} s", number(s)),
-        s if s >= 1e-3 => format!("{} ms", number(s * 1e3)),
-        s if s >= 1e-6 => format!("{} µs", number(s * 1e6)),
-        s => format!("{} ns", number(s * 1e9)),
-    }
-}
 
 fn optional(x: Option<f64>) -> String {
     x.map_or_else(|| "—".into(), number)
@@ -71,7 +38,7 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
             writeln!(
                 out,
                 "| {} | {} | {} | {} | {} | {} | {} | {} |",
-                row.integrator,
+                row.integrator.name(),
                 number(row.dt),
                 row.steps,
                 duration(row.seconds),
@@ -95,7 +62,7 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
             writeln!(
                 out,
                 "| {} | {fitted} | {} |",
-                order.integrator,
+                order.integrator.name(),
                 optional(order.max_stable_dt)
             )?;
         }
@@ -145,7 +112,7 @@ pub fn csv(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
             out,
             "{},{},{},{},{},{},{},{},{}",
             row.lesson,
-            row.integrator,
+            row.integrator.name(),
             row.dt,
             row.steps,
             row.seconds,

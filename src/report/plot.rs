@@ -4,15 +4,12 @@
 use plotters::prelude::*;
 
 use super::{LessonReport, ROUNDOFF, Row};
-use crate::core::{Integrator, VerletStart};
+use crate::core::Integrator;
 
-/// The app's colours, darkened where a terminal colour would vanish on white.
-fn colour(integrator: &str) -> RGBColor {
-    match integrator {
-        "euler" => RGBColor(205, 30, 30),
-        "euler-cromer" => RGBColor(200, 150, 0),
-        _ => RGBColor(20, 150, 50),
-    }
+/// The method's print colour: the app's hue, dark enough for white paper.
+fn colour(integrator: Integrator) -> RGBColor {
+    let [r, g, b] = integrator.swatch().print;
+    RGBColor(r, g, b)
 }
 
 type Failure = Box<dyn std::error::Error>;
@@ -87,12 +84,7 @@ where
         .orders
         .iter()
         .filter(|o| o.exact_to_roundoff)
-        .filter_map(|o| {
-            Integrator::all(VerletStart::Taylor)
-                .into_iter()
-                .find(|i| i.name() == o.integrator)
-        })
-        .map(|i| i.label())
+        .map(|o| o.integrator.label())
         .collect();
     let exact = if exact.is_empty() {
         String::new()
@@ -120,23 +112,18 @@ where
         .x_label_formatter(&|v| format!("{v:.0e}"))
         .y_label_formatter(&|v| format!("{v:.0e}"))
         .draw()?;
-    for integrator in Integrator::all(VerletStart::Taylor) {
-        let name = integrator.name();
+    for order in &report.orders {
+        let integrator = order.integrator;
         let line: Vec<(f64, f64)> = points
             .iter()
-            .filter(|(r, _)| r.integrator == name)
+            .filter(|(r, _)| r.integrator == integrator)
             .map(|(_, p)| *p)
             .collect();
         if line.is_empty() {
             continue;
         }
-        let c = colour(name);
-        let order = report
-            .orders
-            .iter()
-            .find(|o| o.integrator == name)
-            .and_then(|o| o.order);
-        let label = match (axes, order) {
+        let c = colour(integrator);
+        let label = match (axes, order.order) {
             (Axes::Convergence, Some(p)) => format!("{} (order {p:.2})", integrator.label()),
             _ => integrator.label().to_owned(),
         };

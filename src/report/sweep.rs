@@ -5,8 +5,8 @@ use std::time::Instant;
 
 use super::{LessonReport, Reference, Row, orders, verdict};
 use crate::core::{EnergySample, EnergyTrace, Integrator, Vector, VerletStart};
-use crate::lesson::Lesson;
-use crate::run::{MAX_STEPS, Run, steps_for};
+use crate::lesson::{Lesson, SceneOverride};
+use crate::run::{MAX_STEPS, Run, TooManySteps, steps_for};
 use crate::scene::Scene;
 use crate::with_dimension;
 
@@ -28,8 +28,45 @@ impl Default for Timing {
     }
 }
 
-/// What a sweep returns when its progress callback asked it to stop.
-pub const CANCELLED: &str = "cancelled";
+/// Why a sweep produced no report.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SweepError {
+    /// The progress callback asked it to stop.
+    Cancelled,
+    /// The rows themselves would take too many steps.
+    TooManySteps(TooManySteps),
+    /// The reference run, 2^(rows + 5) times finer than the coarsest row, would.
+    ReferenceTooLong {
+        lesson: String,
+        duration: f64,
+        finest_dt: f64,
+    },
+}
+
+impl std::fmt::Display for SweepError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Cancelled => f.write_str("cancelled"),
+            Self::TooManySteps(e) => e.fmt(f),
+            Self::ReferenceTooLong {
+                lesson,
+                duration,
+                finest_dt,
+            } => write!(
+                f,
+                "{lesson}: {duration} s is too long for a sweep down to dt = {finest_dt} s"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SweepError {}
+
+impl From<TooManySteps> for SweepError {
+    fn from(e: TooManySteps) -> Self {
+        Self::TooManySteps(e)
+    }
+}
 
 /// Where a sweep is: rows measured out of all.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -38,25 +75,28 @@ pub struct Progress {
     pub total: usize,
 }
 
-/// The full report of one lesson; `duration` overrides the lesson's, `progress` hears of every
-/// row and stops the sweep by returning false.
+/// The full report of one lesson's scene with `changes`; `duration` overrides the lesson's,
+/// `progress` hears of every row and stops the sweep by returning false.
 pub fn sweep(
     lesson: &Lesson,
+    changes: SceneOverride,
     duration: Option<f64>,
     timing: Timing,
     progress: &mut dyn FnMut(Progress) -> bool,
-) -> Result<LessonReport, String> {
+) -> Result<LessonReport, SweepError> {
     let duration = duration.unwrap_or(lesson.duration);
-    with_dimension!(lesson.dimensions, D => sweep_in::<D>(lesson, duration, timing, progress))
+    with_dimension!(lesson.dimensions, D => {
+        sweep_in(lesson, lesson.scene_with::<D>(changes), duration, timing, progress)
+    })
 }
 
 fn sweep_in<const D: usize>(
     lesson: &Lesson,
+    scene: Scene<D>,
     duration: f64,
     timing: Timing,
     progress: &mut dyn FnMut(Progress) -> bool,
-) -> Result<LessonReport, String> {
-    let scene = lesson.scene::<D>();
+) -> Result<LessonReport, SweepError> {
     // From twice the lesson's dt if that is still well inside the symplectic limit ω·dt < 2.
     let top = match scene.highest_frequency() {
         Some(omega) if 2.0 * lesson.dt * omega < 1.0 => 2.0 * lesson.dt,
@@ -70,11 +110,11 @@ fn sweep_in<const D: usize>(
         .checked_mul(1 << (SWEEP_ROWS - 1 + 6))
         .filter(|&n| n <= MAX_STEPS);
     if reference_steps.is_none() {
-        return Err(format!(
-            "{}: {duration} s is too long for a sweep down to dt = {} s",
-            lesson.id,
-            top / f64::powi(2.0, SWEEP_ROWS as i32 + 5)
-        ));
+        return Err(SweepError::ReferenceTooLong {
+            lesson: lesson.id.clone(),
+            duration,
+            finest_dt: top / f64::powi(2.0, SWEEP_ROWS as i32 + 5),
+        });
     }
     let integrators = Integrator::all(VerletStart::Taylor);
     let total = integrators.len() * SWEEP_ROWS as usize + usize::from(scene.exact.is_none());
@@ -84,11 +124,11 @@ fn sweep_in<const D: usize>(
         if progress(Progress { done, total }) {
             Ok(())
         } else {
-            Err(CANCELLED.to_owned())
+            Err(SweepError::Cancelled)
         }
     };
     if !progress(Progress { done: 0, total }) {
-        return Err(CANCELLED.to_owned());
+        return Err(SweepError::Cancelled);
     }
 
     let finest = top / f64::powi(2.0, SWEEP_ROWS as i32 - 1);
@@ -105,17 +145,12 @@ fn sweep_in<const D: usize>(
         None => {
             let dt = finest / 64.0;
             let steps = reference_steps.unwrap_or(MAX_STEPS);
-            let mut run = Run::new(
-                scene.clone(),
-                &[Integrator::Verlet(VerletStart::Taylor)],
-                dt,
-            )
-            .without_bookkeeping();
+            let mut run = Run::new(scene.clone(), &[Integrator::VERLET], dt).without_bookkeeping();
             for n in 0..steps {
                 run.step();
                 // The reference can be long: hear a request to stop every 2¹⁶ steps.
                 if n % 65_536 == 65_535 && !progress(Progress { done: 0, total }) {
-                    return Err(CANCELLED.to_owned());
+                    return Err(SweepError::Cancelled);
                 }
             }
             tick(progress)?;
@@ -132,9 +167,7 @@ fn sweep_in<const D: usize>(
         for k in (0..SWEEP_ROWS).rev() {
             let dt = top / f64::powi(2.0, k as i32);
             let steps = base_steps << k;
-            let row = measure(
-                &scene, integrator, false, dt, steps, &target, &lesson.id, timing,
-            );
+            let row = measure(&scene, integrator, dt, steps, &target, &lesson.id, timing);
             let diverged = row.diverged;
             rows.push(row);
             tick(progress)?;
@@ -146,9 +179,7 @@ fn sweep_in<const D: usize>(
             }
         }
     }
-    let labels: Vec<(&'static str, &'static str)> =
-        integrators.iter().map(|i| (i.name(), i.label())).collect();
-    let rank = |r: &Row| labels.iter().position(|(name, _)| *name == r.integrator);
+    let rank = |r: &Row| integrators.iter().position(|&i| i == r.integrator);
     rows.sort_by(|a, b| rank(a).cmp(&rank(b)).then(b.dt.total_cmp(&a.dt)));
     Ok(LessonReport {
         lesson: lesson.id.clone(),
@@ -156,18 +187,16 @@ fn sweep_in<const D: usize>(
         duration: base_steps as f64 * top,
         reference,
         orders: orders(&lesson.id, &rows),
-        verdict: verdict(base_steps as f64 * top, &rows, &labels),
+        verdict: verdict(base_steps as f64 * top, &rows),
         rows,
         roundoff: Vec::new(),
     })
 }
 
 /// One row: the errors from a checked run, the time from the fastest of several unchecked ones.
-#[allow(clippy::too_many_arguments)]
 fn measure<const D: usize>(
     scene: &Scene<D>,
     integrator: Integrator,
-    compensated: bool,
     dt: f64,
     steps: u64,
     target: &[Vector<D>],
@@ -176,7 +205,6 @@ fn measure<const D: usize>(
 ) -> Row {
     let new_run = |bookkeeping: bool| {
         let run = Run::new(scene.clone(), &[integrator], dt);
-        let run = if compensated { run.compensated() } else { run };
         if bookkeeping {
             run
         } else {
@@ -211,11 +239,7 @@ fn measure<const D: usize>(
     let seconds = fastest_run(|| new_run(false), steps, timing);
     Row {
         lesson: lesson.to_owned(),
-        integrator: if compensated {
-            "verlet-compensated"
-        } else {
-            integrator.name()
-        },
+        integrator,
         dt,
         steps,
         seconds,
@@ -257,12 +281,11 @@ pub fn roundoff(lesson: &Lesson, timing: Timing) -> Vec<Row> {
         let scene = lesson.scene::<D>();
         let Some(exact) = &scene.exact else { return Vec::new() };
         let target: Vec<_> = (0..scene.len()).map(|b| exact.state(b, 1.0).0).collect();
-        let verlet = Integrator::Verlet(VerletStart::Taylor);
         (3..=7)
-            .flat_map(|k| [false, true].map(|compensated| (k, compensated)))
-            .map(|(k, compensated)| {
+            .flat_map(|k| [Integrator::VERLET, Integrator::VERLET.compensated()].map(|verlet| (k, verlet)))
+            .map(|(k, verlet)| {
                 let dt = 10f64.powi(-k);
-                measure(&scene, verlet, compensated, dt, 10u64.pow(k as u32), &target, &lesson.id, timing)
+                measure(&scene, verlet, dt, 10u64.pow(k as u32), &target, &lesson.id, timing)
             })
             .collect()
     })

@@ -3,7 +3,7 @@
 use std::collections::VecDeque;
 
 use crate::core::EnergyTrace;
-use crate::run::Simulation;
+use crate::simulation::Simulation;
 
 /// Bodies beyond this many get no trail: trails are for seeing motion, not for big lattices.
 pub const MAX_TRAILED_BODIES: usize = 32;

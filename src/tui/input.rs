@@ -1,16 +1,17 @@
-//! Keys mapped to actions; the mapping depends only on which overlay is open.
+//! Terminal events mapped to actions. One table per mode lists every key binding; the help
+//! overlay is printed from the same tables, so a key and its help cannot drift apart.
 
-use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+use ratatui::crossterm::event::{
+    Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEventKind,
+};
 
-use super::app::Overlay;
-
-/// Everything a key can ask for.
+/// Everything the user can ask for.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Action {
     Quit,
     /// Close the open overlay, or quit if there is none.
     Escape,
-    /// Show or hide the pane of lane 0, 1 or 2.
+    /// Show or hide the pane of one lane (keys 1, 2, 3, … in the order of the methods).
     TogglePane(usize),
     NextLesson,
     PreviousLesson,
@@ -36,89 +37,174 @@ pub enum Action {
     ToggleHelp,
     /// Turn the 3-D view by (yaw, pitch) radians.
     Rotate(f64, f64),
+    /// The left mouse button went down on a cell.
+    Press {
+        column: u16,
+        row: u16,
+    },
+    /// The mouse moved to a cell with the left button held.
+    Drag {
+        column: u16,
+        row: u16,
+    },
+    /// The left mouse button went up.
+    Release,
+    /// The terminal has a new size.
+    Resize {
+        width: u16,
+        height: u16,
+    },
 }
 
-/// Every key and what it does, as the help overlay lists them.
-pub const KEYS: &[(&str, &str)] = &[
-    ("1 2 3", "show / hide the Euler, Euler-Cromer, Verlet pane"),
-    ("space", "pause / run"),
-    (".", "one step (pauses)"),
-    ("+ -", "double / halve dt (restarts the run)"),
-    ("] [", "faster / slower"),
-    ("r", "reset the run"),
-    ("Tab S-Tab", "next / previous lesson"),
-    ("l", "lesson picker"),
-    ("b", "speed against error: the report of this lesson"),
-    ("c", "critical damping on / off (a damped oscillator)"),
-    ("t", "trails on / off"),
-    ("x", "exact solution on / off"),
-    ("i", "lesson text on / off"),
-    ("PgUp PgDn", "scroll the lesson text (or the mouse wheel)"),
-    ("m", "markers: Braille, half-block, ASCII"),
-    ("← → ↑ ↓", "turn a 3-D view"),
-    (
-        "mouse",
-        "press on a body and drag: a spring ties it to the cursor",
-    ),
-    ("?", "this help"),
-    ("Esc", "close a window, or quit"),
-    ("q C-c", "quit"),
-];
+/// What the keys act on: the bindings depend only on which window is open.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// The panes (the help overlay too: any key still works under it).
+    Panes,
+    Picker,
+    Report,
+}
+
+/// One row of bindings: the keys, what each means, and how the help overlay names them.
+struct Binding {
+    keys: &'static str,
+    help: &'static str,
+    map: &'static [(KeyCode, Action)],
+}
 
 const TURN: f64 = std::f64::consts::PI / 12.0;
 
-pub fn action_for(key: &KeyEvent, overlay: Option<Overlay>) -> Option<Action> {
+const fn bind(
+    keys: &'static str,
+    help: &'static str,
+    map: &'static [(KeyCode, Action)],
+) -> Binding {
+    Binding { keys, help, map }
+}
+
+use KeyCode::{BackTab, Char, Down, Enter, Esc, Left, PageDown, PageUp, Right, Tab, Up};
+
+/// The panes' keys, in the order the help lists them, after the pane keys 1, 2, 3 (named from
+/// the list of methods, see [`help`]). The mouse row maps no key: [`action_for`] maps its events.
+#[rustfmt::skip]
+const PANES: &[Binding] = &[
+    bind("space", "pause / run", &[(Char(' '), Action::TogglePause)]),
+    bind(".", "one step (pauses)", &[(Char('.'), Action::StepOnce)]),
+    bind("+ -", "double / halve dt (restarts the run)", &[
+        (Char('+'), Action::ScaleDt(1)), (Char('='), Action::ScaleDt(1)),
+        (Char('-'), Action::ScaleDt(-1)), (Char('_'), Action::ScaleDt(-1)),
+    ]),
+    bind("] [", "faster / slower", &[(Char(']'), Action::ScaleSpeed(1)), (Char('['), Action::ScaleSpeed(-1))]),
+    bind("r", "reset the run", &[(Char('r'), Action::Reset)]),
+    bind("Tab S-Tab", "next / previous lesson", &[(Tab, Action::NextLesson), (BackTab, Action::PreviousLesson)]),
+    bind("l", "lesson picker", &[(Char('l'), Action::OpenPicker)]),
+    bind("b", "speed against error: the report of this lesson", &[(Char('b'), Action::OpenReport)]),
+    bind("c", "critical damping on / off (a damped oscillator)", &[(Char('c'), Action::ToggleCriticalDamping)]),
+    bind("t", "trails on / off", &[(Char('t'), Action::ToggleTrails)]),
+    bind("x", "exact solution on / off", &[(Char('x'), Action::ToggleExact)]),
+    bind("i", "lesson text on / off", &[(Char('i'), Action::ToggleText)]),
+    bind("PgUp PgDn", "scroll the lesson text (or the mouse wheel)", &[
+        (PageUp, Action::ScrollText(-10)), (PageDown, Action::ScrollText(10)),
+    ]),
+    bind("m", "markers: Braille, half-block, ASCII", &[(Char('m'), Action::CycleMarkers)]),
+    bind("← → ↑ ↓", "turn a 3-D view", &[
+        (Left, Action::Rotate(-TURN, 0.0)), (Right, Action::Rotate(TURN, 0.0)),
+        (Up, Action::Rotate(0.0, TURN)), (Down, Action::Rotate(0.0, -TURN)),
+    ]),
+    bind("mouse", "press on a body and drag: a spring ties it to the cursor", &[]),
+    bind("?", "this help", &[(Char('?'), Action::ToggleHelp)]),
+    bind("Esc", "close a window, or quit", &[(Esc, Action::Escape)]),
+    bind("q C-c", "quit", &[(Char('q'), Action::Quit)]),
+];
+
+#[rustfmt::skip]
+const PICKER: &[Binding] = &[
+    bind("↑↓", "choose", &[
+        (Up, Action::PickerMove(-1)), (Char('k'), Action::PickerMove(-1)), (BackTab, Action::PickerMove(-1)),
+        (Down, Action::PickerMove(1)), (Char('j'), Action::PickerMove(1)), (Tab, Action::PickerMove(1)),
+    ]),
+    bind("Enter", "open", &[(Enter, Action::PickerChoose), (Char(' '), Action::PickerChoose)]),
+    bind("Esc", "close", &[(Esc, Action::Escape), (Char('l'), Action::Escape), (Char('q'), Action::Quit)]),
+];
+
+#[rustfmt::skip]
+const REPORT: &[Binding] = &[
+    bind("Esc or b", "closes", &[(Esc, Action::Escape), (Char('b'), Action::Escape), (Char('q'), Action::Quit)]),
+];
+
+/// Lines the mouse wheel scrolls.
+const WHEEL_LINES: i64 = 3;
+
+/// The action an event asks for in `mode`, if any; `lanes` is the number of panes keys 1, 2, …
+/// can toggle.
+pub fn action_for(event: &Event, mode: Mode, lanes: usize) -> Option<Action> {
+    match event {
+        Event::Resize(width, height) => Some(Action::Resize {
+            width: *width,
+            height: *height,
+        }),
+        Event::Mouse(mouse) => {
+            let (column, row) = (mouse.column, mouse.row);
+            match mouse.kind {
+                MouseEventKind::Down(MouseButton::Left) => Some(Action::Press { column, row }),
+                MouseEventKind::Drag(MouseButton::Left) => Some(Action::Drag { column, row }),
+                MouseEventKind::Up(MouseButton::Left) => Some(Action::Release),
+                MouseEventKind::ScrollDown => Some(Action::ScrollText(WHEEL_LINES)),
+                MouseEventKind::ScrollUp => Some(Action::ScrollText(-WHEEL_LINES)),
+                _ => None,
+            }
+        }
+        Event::Key(key) => key_action(key, mode, lanes),
+        _ => None,
+    }
+}
+
+fn key_action(key: &KeyEvent, mode: Mode, lanes: usize) -> Option<Action> {
     if key.kind == KeyEventKind::Release {
         return None;
     }
     if key.modifiers.contains(KeyModifiers::CONTROL) {
-        return matches!(key.code, KeyCode::Char('c')).then_some(Action::Quit);
+        return matches!(key.code, Char('c')).then_some(Action::Quit);
     }
-    if overlay == Some(Overlay::Report) {
-        return match key.code {
-            KeyCode::Esc | KeyCode::Char('b') => Some(Action::Escape),
-            KeyCode::Char('q') => Some(Action::Quit),
-            _ => None,
-        };
+    if mode == Mode::Panes
+        && let Char(digit @ '1'..='9') = key.code
+    {
+        let lane = digit as usize - '1' as usize;
+        return (lane < lanes).then_some(Action::TogglePane(lane));
     }
-    if let Some(Overlay::Picker { .. }) = overlay {
-        return match key.code {
-            KeyCode::Up | KeyCode::Char('k') => Some(Action::PickerMove(-1)),
-            KeyCode::Down | KeyCode::Char('j') | KeyCode::Tab => Some(Action::PickerMove(1)),
-            KeyCode::BackTab => Some(Action::PickerMove(-1)),
-            KeyCode::Enter | KeyCode::Char(' ') => Some(Action::PickerChoose),
-            KeyCode::Esc | KeyCode::Char('l') => Some(Action::Escape),
-            KeyCode::Char('q') => Some(Action::Quit),
-            _ => None,
-        };
+    table(mode)
+        .iter()
+        .flat_map(|b| b.map)
+        .find(|(code, _)| *code == key.code)
+        .map(|&(_, action)| action)
+}
+
+fn table(mode: Mode) -> &'static [Binding] {
+    match mode {
+        Mode::Panes => PANES,
+        Mode::Picker => PICKER,
+        Mode::Report => REPORT,
     }
-    Some(match key.code {
-        KeyCode::Char('q') => Action::Quit,
-        KeyCode::Esc => Action::Escape,
-        KeyCode::Char(c @ '1'..='3') => Action::TogglePane(c as usize - '1' as usize),
-        KeyCode::Tab => Action::NextLesson,
-        KeyCode::BackTab => Action::PreviousLesson,
-        KeyCode::Char('l') => Action::OpenPicker,
-        KeyCode::Char('b') => Action::OpenReport,
-        KeyCode::Char('c') => Action::ToggleCriticalDamping,
-        KeyCode::Char(' ') => Action::TogglePause,
-        KeyCode::Char('.') => Action::StepOnce,
-        KeyCode::Char('+' | '=') => Action::ScaleDt(1),
-        KeyCode::Char('-' | '_') => Action::ScaleDt(-1),
-        KeyCode::Char(']') => Action::ScaleSpeed(1),
-        KeyCode::Char('[') => Action::ScaleSpeed(-1),
-        KeyCode::Char('r') => Action::Reset,
-        KeyCode::Char('t') => Action::ToggleTrails,
-        KeyCode::Char('x') => Action::ToggleExact,
-        KeyCode::Char('i') => Action::ToggleText,
-        KeyCode::PageDown => Action::ScrollText(10),
-        KeyCode::PageUp => Action::ScrollText(-10),
-        KeyCode::Char('m') => Action::CycleMarkers,
-        KeyCode::Char('?') => Action::ToggleHelp,
-        KeyCode::Left => Action::Rotate(-TURN, 0.0),
-        KeyCode::Right => Action::Rotate(TURN, 0.0),
-        KeyCode::Up => Action::Rotate(0.0, TURN),
-        KeyCode::Down => Action::Rotate(0.0, -TURN),
-        _ => return None,
-    })
+}
+
+/// The help overlay's rows, (keys, what they do): the pane keys named after `methods`, then
+/// every other binding of the panes.
+pub fn help(methods: &[&str]) -> Vec<(String, String)> {
+    let digits: Vec<String> = (1..=methods.len()).map(|d| d.to_string()).collect();
+    let panes = (
+        digits.join(" "),
+        format!("show / hide the {} pane", methods.join(", ")),
+    );
+    std::iter::once(panes)
+        .chain(PANES.iter().map(|b| (b.keys.to_owned(), b.help.to_owned())))
+        .collect()
+}
+
+/// A window's keys for its bottom border, e.g. "↑↓ choose · Enter open · Esc close".
+pub fn hints(mode: Mode) -> String {
+    table(mode)
+        .iter()
+        .map(|b| format!("{} {}", b.keys, b.help))
+        .collect::<Vec<_>>()
+        .join(" · ")
 }

@@ -4,12 +4,13 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, channel};
 
-use crate::lesson::Lesson;
-use crate::report::{self, LessonReport, Progress};
+use crate::core::Integrator;
+use crate::lesson::{Lesson, SceneOverride};
+use crate::report::{self, LessonReport, Progress, SweepError};
 
 enum Message {
     Progress(Progress),
-    Done(Result<Box<LessonReport>, String>),
+    Done(Result<Box<LessonReport>, SweepError>),
 }
 
 /// A report being measured, or measured. Dropping it stops the measuring thread.
@@ -17,20 +18,22 @@ pub struct ReportJob {
     /// Index of the lesson in the app's list.
     pub lesson: usize,
     pub progress: Progress,
-    pub result: Option<Result<LessonReport, String>>,
+    pub result: Option<Result<LessonReport, SweepError>>,
     /// Per integrator, log₁₀ of (position error, seconds) of the rows that did not diverge.
-    pub series: Vec<(&'static str, Vec<(f64, f64)>)>,
+    pub series: Vec<(Integrator, Vec<(f64, f64)>)>,
     messages: Receiver<Message>,
     cancelled: Arc<AtomicBool>,
 }
 
 impl ReportJob {
-    pub fn start(lesson: &Lesson, index: usize) -> Self {
+    /// Starts measuring the lesson's scene with `changes`; `index` is the lesson's place in the app.
+    pub fn start(lesson: &Lesson, changes: SceneOverride, index: usize) -> Self {
         let (sender, messages) = channel();
         let cancelled = Arc::new(AtomicBool::new(false));
         let (lesson, stop) = (lesson.clone(), Arc::clone(&cancelled));
         std::thread::spawn(move || {
-            let report = report::sweep(&lesson, None, report::Timing::default(), &mut |p| {
+            let timing = report::Timing::default();
+            let report = report::sweep(&lesson, changes, None, timing, &mut |p| {
                 let _ = sender.send(Message::Progress(p));
                 !stop.load(Ordering::Relaxed)
             });
@@ -73,16 +76,15 @@ impl Drop for ReportJob {
     }
 }
 
-fn series(report: &LessonReport) -> Vec<(&'static str, Vec<(f64, f64)>)> {
-    let mut names: Vec<&'static str> = report.rows.iter().map(|r| r.integrator).collect();
-    names.dedup();
-    names
-        .into_iter()
-        .map(|name| {
+fn series(report: &LessonReport) -> Vec<(Integrator, Vec<(f64, f64)>)> {
+    report
+        .orders
+        .iter()
+        .map(|order| {
             let points = report
                 .rows
                 .iter()
-                .filter(|r| r.integrator == name && !r.diverged)
+                .filter(|r| r.integrator == order.integrator && !r.diverged)
                 .filter_map(|r| {
                     Some((
                         r.position_error.filter(|e| *e > report::ROUNDOFF)?.log10(),
@@ -90,7 +92,7 @@ fn series(report: &LessonReport) -> Vec<(&'static str, Vec<(f64, f64)>)> {
                     ))
                 })
                 .collect();
-            (name, points)
+            (order.integrator, points)
         })
         .collect()
 }

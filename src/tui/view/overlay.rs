@@ -9,10 +9,9 @@ use ratatui::widgets::{
     Axis, Block, Chart, Clear, Dataset, Gauge, GraphType, LegendPosition, Paragraph, Widget,
 };
 
-use crate::core::{Integrator, VerletStart};
-
 use crate::tui::app::App;
-use crate::tui::input::KEYS;
+use crate::tui::input::{self, Mode};
+use crate::units::short;
 
 fn centered(area: Rect, width: u16, height: u16) -> Rect {
     area.centered(
@@ -21,13 +20,16 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
     )
 }
 
-pub fn help(area: Rect, buf: &mut Buffer) {
-    let mut lines: Vec<Line> = KEYS
-        .iter()
+pub fn help(app: &App, area: Rect, buf: &mut Buffer) {
+    let methods: Vec<&str> = (0..app.sim.lane_count())
+        .map(|lane| app.sim.method(lane).label())
+        .collect();
+    let mut lines: Vec<Line> = input::help(&methods)
+        .into_iter()
         .map(|(keys, what)| {
             Line::from(vec![
                 Span::from(format!(" {keys:>10}  ")).bold().cyan(),
-                Span::from(*what),
+                Span::from(what),
             ])
         })
         .collect();
@@ -70,7 +72,7 @@ pub fn picker(app: &App, selected: usize, area: Rect, buf: &mut Buffer) {
         .block(
             Block::bordered()
                 .title(" lessons ")
-                .title_bottom(" ↑↓ choose · Enter open · Esc close "),
+                .title_bottom(format!(" {} ", input::hints(Mode::Picker))),
         )
         .style(Style::new())
         .render(rect, buf);
@@ -82,7 +84,10 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
     let lesson = &app.lessons[job.lesson];
     let block = Block::bordered()
         .title(format!(" speed against error: {} ", lesson.title))
-        .title_bottom(" Esc or b closes; measured in the background, the panes go on ");
+        .title_bottom(format!(
+            " {}; measured in the background, the panes go on ",
+            input::hints(Mode::Report)
+        ));
     let inner = block.inner(area);
     Clear.render(area, buf);
     block.render(area, buf);
@@ -105,7 +110,7 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
             let (done, total) = (job.progress.done, job.progress.total.max(1));
             Paragraph::new(format!(
             "measuring {} integrators × {} time steps, each timed for ≥ {} s: {done}/{total} rows",
-            3,
+            app.sim.lane_count(),
             crate::report::sweep::SWEEP_ROWS,
             crate::report::Timing::default().min_seconds
         ))
@@ -141,27 +146,22 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
     let datasets: Vec<Dataset> = job
         .series
         .iter()
-        .filter_map(|(name, points)| {
-            let integrator = Integrator::all(VerletStart::Taylor)
-                .into_iter()
-                .find(|i| i.name() == *name)?;
+        .map(|&(integrator, ref points)| {
             let order = report
                 .orders
                 .iter()
-                .find(|o| o.integrator == *name)
+                .find(|o| o.integrator == integrator)
                 .and_then(|o| o.order);
             let label = match order {
                 Some(p) => format!("{} (order {p:.2})", integrator.label()),
                 None => integrator.label().to_owned(),
             };
-            Some(
-                Dataset::default()
-                    .name(label)
-                    .marker(symbols::Marker::Braille)
-                    .graph_type(GraphType::Line)
-                    .style(Style::new().fg(super::color(integrator)))
-                    .data(points),
-            )
+            Dataset::default()
+                .name(label)
+                .marker(symbols::Marker::Braille)
+                .graph_type(GraphType::Line)
+                .style(Style::new().fg(super::color(integrator)))
+                .data(points)
         })
         .collect();
     let decades = |r: [f64; 2]| -> Vec<String> {
@@ -193,9 +193,9 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
         .map(|o| {
             format!(
                 "{} {}",
-                o.integrator,
+                o.integrator.name(),
                 o.max_stable_dt
-                    .map_or("—".into(), |dt| format!("{} s", super::short(dt)))
+                    .map_or("—".into(), |dt| format!("{} s", short(dt)))
             )
         })
         .collect();

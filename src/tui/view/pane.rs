@@ -8,9 +8,11 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::canvas::{Canvas, Context, Line as Segment, Points};
 use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType, Paragraph, Widget};
 
-use super::{canvas_bounds, color, project, short};
+use super::{color, dim};
 use crate::tui::app::{App, Markers};
 use crate::tui::history::LaneHistory;
+use crate::tui::layout::PaneRects;
+use crate::units::short;
 
 /// Springs and bodies drawn at most, so that one frame stays cheap whatever the lesson.
 const MAX_DRAWN: usize = 4096;
@@ -18,36 +20,6 @@ const MAX_DRAWN: usize = 4096;
 const TRAIL_SEGMENTS: usize = 1024;
 /// Points of the exact solution's curve.
 const EXACT_POINTS: usize = 240;
-
-/// The areas inside a pane's border.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct PaneRects {
-    pub canvas: Rect,
-    pub chart: Rect,
-    pub readout: Rect,
-}
-
-impl PaneRects {
-    pub fn new(outer: Rect) -> Self {
-        let inner = Block::bordered().inner(outer);
-        let chart_height = if inner.height >= 14 {
-            inner.height * 2 / 5
-        } else {
-            0
-        };
-        let [canvas, chart, readout] = Layout::vertical([
-            Constraint::Min(1),
-            Constraint::Length(chart_height),
-            Constraint::Length(2),
-        ])
-        .areas(inner);
-        Self {
-            canvas,
-            chart,
-            readout,
-        }
-    }
-}
 
 /// One lane drawn from the app's state.
 pub struct Pane<'a> {
@@ -65,7 +37,7 @@ impl Widget for Pane<'_> {
 
 impl Widget for &Pane<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let integrator = self.app.integrators()[self.lane];
+        let integrator = self.app.sim.method(self.lane);
         let tint = color(integrator);
         Block::bordered()
             .title(
@@ -117,8 +89,9 @@ impl Pane<'_> {
 
     fn canvas(&self, area: Rect, buf: &mut Buffer) {
         let app = self.app;
-        let (xb, yb) = canvas_bounds(app, area);
-        let tint = color(app.integrators()[self.lane]);
+        let camera = &app.camera;
+        let (xb, yb) = camera.bounds(area, app.time());
+        let integrator = app.sim.method(self.lane);
         let t = app.time();
         let ascii = app.markers == Markers::Ascii;
         Canvas::default()
@@ -126,19 +99,19 @@ impl Pane<'_> {
             .x_bounds(xb)
             .y_bounds(yb)
             .paint(|ctx| {
-                if app.is_spatial() {
+                if camera.is_spatial() {
                     self.springs(ctx);
                 }
                 if app.exact {
                     self.exact_curve(ctx, xb);
                 }
                 if app.trails {
-                    self.trails(ctx, tint);
+                    self.trails(ctx, integrator);
                 }
                 if app.exact {
                     for body in self.exact_bodies() {
                         if let Some((r, v)) = app.sim.exact(body, t) {
-                            let (x, y) = project(app, r, v, t);
+                            let (x, y) = camera.project(r, v, t);
                             ctx.print(x, y, Span::from(if ascii { "o" } else { "○" }).white());
                         }
                     }
@@ -146,20 +119,20 @@ impl Pane<'_> {
                 let (movable, fixed) = if ascii { ("*", "#") } else { ("●", "■") };
                 for body in (0..app.sim.body_count()).take(MAX_DRAWN) {
                     let is_fixed = app.sim.is_fixed(body);
-                    if is_fixed && !app.is_spatial() {
+                    if is_fixed && !camera.is_spatial() {
                         continue;
                     }
                     let (r, v) = app.sim.body(self.lane, body);
-                    let (x, y) = project(app, r, v, t);
+                    let (x, y) = camera.project(r, v, t);
                     let (symbol, style) = if is_fixed {
                         (fixed, Style::new().white())
                     } else {
-                        (movable, Style::new().fg(tint).bold())
+                        (movable, Style::new().fg(color(integrator)).bold())
                     };
                     ctx.print(x, y, Span::styled(symbol, style));
                 }
                 if let Some(grab) = app.grab {
-                    let (x, y) = project(app, grab.target, [0.0; 3], t);
+                    let (x, y) = camera.project(grab.target, [0.0; 3], t);
                     ctx.print(x, y, Span::from("+").white().bold());
                 }
             })
@@ -171,7 +144,7 @@ impl Pane<'_> {
         let t = app.time();
         let at = |body| {
             let (r, v) = app.sim.body(self.lane, body);
-            project(app, r, v, t)
+            app.camera.project(r, v, t)
         };
         for &(a, b) in app.sim.springs().iter().take(MAX_DRAWN) {
             let ((x1, y1), (x2, y2)) = (at(a), at(b));
@@ -202,7 +175,7 @@ impl Pane<'_> {
                 .filter_map(|k| {
                     let t = start + (end - start) * k as f64 / EXACT_POINTS as f64;
                     let (r, v) = app.sim.exact(body, t)?;
-                    Some(project(app, r, v, t))
+                    Some(app.camera.project(r, v, t))
                 })
                 .collect();
             ctx.draw(&Points {
@@ -213,14 +186,10 @@ impl Pane<'_> {
     }
 
     /// Older points dim, recent points in full colour.
-    fn trails(&self, ctx: &mut Context, tint: Color) {
+    fn trails(&self, ctx: &mut Context, integrator: crate::core::Integrator) {
         let app = self.app;
         let trail = &app.histories[self.lane].trail;
-        let dim = match tint {
-            Color::Red => Color::Rgb(110, 30, 30),
-            Color::Yellow => Color::Rgb(110, 100, 20),
-            _ => Color::Rgb(25, 100, 40),
-        };
+        let (tint, dim) = (color(integrator), dim(integrator));
         let half = trail.len() / 2;
         let stride = (trail.bodies.len() * trail.len())
             .div_ceil(TRAIL_SEGMENTS)
@@ -229,7 +198,7 @@ impl Pane<'_> {
             let points: Vec<(f64, f64)> = trail
                 .of(k)
                 .step_by(stride)
-                .map(|p| project(app, p.position, p.velocity, p.t))
+                .map(|p| app.camera.project(p.position, p.velocity, p.t))
                 .collect();
             for (i, (&(x1, y1), &(x2, y2))) in points.iter().zip(&points[1..]).enumerate() {
                 ctx.draw(&Segment {
@@ -245,7 +214,7 @@ impl Pane<'_> {
 
     fn chart(&self, history: &LaneHistory, area: Rect, buf: &mut Buffer) {
         let energy = &history.energy;
-        let tint = color(self.app.integrators()[self.lane]);
+        let tint = color(self.app.sim.method(self.lane));
         let (t0, t1) = (energy.total.first().map_or(0.0, |p| p.0), energy.latest().t);
         let t1 = if t1 > t0 { t1 } else { t0 + self.app.sim.dt() };
         let e0 = energy.initial().conserved();
@@ -265,7 +234,7 @@ impl Pane<'_> {
             line("potential", &energy.potential, Color::Magenta),
             line("total", &energy.total, tint),
         ];
-        if self.app.lesson().is_damped() {
+        if self.app.is_damped() {
             datasets.push(line("total+dissipated", &energy.conserved, Color::White));
         }
         let [lo, hi] = self.energy_range;
@@ -352,14 +321,8 @@ pub fn energy_range(app: &App) -> [f64; 2] {
         .fold(0.0_f64, |m, e| m.max(e.abs()));
     let scale = if scale > 0.0 { scale } else { 1.0 };
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for (lane, h) in app
-        .histories
-        .iter()
-        .enumerate()
-        .filter(|(lane, _)| app.panes[*lane])
-    {
-        let _ = lane;
-        let e = &h.energy;
+    for lane in app.shown_lanes() {
+        let e = &app.histories[lane].energy;
         for series in [&e.kinetic, &e.potential, &e.total, &e.conserved] {
             for &(_, value) in series.iter() {
                 lo = lo.min(value);
@@ -368,6 +331,7 @@ pub fn energy_range(app: &App) -> [f64; 2] {
         }
     }
     let e0 = initial.conserved();
-    let [lo, hi] = super::padded((lo.max(e0 - 4.0 * scale), hi.min(e0 + 4.0 * scale)), 0.05);
+    let [lo, hi] =
+        crate::tui::camera::padded((lo.max(e0 - 4.0 * scale), hi.min(e0 + 4.0 * scale)), 0.05);
     [lo, hi]
 }

@@ -1,0 +1,114 @@
+//! A run seen without its dimension: what the screen needs, every vector padded to three
+//! components. One virtual call per query, never inside the step loop.
+
+use crate::core::{EnergySample, Integrator, Tether, Vector};
+use crate::run::Run;
+
+/// A body held by the mouse at a point of the scene.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hold {
+    pub body: usize,
+    pub target: [f64; 3],
+}
+
+/// A [`Run`] of any dimension, as the app drives and draws it.
+pub trait Simulation {
+    fn dimensions(&self) -> usize;
+    fn dt(&self) -> f64;
+    fn step(&mut self);
+    fn lane_count(&self) -> usize;
+    /// The method of one lane.
+    fn method(&self, lane: usize) -> Integrator;
+    fn diverged_at(&self, lane: usize) -> Option<u64>;
+    fn energy(&self, lane: usize) -> EnergySample;
+    fn body_count(&self) -> usize;
+    fn is_fixed(&self, body: usize) -> bool;
+    /// Position and velocity of a body in one lane.
+    fn body(&self, lane: usize, body: usize) -> ([f64; 3], [f64; 3]);
+    /// Position and velocity of a body on the exact solution, if the scene has one.
+    fn exact(&self, body: usize, t: f64) -> Option<([f64; 3], [f64; 3])>;
+    /// The bodies each spring joins.
+    fn springs(&self) -> &[(usize, usize)];
+    fn highest_frequency(&self) -> Option<f64>;
+    fn energy_scale(&self) -> f64;
+    /// Ties a body to a point in every lane with [`Tether::holding`], or lets go (`None`).
+    fn set_hold(&mut self, hold: Option<Hold>);
+}
+
+/// A run with what drawing it needs at hand.
+pub struct Simulated<const D: usize> {
+    run: Run<D>,
+    /// The bodies each spring joins: chains unrolled once, not at every frame.
+    spring_pairs: Vec<(usize, usize)>,
+}
+
+impl<const D: usize> Simulated<D> {
+    pub fn new(run: Run<D>) -> Self {
+        let spring_pairs = run
+            .scene
+            .forces
+            .springs()
+            .iter()
+            .map(|s| (s.a, s.b))
+            .collect();
+        Self { run, spring_pairs }
+    }
+}
+
+fn padded<const D: usize>(v: &Vector<D>) -> [f64; 3] {
+    std::array::from_fn(|i| if i < D { v[i] } else { 0.0 })
+}
+
+impl<const D: usize> Simulation for Simulated<D> {
+    fn dimensions(&self) -> usize {
+        D
+    }
+    fn dt(&self) -> f64 {
+        self.run.dt
+    }
+    fn step(&mut self) {
+        self.run.step();
+    }
+    fn lane_count(&self) -> usize {
+        self.run.lanes.len()
+    }
+    fn method(&self, lane: usize) -> Integrator {
+        self.run.lanes[lane].integrator
+    }
+    fn diverged_at(&self, lane: usize) -> Option<u64> {
+        self.run.lanes[lane].diverged_at
+    }
+    fn energy(&self, lane: usize) -> EnergySample {
+        self.run.energy(&self.run.lanes[lane])
+    }
+    fn body_count(&self) -> usize {
+        self.run.scene.len()
+    }
+    fn is_fixed(&self, body: usize) -> bool {
+        self.run.scene.bodies.is_fixed(body)
+    }
+    fn body(&self, lane: usize, body: usize) -> ([f64; 3], [f64; 3]) {
+        let state = &self.run.lanes[lane].state;
+        (padded(&state.position[body]), padded(&state.velocity[body]))
+    }
+    fn exact(&self, body: usize, t: f64) -> Option<([f64; 3], [f64; 3])> {
+        let (r, v) = self.run.scene.exact.as_ref()?.state(body, t);
+        Some((padded(&r), padded(&v)))
+    }
+    fn springs(&self) -> &[(usize, usize)] {
+        &self.spring_pairs
+    }
+    fn highest_frequency(&self) -> Option<f64> {
+        self.run.scene.highest_frequency()
+    }
+    fn energy_scale(&self) -> f64 {
+        self.run.scene.energy_scale()
+    }
+    fn set_hold(&mut self, hold: Option<Hold>) {
+        let (scene, dt) = (&mut self.run.scene, self.run.dt);
+        scene.forces.tether = hold.map(|h| {
+            let target = Vector::from_fn(|i, _| h.target[i]);
+            Tether::holding(h.body, target, scene.bodies.mass[h.body], dt)
+        });
+    }
+}

@@ -1,0 +1,162 @@
+//! Where everything goes on the screen, for a given terminal size: rectangles, hit tests and the
+//! lesson text's wrapping. Pure geometry: nothing here knows the app.
+
+use ratatui::layout::{Constraint, Direction, Layout, Position, Rect};
+use ratatui::text::Line;
+use ratatui::widgets::{Block, Paragraph, Wrap};
+
+/// Below this the screen shows only a request for more room.
+pub const MIN_SIZE: (u16, u16) = (40, 12);
+/// Lesson text is shown beside the panes from this width on.
+const TEXT_MIN_WIDTH: u16 = 100;
+/// Panes sit side by side while each gets at least this many columns.
+const PANE_MIN_WIDTH: u16 = 28;
+
+/// The screen's rectangles.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Screen {
+    pub header: Rect,
+    /// Everything between the header and the footer.
+    pub body: Rect,
+    pub footer: Rect,
+    pub text: Option<Rect>,
+    /// The visible lanes and their panes, in lane order.
+    pub panes: Vec<(usize, Rect)>,
+    pub too_small: bool,
+}
+
+impl Screen {
+    /// The layout of `area` with the lesson text wanted or not, and panes for `lanes`.
+    pub fn new(area: Rect, text: bool, lanes: &[usize]) -> Self {
+        let too_small = area.width < MIN_SIZE.0 || area.height < MIN_SIZE.1;
+        let [header, body, footer] = Layout::vertical([
+            Constraint::Length(1),
+            Constraint::Min(0),
+            Constraint::Length(1),
+        ])
+        .areas(area);
+        let (main, text) = if text && area.width >= TEXT_MIN_WIDTH {
+            let width = (area.width / 4).clamp(32, 50);
+            let [main, text] =
+                Layout::horizontal([Constraint::Min(0), Constraint::Length(width)]).areas(body);
+            (main, Some(text))
+        } else {
+            (body, None)
+        };
+        let count = lanes.len().max(1);
+        let direction = if main.width / count as u16 >= PANE_MIN_WIDTH {
+            Direction::Horizontal
+        } else {
+            Direction::Vertical
+        };
+        let rects = Layout::default()
+            .direction(direction)
+            .constraints(lanes.iter().map(|_| Constraint::Ratio(1, count as u32)))
+            .split(main);
+        Self {
+            header,
+            body,
+            footer,
+            text,
+            panes: lanes.iter().copied().zip(rects.iter().copied()).collect(),
+            too_small,
+        }
+    }
+
+    /// The parts of a lane's pane, if it is shown.
+    pub fn pane(&self, lane: usize) -> Option<PaneRects> {
+        let &(_, outer) = self.panes.iter().find(|(l, _)| *l == lane)?;
+        Some(PaneRects::new(outer))
+    }
+
+    /// The lane whose canvas holds a cell, and that canvas; nothing on a screen too small to draw.
+    pub fn canvas_at(&self, column: u16, row: u16) -> Option<(usize, Rect)> {
+        self.panes
+            .iter()
+            .map(|&(lane, _)| (lane, self.pane(lane)))
+            .find_map(|(lane, pane)| {
+                let canvas = self.canvas_holding(pane?.canvas, column, row)?;
+                Some((lane, canvas))
+            })
+    }
+
+    /// A lane's canvas, if it holds the cell.
+    pub fn canvas_of(&self, lane: usize, column: u16, row: u16) -> Option<Rect> {
+        self.canvas_holding(self.pane(lane)?.canvas, column, row)
+    }
+
+    fn canvas_holding(&self, canvas: Rect, column: u16, row: u16) -> Option<Rect> {
+        (!self.too_small && canvas.contains(Position::new(column, row))).then_some(canvas)
+    }
+}
+
+/// The areas inside a pane's border.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PaneRects {
+    pub canvas: Rect,
+    pub chart: Rect,
+    pub readout: Rect,
+}
+
+impl PaneRects {
+    pub fn new(outer: Rect) -> Self {
+        let inner = Block::bordered().inner(outer);
+        let chart_height = if inner.height >= 14 {
+            inner.height * 2 / 5
+        } else {
+            0
+        };
+        let [canvas, chart, readout] = Layout::vertical([
+            Constraint::Min(1),
+            Constraint::Length(chart_height),
+            Constraint::Length(2),
+        ])
+        .areas(inner);
+        Self {
+            canvas,
+            chart,
+            readout,
+        }
+    }
+}
+
+/// Lesson text as written in TOML, with its soft line breaks joined so the panel can wrap it:
+/// a blank line ends a paragraph, `•` starts a bullet, and a line indented by four spaces (an
+/// equation) stays as it is.
+pub fn reflow(text: &str) -> Vec<Line<'_>> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut open = false;
+    for raw in text.trim().lines() {
+        let line = raw.trim_end();
+        if line.is_empty() {
+            lines.push(String::new());
+            open = false;
+        } else if line.starts_with("    ") {
+            lines.push(line.to_owned());
+            open = false;
+        } else if open && !line.starts_with('•') {
+            let last = lines.last_mut().expect("an open paragraph has a line");
+            last.push(' ');
+            last.push_str(line.trim_start());
+        } else {
+            lines.push(line.to_owned());
+            open = true;
+        }
+    }
+    lines.into_iter().map(Line::from).collect()
+}
+
+/// The lesson text as the panel wraps it; the view adds the panel's border and title.
+pub fn text_paragraph(text: &str) -> Paragraph<'_> {
+    Paragraph::new(reflow(text)).wrap(Wrap { trim: false })
+}
+
+/// How far a text can scroll in a bordered panel of `area`: its wrapped lines less the panel's
+/// inner height.
+pub fn scroll_limit(text: &str, area: Rect) -> u16 {
+    let inner = Block::bordered().inner(area);
+    let lines = text_paragraph(text).line_count(inner.width);
+    lines
+        .saturating_sub(inner.height as usize)
+        .min(u16::MAX as usize) as u16
+}
