@@ -347,6 +347,8 @@ pub enum Error {
     Diverged(Vec<String>),
     /// Writing the output failed.
     Io(io::Error),
+    /// A signal ended the command (exit 128 + the signal, as a shell reports it).
+    Signal(i32),
 }
 
 impl Error {
@@ -354,6 +356,7 @@ impl Error {
         match self {
             Self::Invalid(_) | Self::Io(_) => 1,
             Self::Diverged(_) => 3,
+            Self::Signal(signal) => (128 + signal).clamp(0, 255) as u8,
         }
     }
 }
@@ -364,6 +367,7 @@ impl fmt::Display for Error {
             Self::Invalid(message) => f.write_str(message),
             Self::Diverged(lines) => f.write_str(&lines.join("; ")),
             Self::Io(e) => write!(f, "cannot write the output: {e}"),
+            Self::Signal(signal) => write!(f, "ended by signal {signal}"),
         }
     }
 }

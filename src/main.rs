@@ -29,6 +29,8 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         // A reader that stops early (`ruch run … | head`) is not an error.
         Err(cli::Error::Io(e)) if e.kind() == io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        // Ended by a signal: the shell knows why from the status alone.
+        Err(e @ cli::Error::Signal(_)) => ExitCode::from(e.exit_code()),
         Err(e) => {
             drop(out);
             eprintln!("ruch: {e}");

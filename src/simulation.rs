@@ -12,7 +12,7 @@ pub struct Hold {
 }
 
 /// A [`Run`] of any dimension, as the app drives and draws it.
-pub trait Simulation {
+pub trait Simulation: Send {
     fn dimensions(&self) -> usize;
     fn dt(&self) -> f64;
     fn step(&mut self);

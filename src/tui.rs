@@ -15,12 +15,14 @@ pub mod update;
 pub mod view;
 
 use std::io::{self, Stdout};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use ratatui::Terminal;
 use ratatui::backend::CrosstermBackend;
 use ratatui::buffer::Buffer;
-use ratatui::crossterm::event::{self, DisableMouseCapture, EnableMouseCapture};
+use ratatui::crossterm::event::{self, DisableMouseCapture, EnableMouseCapture, Event};
 use ratatui::crossterm::execute;
 use ratatui::crossterm::terminal::{
     EnterAlternateScreen, LeaveAlternateScreen, disable_raw_mode, enable_raw_mode,
@@ -29,6 +31,8 @@ use ratatui::layout::Rect;
 use ratatui::widgets::Widget;
 
 pub use app::{App, Options};
+use input::{Action, Mode, action_for};
+use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGTSTP};
 
 use crate::lesson::{BUILTIN, Lesson, builtin};
 
@@ -104,30 +108,115 @@ fn restore_terminal() {
     );
 }
 
-/// The terminal in raw mode on the alternate screen with mouse capture, restored when dropped
-/// and on panic.
+/// Raw mode, the alternate screen and mouse capture.
+fn enter_terminal() -> io::Result<()> {
+    enable_raw_mode()?;
+    execute!(io::stdout(), EnterAlternateScreen, EnableMouseCapture)
+}
+
+/// The signals that end the app (the terminal is restored first, then the process exits with
+/// 128 + the signal, as the shell expects), and the one that suspends it.
+const ENDING: [i32; 4] = [SIGTERM, SIGINT, SIGHUP, SIGQUIT];
+
+/// Signals that arrived, noted by handlers and taken by the frame loop, which looks at least every
+/// [`SIGNAL_POLL`].
+struct Signals {
+    /// The number of an ending signal, 0 while none came.
+    ending: Arc<AtomicUsize>,
+    suspend: Arc<AtomicBool>,
+}
+
+impl Signals {
+    fn register() -> io::Result<Self> {
+        let signals = Self {
+            ending: Arc::new(AtomicUsize::new(0)),
+            suspend: Arc::new(AtomicBool::new(false)),
+        };
+        for signal in ENDING {
+            signal_hook::flag::register_usize(
+                signal,
+                Arc::clone(&signals.ending),
+                signal as usize,
+            )?;
+        }
+        signal_hook::flag::register(SIGTSTP, Arc::clone(&signals.suspend))?;
+        Ok(signals)
+    }
+
+    fn ending(&self) -> Option<i32> {
+        match self.ending.load(Ordering::Relaxed) {
+            0 => None,
+            signal => Some(signal as i32),
+        }
+    }
+
+    fn take_suspend(&self) -> bool {
+        self.suspend.swap(false, Ordering::Relaxed)
+    }
+}
+
+/// The longest the loop waits for input before it looks at the signals again.
+const SIGNAL_POLL: Duration = Duration::from_millis(100);
+
+/// The terminal in raw mode on the alternate screen with mouse capture, restored when dropped,
+/// on panic, on an ending signal and while suspended.
 struct Session {
     terminal: Terminal<CrosstermBackend<Stdout>>,
+    signals: Signals,
 }
 
 impl Session {
     fn start() -> io::Result<Self> {
+        let signals = Signals::register()?;
         let previous = std::panic::take_hook();
         std::panic::set_hook(Box::new(move |info| {
             restore_terminal();
             previous(info);
         }));
-        enable_raw_mode()?;
-        let started = execute!(io::stdout(), EnterAlternateScreen, EnableMouseCapture)
-            .and_then(|()| Terminal::new(CrosstermBackend::new(io::stdout())));
+        let started =
+            enter_terminal().and_then(|()| Terminal::new(CrosstermBackend::new(io::stdout())));
         match started {
-            Ok(terminal) => Ok(Self { terminal }),
+            Ok(terminal) => Ok(Self { terminal, signals }),
             Err(e) => {
                 restore_terminal();
                 Err(e)
             }
         }
     }
+
+    /// Ctrl-Z or SIGTSTP: the shell gets its terminal back while ruch is stopped; on `fg` the
+    /// app takes the screen again and redraws it whole.
+    fn suspend(&mut self) -> io::Result<()> {
+        restore_terminal();
+        signal_hook::low_level::emulate_default_handler(SIGTSTP)?;
+        enter_terminal()?;
+        self.terminal.clear()
+    }
+
+    /// Waits up to `timeout` for an event, minding the signals.
+    fn wait(&mut self, timeout: Duration) -> io::Result<Wake> {
+        if self.signals.ending().is_some() {
+            return Ok(Wake::Signal);
+        }
+        if self.signals.take_suspend() {
+            self.suspend()?;
+            return Ok(Wake::Resumed);
+        }
+        if event::poll(timeout.min(SIGNAL_POLL))? {
+            event::read().map(Wake::Event)
+        } else {
+            Ok(Wake::Nothing)
+        }
+    }
+}
+
+/// Why [`Session::wait`] returned.
+enum Wake {
+    Event(Event),
+    /// Back from a suspension: the screen must be drawn again.
+    Resumed,
+    Signal,
+    Nothing,
 }
 
 impl Drop for Session {
@@ -136,38 +225,113 @@ impl Drop for Session {
     }
 }
 
-/// Runs the app until the user quits.
-pub fn run(lessons: Vec<Lesson>, current: usize, options: Options) -> io::Result<()> {
+/// How the app ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ending {
+    /// The user quit.
+    Quit,
+    /// A signal ended it (SIGTERM, SIGINT, SIGHUP or SIGQUIT).
+    Signal(i32),
+}
+
+/// What the screen shows while a lesson's scene is prepared (a big lesson takes seconds).
+fn loading(lesson: &Lesson, frame: &mut ratatui::Frame) {
+    let text = format!(
+        "preparing {} ({} bodies, {} springs) — q quits",
+        lesson.title,
+        lesson.bodies.len(),
+        lesson.springs.len()
+    );
+    let area = frame.area();
+    let [_, middle, _] = ratatui::layout::Layout::vertical([
+        ratatui::layout::Constraint::Fill(1),
+        ratatui::layout::Constraint::Length(2),
+        ratatui::layout::Constraint::Fill(1),
+    ])
+    .areas(area);
+    frame.render_widget(
+        ratatui::widgets::Paragraph::new(text)
+            .centered()
+            .wrap(ratatui::widgets::Wrap { trim: true }),
+        middle,
+    );
+}
+
+/// Runs the app until the user quits or a signal ends it.
+pub fn run(lessons: Vec<Lesson>, current: usize, options: Options) -> io::Result<Ending> {
     let mut session = Session::start()?;
     let size = session.terminal.size()?;
-    let mut app = App::new(lessons, current, options, (size.width, size.height));
+    let first = lessons[current].clone();
+    // The scene is prepared off the loop, so that keys and signals are heard meanwhile.
+    let (sender, prepared) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = sender.send(App::new(
+            lessons,
+            current,
+            options,
+            (size.width, size.height),
+        ));
+    });
+    let mut app = loop {
+        if let Some(signal) = session.signals.ending() {
+            return Ok(Ending::Signal(signal));
+        }
+        session.terminal.draw(|frame| loading(&first, frame))?;
+        match prepared.try_recv() {
+            Ok(app) => break app,
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                return Err(io::Error::other("the lesson could not be prepared"));
+            }
+            Err(std::sync::mpsc::TryRecvError::Empty) => {}
+        }
+        if let Wake::Event(event) = session.wait(FRAME)?
+            && matches!(
+                action_for(&event, Mode::Panes, 0),
+                Some(Action::Quit | Action::Escape)
+            )
+        {
+            return Ok(Ending::Quit);
+        }
+    };
     let mut last = Instant::now();
-    while !app.quit {
+    loop {
+        if let Some(signal) = session.signals.ending() {
+            return Ok(Ending::Signal(signal));
+        }
+        if app.quit() {
+            return Ok(Ending::Quit);
+        }
         session
             .terminal
             .draw(|frame| frame.render_widget(&app, frame.area()))?;
+        // Running, events are taken until the next frame is due; paused, the app waits for one
+        // (looking at the signals every SIGNAL_POLL) and takes no CPU.
         let deadline = last + FRAME;
-        // Paused, the app sleeps in `read` until something happens: no CPU.
-        if app.is_idle() {
-            app.update(&event::read()?);
-            last = Instant::now();
-        } else {
-            while let Some(wait) = deadline.checked_duration_since(Instant::now()) {
-                if !event::poll(wait)? {
-                    break;
-                }
-                app.update(&event::read()?);
-                if app.quit || app.is_idle() {
-                    break;
-                }
+        loop {
+            let wait = match deadline.checked_duration_since(Instant::now()) {
+                _ if app.is_idle() => SIGNAL_POLL,
+                Some(wait) => wait,
+                None => break,
+            };
+            match session.wait(wait)? {
+                Wake::Event(event) => match action_for(&event, app.mode(), app.panes().len()) {
+                    Some(Action::Suspend) => {
+                        session.suspend()?;
+                        break;
+                    }
+                    Some(action) => app.apply(action),
+                    None => {}
+                },
+                Wake::Resumed | Wake::Signal => break,
+                Wake::Nothing if app.is_idle() => continue,
+                Wake::Nothing => break,
             }
-        }
-        while event::poll(Duration::ZERO)? {
-            app.update(&event::read()?);
+            if app.quit() || app.is_idle() {
+                break;
+            }
         }
         let now = Instant::now();
         app.tick(now - last);
         last = now;
     }
-    Ok(())
 }

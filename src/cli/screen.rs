@@ -18,16 +18,24 @@ pub(super) fn tui(args: &TuiArgs) -> Result<(), Error> {
             "the app needs a terminal; for output to a file or a pipe use `ruch run` or `ruch snapshot`".into(),
         ));
     }
+    // A terminal that cannot move the cursor or switch screens would be left in pieces.
+    let term = std::env::var("TERM").unwrap_or_default();
+    if term.is_empty() || term == "dumb" {
+        return Err(Error::Invalid(format!(
+            "the app needs a terminal that can draw full screens (TERM={}); \
+             `ruch run` prints a run as CSV or JSON and `ruch snapshot` prints a frame as text",
+            if term.is_empty() { "<unset>" } else { &term }
+        )));
+    }
     let (lessons, current) = lessons(args.lesson.as_deref())?;
-    tui::run(
-        lessons,
-        current,
-        Options {
-            ascii: args.ascii,
-            ..Options::default()
-        },
-    )?;
-    Ok(())
+    let options = Options {
+        ascii: args.ascii,
+        ..Options::default()
+    };
+    match tui::run(lessons, current, options)? {
+        tui::Ending::Quit => Ok(()),
+        tui::Ending::Signal(signal) => Err(Error::Signal(signal)),
+    }
 }
 
 pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), Error> {

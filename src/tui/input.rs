@@ -54,6 +54,8 @@ pub enum Action {
         width: u16,
         height: u16,
     },
+    /// Ctrl-Z: give the shell the terminal back until `fg` (the frame loop does it, not the app).
+    Suspend,
 }
 
 /// What the keys act on: the bindings depend only on which window is open.
@@ -164,7 +166,11 @@ fn key_action(key: &KeyEvent, mode: Mode, lanes: usize) -> Option<Action> {
         return None;
     }
     if key.modifiers.contains(KeyModifiers::CONTROL) {
-        return matches!(key.code, Char('c')).then_some(Action::Quit);
+        return match key.code {
+            Char('c') => Some(Action::Quit),
+            Char('z') => Some(Action::Suspend),
+            _ => None,
+        };
     }
     if mode == Mode::Panes
         && let Char(digit @ '1'..='9') = key.code

@@ -118,6 +118,8 @@ impl App {
             Action::Drag { column, row } => self.drag(column, row),
             Action::Release => self.hold(None),
             Action::Resize { width, height } => self.size = (width, height),
+            // The frame loop suspends the process; there is nothing to change here.
+            Action::Suspend => {}
         }
     }
 
