@@ -70,6 +70,21 @@ impl Extent {
         extent
     }
 
+    /// The box around states (position, velocity), with the time window of `window`; `None`
+    /// when no state is finite.
+    pub fn around(states: impl Iterator<Item = ([f64; 3], [f64; 3])>, window: f64) -> Option<Self> {
+        let mut extent = Self {
+            min: [f64::INFINITY; 3],
+            max: [f64::NEG_INFINITY; 3],
+            velocity: (f64::INFINITY, f64::NEG_INFINITY),
+            window,
+        };
+        for (r, v) in states.filter(|(r, v)| r.iter().chain(v).all(|c| c.is_finite())) {
+            extent.include(r, v);
+        }
+        extent.min[0].is_finite().then_some(extent)
+    }
+
     fn include(&mut self, r: [f64; 3], v: [f64; 3]) {
         for ((lo, hi), x) in self.min.iter_mut().zip(&mut self.max).zip(r) {
             *lo = lo.min(x);

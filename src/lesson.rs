@@ -183,6 +183,21 @@ impl Lesson {
         crate::run::steps_for(self.duration, self.dt).unwrap_or(crate::run::MAX_STEPS)
     }
 
+    /// ζ = (c + drag)/(2√(k·m)) of a single oscillator, with `changes` applied; `None` for other
+    /// scenes.
+    pub fn damping_ratio(&self, changes: SceneOverride) -> Option<f64> {
+        let Some(ExactFit::Harmonic { body, spring }) = self.exact else {
+            return None;
+        };
+        let s = &self.springs[spring];
+        let damping = match changes.spring_damping {
+            Some((changed, c)) if changed == spring => c,
+            _ => s.damping,
+        };
+        let mass = self.bodies[body].mass?;
+        Some((damping + self.drag) / (2.0 * (s.stiffness * mass).sqrt()))
+    }
+
     /// The override that damps a single oscillator critically (ζ = 1): its spring's damper set to
     /// c = 2√(k·m) − drag.
     pub fn critical_damping(&self) -> Result<SceneOverride, NoCriticalDamping> {

@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use crate::core::{EnergySample, Integrator, State};
+use crate::core::{EnergySample, Integrator, State, Tether};
 use crate::scene::Scene;
 
 /// The most steps one run may take.
@@ -110,6 +110,23 @@ impl<const D: usize> Run<D> {
             if !finite {
                 lane.diverged_at = Some(lane.state.step);
             }
+        }
+    }
+
+    /// Ties a body to a point in every lane, or lets go (`None`); the next step starts from the
+    /// forces that now act. The tether's work is counted in each lane's
+    /// [`State::external_work`], so that the energy balance measures the integrators alone.
+    pub fn set_tether(&mut self, tether: Option<Tether<D>>) {
+        let scene = &mut self.scene;
+        scene.forces.tether = tether;
+        for lane in &mut self.lanes {
+            let kinetic =
+                |state: &_| EnergySample::of(&scene.bodies, &scene.forces, state, 0.0).kinetic;
+            let before = kinetic(&lane.state);
+            lane.integrator
+                .refresh(&scene.bodies, &scene.forces, &mut lane.state, self.dt);
+            // Verlet's reported velocity follows the new force: that jump is the mouse's too.
+            lane.state.external_work += kinetic(&lane.state) - before;
         }
     }
 

@@ -105,10 +105,11 @@ impl<const D: usize> Simulation for Simulated<D> {
         self.run.scene.energy_scale()
     }
     fn set_hold(&mut self, hold: Option<Hold>) {
-        let (scene, dt) = (&mut self.run.scene, self.run.dt);
-        scene.forces.tether = hold.map(|h| {
+        let (bodies, dt) = (&self.run.scene.bodies, self.run.dt);
+        let tether = hold.map(|h| {
             let target = Vector::from_fn(|i, _| h.target[i]);
-            Tether::holding(h.body, target, scene.bodies.mass[h.body], dt)
+            Tether::holding(h.body, target, bodies.mass[h.body], dt)
         });
+        self.run.set_tether(tether);
     }
 }

@@ -60,22 +60,55 @@ fn builtin_lessons_at_the_start() {
     }
 }
 
+/// A few seconds into each built-in lesson: long enough for the methods to differ.
+const A_FEW_SECONDS: [(&str, f64); 9] = [
+    ("free-fall", 1.2),
+    ("oscillator", 5.0),
+    ("spring-chain", 2.0),
+    ("damped-oscillator", 10.0),
+    ("stability-limit", 5.0),
+    ("elastic-pendulum", 5.0),
+    ("braid", 3.0),
+    ("goo-bridge", 3.0),
+    ("jelly-cube", 2.0),
+];
+
 #[test]
 fn builtin_lessons_after_a_few_seconds() {
-    for (id, seconds) in [
-        ("free-fall", 1.2),
-        ("oscillator", 5.0),
-        ("spring-chain", 2.0),
-        ("damped-oscillator", 10.0),
-        ("stability-limit", 5.0),
-        ("elastic-pendulum", 5.0),
-        ("braid", 3.0),
-        ("goo-bridge", 3.0),
-        ("jelly-cube", 2.0),
-    ] {
+    for (id, seconds) in A_FEW_SECONDS {
         let mut app = app(id);
         advance(&mut app, seconds);
         insta::assert_snapshot!(format!("{id}_after_{seconds}s"), frame(&app));
+    }
+}
+
+/// The classic terminal and a large one: every pane keeps its trajectory, its axes and its energy
+/// plot with a legend.
+#[test]
+fn builtin_lessons_at_80x24_and_200x60() {
+    for size in [(80, 24), (200, 60)] {
+        for (id, seconds) in A_FEW_SECONDS {
+            let mut app = app_for(id, Options::default(), size);
+            advance(&mut app, seconds);
+            let text = frame(&app);
+            let panes = app.shown_lanes().len();
+            assert_eq!(
+                text.matches("E [J]").count(),
+                panes,
+                "{id} at {size:?}: {text}"
+            );
+            assert!(text.matches("t [s]").count() >= panes, "{id} at {size:?}");
+            assert!(
+                text.contains("*tot") || text.contains("* total"),
+                "{id} at {size:?}: a legend"
+            );
+            let header = text.lines().next().unwrap();
+            assert!(
+                header.contains("t = ") && header.contains("dt = "),
+                "{header}"
+            );
+            insta::assert_snapshot!(format!("{id}_{}x{}", size.0, size.1), text);
+        }
     }
 }
 
@@ -233,7 +266,7 @@ fn at_least_one_pane_stays_on() {
 
 #[test]
 fn narrow_terminals_stack_the_panes() {
-    let mut app = app_for("spring-chain", Options::default(), (80, 45));
+    let mut app = app_for("spring-chain", Options::default(), (60, 45));
     advance(&mut app, 1.0);
     insta::assert_snapshot!(frame(&app));
 }
@@ -482,4 +515,258 @@ fn switching_lessons_restores_the_damping_c_changed() {
         ("damped-oscillator", None),
         "back on the lesson, its own damping runs"
     );
+}
+
+#[test]
+fn ascii_tells_the_energy_series_apart_by_symbol() {
+    let mut app = app_for(
+        "damped-oscillator",
+        Options {
+            ascii: true,
+            ..Options::default()
+        },
+        (120, 40),
+    );
+    advance(&mut app, 4.0);
+    let screen = app.screen();
+    let chart = screen.pane(2).unwrap().chart;
+    let text = frame(&app);
+    let rows: Vec<Vec<char>> = text.lines().map(|l| l.chars().collect()).collect();
+    // Inside the plot (below its legend row, right of the y labels), every series leaves its own
+    // symbol: total *, kinetic k, potential p, E₀ -, total + dissipated +.
+    let drawn: String = (chart.y + 1..chart.bottom() - 1)
+        .flat_map(|y| rows[y as usize][(chart.x + 7) as usize..chart.right() as usize].to_vec())
+        .collect();
+    for symbol in ['*', 'k', 'p', '-', '+'] {
+        assert!(
+            drawn.contains(symbol),
+            "{symbol:?} missing from the plot:\n{text}"
+        );
+    }
+}
+
+#[test]
+fn tick_labels_sit_on_their_values() {
+    use ratatui::buffer::Buffer;
+    use ratatui::layout::Rect;
+    use ratatui::widgets::Widget;
+    use ruch::tui::view::plot::{Axis, Plot, Series, Stroke};
+    // One point per decade of x; each must be drawn in the column of its own label.
+    let points: Vec<(f64, f64)> = (-6..=0).map(|e| (e as f64, -3.0)).collect();
+    for width in [40u16, 57, 80, 123] {
+        let area = Rect::new(0, 0, width, 12);
+        let mut buf = Buffer::empty(area);
+        Plot {
+            x: Axis::decades("position error [m]", [-6.0, 0.0]),
+            y: Axis::decades("time [s]", [-6.0, 0.0]),
+            series: vec![Series {
+                name: "dots",
+                short: "dots",
+                symbol: 'o',
+                color: ratatui::style::Color::Reset,
+                stroke: Stroke::Dotted,
+                points: &points,
+            }],
+            markers: ruch::tui::app::Markers::Ascii,
+        }
+        .render(area, &mut buf);
+        let text = buffer_text(&buf);
+        let rows: Vec<Vec<char>> = text.lines().map(|l| l.chars().collect()).collect();
+        let labels = &rows[11];
+        let label_row: String = labels.iter().collect();
+        let plotted: Vec<usize> = (0..width as usize)
+            .filter(|&c| (1..11).any(|r| rows[r][c] == 'o'))
+            .collect();
+        for e in -6..=0 {
+            let label = format!("1e{e}");
+            let Some(start) = label_row.find(&label) else {
+                continue; // a label that did not fit between its neighbours
+            };
+            let start = label_row[..start].chars().count();
+            let centre = start as f64 + (label.len() as f64 - 1.0) / 2.0;
+            let nearest = plotted
+                .iter()
+                .map(|&c| (c as f64 - centre).abs())
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                nearest <= 1.0,
+                "width {width}: {label} at {centre}, points at {plotted:?}\n{text}"
+            );
+        }
+        assert!(
+            label_row.contains("1e-6") && label_row.contains("1e0"),
+            "{label_row}"
+        );
+    }
+}
+
+#[test]
+fn e_shows_the_energy_error_on_a_log_scale() {
+    let mut app = app("oscillator");
+    advance(&mut app, 20.0);
+    press(&mut app, "e");
+    assert!(app.log_energy());
+    let text = frame(&app);
+    assert_eq!(text.matches("log₁₀|ΔE/E₀|").count(), 3, "{text}");
+    insta::assert_snapshot!(text);
+    press(&mut app, "e");
+    assert!(!frame(&app).contains("log₁₀|ΔE/E₀|"));
+}
+
+#[test]
+fn z_fits_the_view_to_the_bodies_and_back() {
+    let mut app = app("oscillator");
+    advance(&mut app, 20.0);
+    let off = |app: &App| frame(app).contains("off view");
+    assert!(off(&app), "Euler's orbit has left the lesson's extent");
+    press(&mut app, "z");
+    assert!(!off(&app), "fitted, every body is in view");
+    press(&mut app, "z");
+    assert!(off(&app), "and back to the lesson's extent");
+}
+
+#[test]
+fn f_draws_one_pane_large() {
+    let mut app = app("spring-chain");
+    let width = |app: &App, lane| app.screen().pane(lane).unwrap().canvas.width;
+    let before = width(&app, 1);
+    press(&mut app, "ff");
+    assert_eq!(app.focus(), Some(1));
+    assert!(
+        width(&app, 1) > 2 * width(&app, 0),
+        "the focused pane is the large one"
+    );
+    assert!(width(&app, 1) > before);
+    press(&mut app, "ff");
+    assert_eq!(app.focus(), None, "after the last pane, none");
+}
+
+#[test]
+fn the_mouse_work_is_not_counted_as_error() {
+    let mut app = app("oscillator");
+    let (column, row) = drawn_body(&app, 2);
+    app.update(&mouse(MouseEventKind::Down(MouseButton::Left), column, row));
+    assert!(app.grab().is_some());
+    for dy in 1..6 {
+        app.update(&mouse(
+            MouseEventKind::Drag(MouseButton::Left),
+            column + dy,
+            row,
+        ));
+        advance(&mut app, 0.3);
+    }
+    app.update(&mouse(MouseEventKind::Up(MouseButton::Left), column, row));
+    advance(&mut app, 2.0);
+    // Once the mouse lets go, the symplectic pair's energy error is their own again (0.2 % and
+    // 0.1 % here), though the mouse put a tenth of E₀ or more in: its work is counted apart.
+    for lane in [1, 2] {
+        let energy = &app.histories()[lane].energy;
+        let error = energy.error(energy.latest());
+        assert!(
+            energy.latest().external.abs() > 0.1,
+            "lane {lane}: the mouse did work"
+        );
+        assert!(error < 0.01, "lane {lane}: ΔE/E₀ = {error} after the drag");
+    }
+    assert!(frame(&app).contains("work by mouse"));
+}
+
+#[test]
+fn lesson_text_says_live_values() {
+    let text = common::oscillator_text(1.0, 4.0, 0.2, 1.0, 0.0).replace(
+        "summary = \"test\"",
+        "summary = \"test\"\ntext = \"dt = {dt} s, ω·dt = {omega_dt}, ζ = {zeta}, {unknown}\"",
+    );
+    let (lessons, current) = lessons_with(Some(common::lesson(&text)));
+    let mut app = App::new(lessons, current, Options::default(), (120, 40));
+    assert_eq!(
+        app.lesson_text(),
+        "dt = 0.01 s, ω·dt = 0.02, ζ = 0.05, {unknown}"
+    );
+    press(&mut app, "+c");
+    assert_eq!(
+        app.lesson_text(),
+        "dt = 0.02 s, ω·dt = 0.04, ζ = 1, {unknown}"
+    );
+    assert!(
+        frame(&app)
+            .lines()
+            .next()
+            .unwrap()
+            .contains("critical damping")
+    );
+}
+
+#[test]
+fn the_header_keeps_t_dt_and_omega_dt_at_any_width() {
+    for width in [40, 60, 80, 100, 120] {
+        let app = app_for("oscillator", Options::default(), (width, 24));
+        let header = frame(&app).lines().next().unwrap().to_owned();
+        for part in ["t = 0.00 s", "dt = 0.05 s", "ω·dt"] {
+            assert!(header.contains(part), "{width}: {header}");
+        }
+    }
+}
+
+#[test]
+fn the_help_fits_80x24_and_scrolls() {
+    let mut app = app_for("jelly-cube", Options::default(), (80, 24));
+    press(&mut app, "?");
+    let text = frame(&app);
+    assert!(
+        text.contains(" keys ") && text.contains("line 1/"),
+        "{text}"
+    );
+    assert!(
+        text.contains("turn a 3-D view") && text.contains("drag"),
+        "{text}"
+    );
+    for _ in 0..30 {
+        app.update(&key(KeyCode::Down));
+    }
+    let scrolled = frame(&app);
+    assert!(
+        scrolled.contains("quit") && !scrolled.contains("line 1/"),
+        "{scrolled}"
+    );
+    insta::assert_snapshot!(scrolled);
+    press(&mut app, "?");
+    assert!(app.overlay().is_none());
+}
+
+#[test]
+fn a_narrow_terminal_opens_the_lesson_text_in_a_window() {
+    let mut app = app_for("oscillator", Options::default(), (80, 24));
+    press(&mut app, "i");
+    assert_eq!(app.overlay(), Some(ruch::tui::app::Overlay::Text));
+    let text = frame(&app);
+    assert!(text.contains("A mass m = 1 kg"), "{text}");
+    app.update(&key(KeyCode::Esc));
+    assert!(app.overlay().is_none() && !app.quit());
+}
+
+/// A lesson ruch accepts whose numbers are extreme must draw in bounded time, in every marker.
+#[test]
+fn extreme_values_draw_a_frame_in_every_marker_mode() {
+    for (dt, stiffness) in [("1e308", "4.0"), ("0.05", "1e308")] {
+        let text = common::oscillator_text(1.0, 4.0, 0.0, 1.0, 0.0)
+            .replace("dt = 0.01", &format!("dt = {dt}"))
+            .replace("stiffness = 4.0", &format!("stiffness = {stiffness}"));
+        let (lessons, current) = lessons_with(Some(common::lesson(&text)));
+        let mut app = App::new(lessons, current, Options::default(), (120, 40));
+        let start = std::time::Instant::now();
+        for _ in 0..3 {
+            app.step();
+            for _ in 0..3 {
+                press(&mut app, "m");
+                assert_eq!(frame(&app).lines().count(), 40);
+                press(&mut app, "e");
+                assert_eq!(frame(&app).lines().count(), 40);
+            }
+        }
+        assert!(
+            start.elapsed() < std::time::Duration::from_secs(20),
+            "dt = {dt}, k = {stiffness}"
+        );
+    }
 }

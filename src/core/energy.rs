@@ -12,6 +12,8 @@ pub struct EnergySample {
     pub potential: f64,
     /// Work done so far by drag and spring dampers.
     pub dissipated: f64,
+    /// Work done on the system so far from outside (the mouse's tether).
+    pub external: f64,
 }
 
 impl EnergySample {
@@ -34,6 +36,7 @@ impl EnergySample {
             kinetic,
             potential: forces.potential(bodies, &state.position),
             dissipated: state.dissipated,
+            external: state.external_work,
         }
     }
 
@@ -42,9 +45,10 @@ impl EnergySample {
         self.kinetic + self.potential
     }
 
-    /// Total plus the dissipated work: the quantity the physics conserves, damped or not.
+    /// Total plus the dissipated work, less the work done from outside: the quantity the physics
+    /// conserves, damped or dragged by the mouse or not.
     pub fn conserved(&self) -> f64 {
-        self.total() + self.dissipated
+        self.total() + self.dissipated - self.external
     }
 }
 
@@ -148,7 +152,12 @@ impl EnergyTrace {
 
     /// |E − E₀| of total + dissipated, relative to |E₀| (or to the scene's scale, see `new`).
     pub fn error(&self, sample: &EnergySample) -> f64 {
-        (sample.conserved() - self.initial.conserved()).abs() / self.reference
+        self.error_of(sample.conserved())
+    }
+
+    /// The error of a value of total + dissipated, as [`EnergyTrace::error`] measures it.
+    pub fn error_of(&self, conserved: f64) -> f64 {
+        (conserved - self.initial.conserved()).abs() / self.reference
     }
 
     /// Whether [`EnergyTrace::error`] is relative to E₀ (rather than to the scene's scale).
@@ -172,6 +181,7 @@ mod tests {
             kinetic: t,
             potential: 1.0,
             dissipated: 0.0,
+            external: 0.0,
         }
     }
 

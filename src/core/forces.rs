@@ -149,7 +149,7 @@ fn find_chains(springs: Vec<Spring>) -> (Vec<Chain>, Vec<Spring>) {
 }
 
 /// A stiff damped spring from one body to a point that is not a body (the mouse cursor): an
-/// external force, so it takes no part in the energy bookkeeping.
+/// external force, whose work is counted apart (see [`Forces::external_power`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tether<const D: usize> {
     pub body: usize,
@@ -170,6 +170,11 @@ impl<const D: usize> Tether<D> {
             stiffness: mass * omega * omega,
             damping: 2.0 * 0.7 * mass * omega,
         }
+    }
+
+    /// The pull on the held body: k·(target − r) − c·v.
+    fn force(&self, position: &[Vector<D>], velocity: &[Vector<D>]) -> Vector<D> {
+        (self.target - position[self.body]) * self.stiffness - velocity[self.body] * self.damping
     }
 }
 
@@ -307,10 +312,16 @@ impl<const D: usize> Forces<D> {
             }
         }
         if let Some(t) = &self.tether {
-            force[t.body] +=
-                (t.target - position[t.body]) * t.stiffness - velocity[t.body] * t.damping;
+            force[t.body] += t.force(position, velocity);
         }
         power
+    }
+
+    /// The power the tether (the mouse) puts into the system, F·v of the held body; 0 without one.
+    pub fn external_power(&self, position: &[Vector<D>], velocity: &[Vector<D>]) -> f64 {
+        self.tether
+            .as_ref()
+            .map_or(0.0, |t| t.force(position, velocity).dot(&velocity[t.body]))
     }
 
     /// The potential energy: −Σ m·g·r over movable bodies plus Σ ½k(|d| − L)² over springs.
@@ -328,7 +339,7 @@ impl<const D: usize> Forces<D> {
                 ForceTerm::Springs(springs) => springs
                     .iter()
                     .map(|s| s.law.potential(position[s.b] - position[s.a]))
-                    .sum(),
+                    .sum::<f64>(),
                 ForceTerm::Chain(c) => position[c.first..=c.first + c.links]
                     .windows(2)
                     .map(|pair| c.law.potential(pair[1] - pair[0]))

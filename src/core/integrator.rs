@@ -61,6 +61,8 @@ pub struct Swatch {
     pub print: [u8; 3],
     /// The same hue dimmed, for the older half of a trail.
     pub dim: [u8; 3],
+    /// The method's symbol where colour cannot tell methods apart (ASCII plots, legends).
+    pub symbol: char,
 }
 
 impl Integrator {
@@ -134,16 +136,19 @@ impl Integrator {
                 ansi: 1,
                 print: [205, 30, 30],
                 dim: [110, 30, 30],
+                symbol: 'e',
             },
             Self::EulerCromer => Swatch {
                 ansi: 3,
                 print: [200, 150, 0],
                 dim: [110, 100, 20],
+                symbol: 'c',
             },
             Self::Verlet(_) => Swatch {
                 ansi: 2,
                 print: [20, 150, 50],
                 dim: [25, 100, 40],
+                symbol: 'v',
             },
         }
     }
@@ -179,6 +184,32 @@ impl Integrator {
             }
         }
         state
+    }
+
+    /// Evaluates the forces at step n again after the scene's forces changed (the mouse's tether
+    /// tied, moved or let go), so that the next step starts from the forces that now act;
+    /// Verlet's reported velocity v_n = u_{n−1/2} + a_n·dt/2 follows its new acceleration.
+    pub fn refresh<const D: usize>(
+        self,
+        bodies: &Bodies,
+        forces: &Forces<D>,
+        state: &mut State<D>,
+        dt: f64,
+    ) {
+        state.dissipated_power =
+            forces.accumulate::<true>(bodies, &state.position, &state.velocity, &mut state.force);
+        if let Self::Verlet(_) = self {
+            for (((v, u), f), w) in state
+                .velocity
+                .iter_mut()
+                .zip(&state.half_step_velocity)
+                .zip(&state.force)
+                .zip(&bodies.inverse_mass)
+            {
+                *v = u + f * (w * dt / 2.0);
+            }
+        }
+        state.external_power = forces.external_power(&state.position, &state.velocity);
     }
 
     /// Advances `state` from step n to n+1 and evaluates the forces there; returns whether the
@@ -257,6 +288,10 @@ impl Integrator {
         if DISSIPATION {
             state.dissipated += (state.dissipated_power + power) * (dt / 2.0);
             state.dissipated_power = power;
+            // The mouse's work, by the same trapezoidal rule on the tether's power.
+            let external = forces.external_power(&state.position, &state.velocity);
+            state.external_work += (state.external_power + external) * (dt / 2.0);
+            state.external_power = external;
         }
         state.step += 1;
         finite

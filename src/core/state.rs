@@ -54,6 +54,10 @@ pub struct State<const D: usize> {
     pub dissipated: f64,
     /// Power of the dissipative forces at step n, kept for the trapezoidal rule.
     pub(crate) dissipated_power: f64,
+    /// Work done on the system so far from outside (the mouse's tether), by the same rule.
+    pub external_work: f64,
+    /// Power of the outside forces at step n.
+    pub(crate) external_power: f64,
 }
 
 impl<const D: usize> State<D> {
@@ -68,6 +72,8 @@ impl<const D: usize> State<D> {
             step: 0,
             dissipated: 0.0,
             dissipated_power: 0.0,
+            external_work: 0.0,
+            external_power: 0.0,
         }
     }
 }

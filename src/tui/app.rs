@@ -5,6 +5,7 @@ use crate::core::{Integrator, VerletStart};
 use crate::extent::Extent;
 use crate::lesson::{Lesson, SceneOverride, simulate};
 use crate::simulation::Simulation;
+use crate::units::short;
 
 use super::camera::Camera;
 use super::history::LaneHistory;
@@ -41,7 +42,12 @@ impl Markers {
 /// A window over the panes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Overlay {
-    Help,
+    /// The keys, scrolled by `scroll` lines.
+    Help {
+        scroll: u16,
+    },
+    /// The lesson text, when the terminal is too narrow to show it beside the panes.
+    Text,
     Picker {
         selected: usize,
     },
@@ -98,8 +104,16 @@ pub struct App {
     pub(super) exact: bool,
     pub(super) text: bool,
     pub(super) text_scroll: u16,
+    /// Whether the energy plots show log₁₀ of the energy error instead of the energies.
+    pub(super) log_energy: bool,
+    /// The lane whose pane is drawn large, if one is.
+    pub(super) focus: Option<usize>,
+    /// Whether the view is fitted to where the bodies are now (`z`) instead of the lesson's extent.
+    pub(super) fitted: bool,
     pub(super) markers: Markers,
     pub(super) overlay: Option<Overlay>,
+    /// How far the lesson-text window is scrolled.
+    pub(super) window_scroll: u16,
     pub(super) camera: Camera,
     pub(super) grab: Option<Grab>,
     /// ω_max of the current lesson's springs.
@@ -146,12 +160,16 @@ impl App {
             exact: true,
             text: true,
             text_scroll: 0,
+            log_energy: false,
+            focus: None,
+            fitted: false,
             markers: if options.ascii {
                 Markers::Ascii
             } else {
                 Markers::Braille
             },
             overlay: None,
+            window_scroll: 0,
             grab: None,
             omega: None,
             size,
@@ -251,6 +269,15 @@ impl App {
         self.markers
     }
 
+    pub fn log_energy(&self) -> bool {
+        self.log_energy
+    }
+
+    /// The lane whose pane is drawn large, if one is.
+    pub fn focus(&self) -> Option<usize> {
+        self.focus
+    }
+
     pub fn size(&self) -> (u16, u16) {
         self.size
     }
@@ -279,7 +306,8 @@ impl App {
         match self.overlay {
             Some(Overlay::Picker { .. }) => Mode::Picker,
             Some(Overlay::Report) => Mode::Report,
-            Some(Overlay::Help) | None => Mode::Panes,
+            Some(Overlay::Help { .. } | Overlay::Text) => Mode::Window,
+            None => Mode::Panes,
         }
     }
 
@@ -290,17 +318,26 @@ impl App {
             ratatui::layout::Rect::new(0, 0, width, height),
             self.text,
             &self.shown_lanes(),
+            self.focus,
         )
     }
 
-    /// The lesson's text, or its summary when it has none.
-    pub fn lesson_text(&self) -> &str {
+    /// The lesson's text (or its summary when it has none) with its placeholders filled from the
+    /// running scene: `{dt}`, `{omega}`, `{omega_dt}`, `{zeta}`, `{duration}`. A placeholder that
+    /// does not apply (ω without springs, ζ without a single oscillator) reads "—".
+    pub fn lesson_text(&self) -> String {
         let lesson = self.lesson();
-        if lesson.text.is_empty() {
+        let text = if lesson.text.is_empty() {
             &lesson.summary
         } else {
             &lesson.text
-        }
+        };
+        let or_dash = |x: Option<f64>| x.map_or_else(|| "—".to_owned(), short);
+        text.replace("{dt}", &short(self.dt()))
+            .replace("{omega}", &or_dash(self.omega))
+            .replace("{omega_dt}", &or_dash(self.omega.map(|w| w * self.dt())))
+            .replace("{zeta}", &or_dash(lesson.damping_ratio(self.changes)))
+            .replace("{duration}", &short(lesson.duration))
     }
 
     /// ` (ω·dt = 0.10)`, or nothing for a lesson without springs.
@@ -322,6 +359,7 @@ impl App {
     pub(super) fn enter_lesson(&mut self) {
         let lesson = &self.lessons[self.current];
         let extent = *self.extents[self.current].get_or_insert_with(|| Extent::of(lesson));
+        self.fitted = false;
         self.camera = Camera {
             extent,
             view: lesson.view,

@@ -87,8 +87,32 @@ impl Camera {
         let b = &self.extent;
         match self.view {
             View::Xy if self.is_rotated() => {
-                let r = b.radius().max(1e-9) * 1.1;
-                equal_aspect([-r, r], [-r, r], area)
+                // The box of the extent as turned: its eight corners seen from this angle, so
+                // that the scene fills the canvas at every angle.
+                let c = b.center();
+                let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+                for corner in 0..8 {
+                    let pick = |k: usize| {
+                        if corner >> k & 1 == 0 {
+                            b.min[k]
+                        } else {
+                            b.max[k]
+                        }
+                    };
+                    let s = rotate(
+                        [pick(0) - c[0], pick(1) - c[1], pick(2) - c[2]],
+                        self.rotation,
+                    );
+                    for k in 0..2 {
+                        lo[k] = lo[k].min(s[k]);
+                        hi[k] = hi[k].max(s[k]);
+                    }
+                }
+                equal_aspect(
+                    padded((lo[0], hi[0]), 0.08),
+                    padded((lo[1], hi[1]), 0.08),
+                    area,
+                )
             }
             View::Xy => equal_aspect(
                 padded((b.min[0], b.max[0]), 0.08),

@@ -37,6 +37,14 @@ pub enum Action {
     ToggleHelp,
     /// Turn the 3-D view by (yaw, pitch) radians.
     Rotate(f64, f64),
+    /// The energy plots: energies, or log₁₀ of the energy error.
+    ToggleLogEnergy,
+    /// Fit the view to where every pane's bodies are now, or back to the lesson's extent.
+    ToggleFit,
+    /// Draw the next pane large (and, after the last, none).
+    CycleFocus,
+    /// Scroll the open window of text by lines.
+    ScrollWindow(i64),
     /// The left mouse button went down on a cell.
     Press {
         column: u16,
@@ -61,10 +69,12 @@ pub enum Action {
 /// What the keys act on: the bindings depend only on which window is open.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
-    /// The panes (the help overlay too: any key still works under it).
+    /// The panes.
     Panes,
     Picker,
     Report,
+    /// A window of text: the help or the lesson text.
+    Window,
 }
 
 /// One row of bindings: the keys, what each means, and how the help overlay names them.
@@ -104,7 +114,10 @@ const PANES: &[Binding] = &[
     bind("c", "critical damping on / off (a damped oscillator)", &[(Char('c'), Action::ToggleCriticalDamping)]),
     bind("t", "trails on / off", &[(Char('t'), Action::ToggleTrails)]),
     bind("x", "exact solution on / off", &[(Char('x'), Action::ToggleExact)]),
-    bind("i", "lesson text on / off", &[(Char('i'), Action::ToggleText)]),
+    bind("i", "lesson text on / off (a window when the terminal is narrow)", &[(Char('i'), Action::ToggleText)]),
+    bind("e", "energy plot: energies, or log₁₀ of the energy error", &[(Char('e'), Action::ToggleLogEnergy)]),
+    bind("z", "fit the view to every pane's bodies, and back", &[(Char('z'), Action::ToggleFit)]),
+    bind("f", "one pane large: the next, then none", &[(Char('f'), Action::CycleFocus)]),
     bind("PgUp PgDn", "scroll the lesson text (or the mouse wheel)", &[
         (PageUp, Action::ScrollText(-10)), (PageDown, Action::ScrollText(10)),
     ]),
@@ -130,6 +143,19 @@ const PICKER: &[Binding] = &[
 ];
 
 #[rustfmt::skip]
+const WINDOW: &[Binding] = &[
+    bind("↑↓ PgUp PgDn", "scroll", &[
+        (Up, Action::ScrollWindow(-1)), (Char('k'), Action::ScrollWindow(-1)),
+        (Down, Action::ScrollWindow(1)), (Char('j'), Action::ScrollWindow(1)),
+        (PageUp, Action::ScrollWindow(-10)), (PageDown, Action::ScrollWindow(10)),
+    ]),
+    bind("Esc", "closes", &[
+        (Esc, Action::Escape), (Char('?'), Action::Escape), (Char('i'), Action::Escape),
+        (Char('q'), Action::Quit),
+    ]),
+];
+
+#[rustfmt::skip]
 const REPORT: &[Binding] = &[
     bind("Esc or b", "closes", &[(Esc, Action::Escape), (Char('b'), Action::Escape), (Char('q'), Action::Quit)]),
 ];
@@ -151,6 +177,12 @@ pub fn action_for(event: &Event, mode: Mode, lanes: usize) -> Option<Action> {
                 MouseEventKind::Down(MouseButton::Left) => Some(Action::Press { column, row }),
                 MouseEventKind::Drag(MouseButton::Left) => Some(Action::Drag { column, row }),
                 MouseEventKind::Up(MouseButton::Left) => Some(Action::Release),
+                MouseEventKind::ScrollDown if mode == Mode::Window => {
+                    Some(Action::ScrollWindow(WHEEL_LINES))
+                }
+                MouseEventKind::ScrollUp if mode == Mode::Window => {
+                    Some(Action::ScrollWindow(-WHEEL_LINES))
+                }
                 MouseEventKind::ScrollDown => Some(Action::ScrollText(WHEEL_LINES)),
                 MouseEventKind::ScrollUp => Some(Action::ScrollText(-WHEEL_LINES)),
                 _ => None,
@@ -190,6 +222,7 @@ fn table(mode: Mode) -> &'static [Binding] {
         Mode::Panes => PANES,
         Mode::Picker => PICKER,
         Mode::Report => REPORT,
+        Mode::Window => WINDOW,
     }
 }
 

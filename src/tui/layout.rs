@@ -10,7 +10,7 @@ pub const MIN_SIZE: (u16, u16) = (40, 12);
 /// Lesson text is shown beside the panes from this width on.
 const TEXT_MIN_WIDTH: u16 = 100;
 /// Panes sit side by side while each gets at least this many columns.
-const PANE_MIN_WIDTH: u16 = 28;
+const PANE_MIN_WIDTH: u16 = 24;
 
 /// The screen's rectangles.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -26,8 +26,9 @@ pub struct Screen {
 }
 
 impl Screen {
-    /// The layout of `area` with the lesson text wanted or not, and panes for `lanes`.
-    pub fn new(area: Rect, text: bool, lanes: &[usize]) -> Self {
+    /// The layout of `area` with the lesson text wanted or not, panes for `lanes`, and the pane
+    /// of `focus` large if one is focused.
+    pub fn new(area: Rect, text: bool, lanes: &[usize], focus: Option<usize>) -> Self {
         let too_small = area.width < MIN_SIZE.0 || area.height < MIN_SIZE.1;
         let [header, body, footer] = Layout::vertical([
             Constraint::Length(1),
@@ -35,7 +36,7 @@ impl Screen {
             Constraint::Length(1),
         ])
         .areas(area);
-        let (main, text) = if text && area.width >= TEXT_MIN_WIDTH {
+        let (main, text) = if text && has_room_for_text(area.width) {
             let width = (area.width / 4).clamp(32, 50);
             let [main, text] =
                 Layout::horizontal([Constraint::Min(0), Constraint::Length(width)]).areas(body);
@@ -43,22 +44,46 @@ impl Screen {
         } else {
             (body, None)
         };
-        let count = lanes.len().max(1);
-        let direction = if main.width / count as u16 >= PANE_MIN_WIDTH {
-            Direction::Horizontal
-        } else {
-            Direction::Vertical
+        let panes = match focus.filter(|f| lanes.contains(f) && lanes.len() > 1) {
+            Some(focused) => {
+                // The focused pane takes two thirds; the others share the rest, one above another.
+                let [large, small] =
+                    Layout::horizontal([Constraint::Ratio(2, 3), Constraint::Ratio(1, 3)])
+                        .areas(main);
+                let others: Vec<usize> = lanes.iter().copied().filter(|&l| l != focused).collect();
+                let mut panes: Vec<(usize, Rect)> = others
+                    .iter()
+                    .copied()
+                    .zip(
+                        split(small, others.len(), Direction::Vertical)
+                            .iter()
+                            .copied(),
+                    )
+                    .collect();
+                panes.push((focused, large));
+                panes.sort_by_key(|(lane, _)| *lane);
+                panes
+            }
+            None => {
+                let count = lanes.len().max(1);
+                let direction = if main.width / count as u16 >= PANE_MIN_WIDTH {
+                    Direction::Horizontal
+                } else {
+                    Direction::Vertical
+                };
+                lanes
+                    .iter()
+                    .copied()
+                    .zip(split(main, count, direction).iter().copied())
+                    .collect()
+            }
         };
-        let rects = Layout::default()
-            .direction(direction)
-            .constraints(lanes.iter().map(|_| Constraint::Ratio(1, count as u32)))
-            .split(main);
         Self {
             header,
             body,
             footer,
             text,
-            panes: lanes.iter().copied().zip(rects.iter().copied()).collect(),
+            panes,
             too_small,
         }
     }
@@ -90,30 +115,52 @@ impl Screen {
     }
 }
 
+/// Whether a terminal this wide shows the lesson text beside the panes (else in a window).
+pub fn has_room_for_text(width: u16) -> bool {
+    width >= TEXT_MIN_WIDTH
+}
+
+/// `count` equal parts of `area` along `direction`.
+fn split(area: Rect, count: usize, direction: Direction) -> std::rc::Rc<[Rect]> {
+    Layout::default()
+        .direction(direction)
+        .constraints((0..count).map(|_| Constraint::Ratio(1, count.max(1) as u32)))
+        .split(area)
+}
+
 /// The areas inside a pane's border.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct PaneRects {
+    /// Where the trajectory is drawn.
     pub canvas: Rect,
+    /// The row under the canvas that names its axes (empty when there is no room).
+    pub axis: Rect,
     pub chart: Rect,
     pub readout: Rect,
 }
 
+/// A pane shows its energy plot from this inner height on (an 80×24 terminal has 20).
+const CHART_MIN_HEIGHT: u16 = 9;
+
 impl PaneRects {
     pub fn new(outer: Rect) -> Self {
         let inner = Block::bordered().inner(outer);
-        let chart_height = if inner.height >= 14 {
+        let chart_height = if inner.height >= CHART_MIN_HEIGHT {
             inner.height * 2 / 5
         } else {
             0
         };
-        let [canvas, chart, readout] = Layout::vertical([
+        let axis_height = u16::from(inner.height.saturating_sub(chart_height + 2) >= 4);
+        let [canvas, axis, chart, readout] = Layout::vertical([
             Constraint::Min(1),
+            Constraint::Length(axis_height),
             Constraint::Length(chart_height),
             Constraint::Length(2),
         ])
         .areas(inner);
         Self {
             canvas,
+            axis,
             chart,
             readout,
         }

@@ -11,7 +11,7 @@ use crate::units::short;
 use super::app::{App, Grab, Overlay, fresh_run};
 use super::camera::point_at;
 use super::input::{Action, action_for};
-use super::layout::scroll_limit;
+use super::layout::{has_room_for_text, scroll_limit};
 use super::report::ReportJob;
 
 /// The longest wall-clock interval one tick may simulate: after a stall the simulation resumes
@@ -99,7 +99,15 @@ impl App {
                     self.message = Some("this lesson has no exact solution".into());
                 }
             }
+            Action::ToggleText if !has_room_for_text(self.size.0) => {
+                self.window_scroll = 0;
+                self.overlay = Some(Overlay::Text);
+            }
             Action::ToggleText => self.text = !self.text,
+            Action::ToggleLogEnergy => self.log_energy = !self.log_energy,
+            Action::ToggleFit => self.toggle_fit(),
+            Action::CycleFocus => self.cycle_focus(),
+            Action::ScrollWindow(lines) => self.scroll_window(lines),
             Action::ToggleCriticalDamping => self.toggle_critical_damping(),
             Action::ScrollText(lines) => self.scroll_text(lines),
             Action::CycleMarkers => {
@@ -107,10 +115,9 @@ impl App {
                 self.message = Some(format!("markers: {}", self.markers.name()));
             }
             Action::ToggleHelp => {
-                self.overlay = if self.overlay == Some(Overlay::Help) {
-                    None
-                } else {
-                    Some(Overlay::Help)
+                self.overlay = match self.overlay {
+                    Some(Overlay::Help { .. }) => None,
+                    _ => Some(Overlay::Help { scroll: 0 }),
                 }
             }
             Action::Rotate(yaw, pitch) => self.camera.turn(yaw, pitch),
@@ -258,6 +265,53 @@ impl App {
         ));
     }
 
+    /// `z`: the view fitted to where every shown pane's bodies are now, or the lesson's again.
+    fn toggle_fit(&mut self) {
+        let lesson_extent = self.extents[self.current].unwrap_or_default();
+        if self.fitted {
+            self.fitted = false;
+            self.camera.extent = lesson_extent;
+            self.message = Some("view: the lesson's extent".into());
+            return;
+        }
+        let sim = self.sim.as_ref();
+        let states = self.shown_lanes().into_iter().flat_map(|lane| {
+            (0..sim.body_count())
+                .filter(|&b| !sim.is_fixed(b) || self.camera.is_spatial())
+                .map(move |b| sim.body(lane, b))
+        });
+        match crate::extent::Extent::around(states, lesson_extent.window) {
+            Some(fit) => {
+                self.fitted = true;
+                self.camera.extent = fit;
+                self.message = Some("view: fitted to every pane's bodies (z: back)".into());
+            }
+            None => self.message = Some("no body has a finite position to fit".into()),
+        }
+    }
+
+    /// `f`: the next shown pane large, and after the last, none.
+    fn cycle_focus(&mut self) {
+        let lanes = self.shown_lanes();
+        self.focus = match self.focus.and_then(|f| lanes.iter().position(|&l| l == f)) {
+            None => lanes.first().copied(),
+            Some(i) => lanes.get(i + 1).copied(),
+        };
+        if lanes.len() < 2 {
+            self.focus = None;
+            self.message = Some("one pane: nothing to focus".into());
+        }
+    }
+
+    fn scroll_window(&mut self, lines: i64) {
+        let scroll = match &mut self.overlay {
+            Some(Overlay::Help { scroll }) => scroll,
+            Some(Overlay::Text) => &mut self.window_scroll,
+            _ => return,
+        };
+        *scroll = (*scroll as i64 + lines).clamp(0, u16::MAX as i64) as u16;
+    }
+
     fn scroll_text(&mut self, lines: i64) {
         let last = self.text_scroll_limit() as i64;
         self.text_scroll = (self.text_scroll as i64 + lines).clamp(0, last) as u16;
@@ -267,7 +321,7 @@ impl App {
     pub(super) fn text_scroll_limit(&self) -> u16 {
         self.screen()
             .text
-            .map_or(0, |area| scroll_limit(self.lesson_text(), area))
+            .map_or(0, |area| scroll_limit(&self.lesson_text(), area))
     }
 
     /// Grabs the movable body drawn nearest to the cell, if any is near.
@@ -288,6 +342,11 @@ impl App {
         let Some(body) = self.camera.nearest(canvas, t, (column, row), movable) else {
             return;
         };
+        if self.paused {
+            self.message = Some(
+                "paused: the held body follows the cursor once the run goes on (space)".into(),
+            );
+        }
         self.grab = Some(Grab {
             body,
             lane,

@@ -3,6 +3,7 @@
 
 mod overlay;
 mod pane;
+pub mod plot;
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -45,7 +46,7 @@ fn ansi(number: u8) -> Color {
 
 impl Widget for &App {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let screen = Screen::new(area, self.text, &self.shown_lanes());
+        let screen = Screen::new(area, self.text, &self.shown_lanes(), self.focus);
         if screen.too_small {
             let need = format!("terminal too small — need {}×{}", MIN_SIZE.0, MIN_SIZE.1);
             Paragraph::new(need)
@@ -56,12 +57,14 @@ impl Widget for &App {
         }
         header(self, screen.header, buf);
         footer(self).render(screen.footer, buf);
-        let range = pane::energy_range(self);
+        let ranges = pane::energy_ranges(self);
         for &(lane, rect) in &screen.panes {
+            let (energy_range, own_scale) = ranges[lane];
             Pane {
                 app: self,
                 lane,
-                energy_range: range,
+                energy_range,
+                own_scale,
             }
             .render(rect, buf);
         }
@@ -69,7 +72,8 @@ impl Widget for &App {
             lesson_text(self, rect, buf);
         }
         match self.overlay {
-            Some(Overlay::Help) => overlay::help(self, area, buf),
+            Some(Overlay::Help { scroll }) => overlay::help(self, scroll, area, buf),
+            Some(Overlay::Text) => overlay::text(self, self.window_scroll, screen.body, buf),
             Some(Overlay::Picker { selected }) => overlay::picker(self, selected, area, buf),
             Some(Overlay::Report) => overlay::report(self, screen.body, buf),
             None => {}
@@ -77,7 +81,9 @@ impl Widget for &App {
     }
 }
 
-/// The header: what runs on the left, how it runs on the right (kept whole when space is short).
+/// The header: what runs on the left, how it runs on the right. When the row is short the
+/// title gives way first, then the help hint, the speed, the run state and the badge: t, dt and
+/// ω·dt always stay.
 fn header(app: &App, area: Rect, buf: &mut Buffer) {
     let speed = match app.speed_doublings {
         d if d >= 0 => format!("×{}", 1u32 << d),
@@ -88,25 +94,62 @@ fn header(app: &App, area: Rect, buf: &mut Buffer) {
     } else {
         Span::from(" ▶ running ").green()
     };
-    let right = Line::from(vec![
-        Span::from(format!(
-            "│ speed {speed}{} ",
-            if app.throttled { " (max)" } else { "" }
-        )),
-        Span::from("│"),
+    let clock = Span::from(format!("│ t = {:.2} s ", app.time()));
+    let step = Span::from(format!(
+        "│ dt = {} s{} ",
+        short(app.dt()),
+        app.omega_dt_text()
+    ));
+    let damping = app
+        .critical_damping()
+        .map(|c| Span::from(format!("│ critical damping, c = {} N·s/m ", short(c))).cyan());
+    let speed = Span::from(format!(
+        "│ speed {speed}{} ",
+        if app.throttled { " (max)" } else { "" }
+    ));
+    let help = Span::from("│ ? help ").dark_gray();
+    let badge = Span::from(" ruch ").bold().reversed();
+    // What may go, in the order it goes.
+    let mut optional = [Some(badge), Some(state), Some(speed), Some(help)];
+    let kept = |optional: &[Option<Span<'static>>]| -> usize {
+        optional.iter().flatten().map(Span::width).sum::<usize>()
+            + clock.width()
+            + step.width()
+            + damping.as_ref().map_or(0, Span::width)
+    };
+    let mut drop = optional.len();
+    while kept(&optional) > area.width as usize && drop > 0 {
+        drop -= 1;
+        optional[drop] = None;
+    }
+    let [badge, state, speed, help] = optional;
+    let room = (area.width as usize).saturating_sub(kept(&[
+        badge.clone(),
+        state.clone(),
+        speed.clone(),
+        help.clone(),
+    ]));
+    let title = truncated(&format!(" {} ", app.lesson().title), room);
+    let left: Vec<Span> = [
+        badge,
+        Some(Span::from(title).bold()),
+        Some(clock),
+        Some(step),
+        damping,
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    let right: Vec<Span> = [
+        speed,
+        Some(Span::from("│")).filter(|_| state.is_some()),
         state,
-        Span::from("│ ? help ").dark_gray(),
-    ]);
-    let left = Line::from(vec![
-        Span::from(" ruch ").bold().reversed(),
-        Span::from(format!(" {} ", app.lesson().title)).bold(),
-        Span::from(format!("│ t = {:.2} s ", app.time())),
-        Span::from(format!(
-            "│ dt = {} s{} ",
-            short(app.dt()),
-            app.omega_dt_text()
-        )),
-    ]);
+        help,
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    let (left, right) = (Line::from(left), Line::from(right));
     let [left_area, right_area] =
         Layout::horizontal([Constraint::Min(0), Constraint::Length(right.width() as u16)])
             .areas(area);
@@ -114,18 +157,63 @@ fn header(app: &App, area: Rect, buf: &mut Buffer) {
     right.render(right_area, buf);
 }
 
-fn footer(app: &App) -> Line<'_> {
-    match &app.message {
-        Some(message) => Line::from(format!(" {message}")).cyan(),
-        None => {
-            let digits: Vec<String> = (1..=app.panes.len()).map(|d| d.to_string()).collect();
-            Line::from(format!(
-                " space pause · . step · +/- dt · ]/[ speed · {} panes · Tab lesson · l lessons · i text · m markers · q quit",
-                digits.join(" ")
-            ))
-            .dark_gray()
-        }
+/// `text` cut to `width` cells, with an ellipsis where it was cut; empty if even that is too wide.
+fn truncated(text: &str, width: usize) -> String {
+    if Span::raw(text).width() <= width {
+        return text.to_owned();
     }
+    let mut cut = String::new();
+    for c in text.chars() {
+        if Span::raw(format!("{cut}{c}…")).width() > width {
+            break;
+        }
+        cut.push(c);
+    }
+    if cut.is_empty() {
+        cut
+    } else {
+        format!("{cut}…")
+    }
+}
+
+/// The message of the last action, or the main keys: as many as fit, always ending with the help
+/// and quit keys.
+fn footer(app: &App) -> Line<'_> {
+    if let Some(message) = &app.message {
+        return Line::from(format!(" {message}")).cyan();
+    }
+    let digits: Vec<String> = (1..=app.panes.len()).map(|d| d.to_string()).collect();
+    let panes = format!("{} panes", digits.join(" "));
+    let turn = (app.camera.dimensions == 3 && app.camera.is_spatial()).then_some("←→↑↓ turn");
+    let keys = turn.into_iter().chain([
+        "space pause",
+        ". step",
+        "+/- dt",
+        "]/[ speed",
+        &panes,
+        "e log energy",
+        "z fit",
+        "f focus",
+        "Tab lesson",
+        "l lessons",
+        "i text",
+        "m markers",
+    ]);
+    let last = " · ? help · q quit";
+    let room = (app.size.0 as usize).saturating_sub(last.chars().count() + 1);
+    let mut text = String::new();
+    for key in keys {
+        let next = if text.is_empty() {
+            key.to_owned()
+        } else {
+            format!("{text} · {key}")
+        };
+        if next.chars().count() > room {
+            break;
+        }
+        text = next;
+    }
+    Line::from(format!(" {text}{last}")).dark_gray()
 }
 
 fn lesson_text(app: &App, area: Rect, buf: &mut Buffer) {
@@ -135,7 +223,7 @@ fn lesson_text(app: &App, area: Rect, buf: &mut Buffer) {
         0 => 0,
         n => n.min(app.text_scroll_limit()),
     };
-    text_paragraph(app.lesson_text())
+    text_paragraph(&app.lesson_text())
         .block(
             Block::bordered()
                 .title(format!(" {} ", app.lesson().id))

@@ -3,14 +3,14 @@
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Style, Stylize};
-use ratatui::symbols;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{
-    Axis, Block, Chart, Clear, Dataset, Gauge, GraphType, LegendPosition, Paragraph, Widget,
-};
+use ratatui::widgets::{Block, Clear, Gauge, Paragraph, Widget};
+
+use super::plot::{Axis, Plot, Series, Stroke};
 
 use crate::tui::app::App;
 use crate::tui::input::{self, Mode};
+use crate::tui::layout::{scroll_limit, text_paragraph};
 use crate::units::short;
 
 fn centered(area: Rect, width: u16, height: u16) -> Rect {
@@ -20,7 +20,8 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
     )
 }
 
-pub fn help(app: &App, area: Rect, buf: &mut Buffer) {
+/// The keys, from the bindings table; scrolled when the terminal is too short for all of them.
+pub fn help(app: &App, scroll: u16, area: Rect, buf: &mut Buffer) {
     let methods: Vec<&str> = (0..app.sim.lane_count())
         .map(|lane| app.sim.method(lane).label())
         .collect();
@@ -36,21 +37,47 @@ pub fn help(app: &App, area: Rect, buf: &mut Buffer) {
     lines.push(Line::default());
     lines.push(
         Line::from(
-            " Energy: total in the pane's colour, kinetic blue, potential magenta, E₀ grey.",
+            " Energy plot: * total (the pane's colour), k kinetic, p potential, - E₀, + total + dissipated.",
         )
         .dark_gray(),
     );
     lines.push(
-        Line::from(" While the mouse holds a body, energy is not conserved: the cursor does work.")
+        Line::from(" The mouse's work is counted apart: ΔE is measured against E₀ + that work.")
             .dark_gray(),
     );
-    let rect = centered(area, 84, lines.len() as u16 + 2);
+    let rect = centered(area, 100, lines.len() as u16 + 2);
+    let inner_height = rect.height.saturating_sub(2);
+    let last = (lines.len() as u16).saturating_sub(inner_height);
+    let scroll = scroll.min(last);
+    let hint = if last > 0 {
+        format!(
+            " {} · line {}/{} ",
+            input::hints(Mode::Window),
+            scroll + 1,
+            last + 1
+        )
+    } else {
+        " Esc or ? closes ".to_owned()
+    };
     Clear.render(rect, buf);
     Paragraph::new(lines)
+        .scroll((scroll, 0))
+        .block(Block::bordered().title(" keys ").title_bottom(hint))
+        .render(rect, buf);
+}
+
+/// The lesson text in a window, for terminals too narrow to show it beside the panes.
+pub fn text(app: &App, scroll: u16, area: Rect, buf: &mut Buffer) {
+    let rect = centered(area, 72, area.height);
+    let text = app.lesson_text();
+    let scroll = scroll.min(scroll_limit(&text, rect));
+    Clear.render(rect, buf);
+    text_paragraph(&text)
+        .scroll((scroll, 0))
         .block(
             Block::bordered()
-                .title(" keys ")
-                .title_bottom(" Esc or ? closes "),
+                .title(format!(" {} ", app.lesson().id))
+                .title_bottom(format!(" {} ", input::hints(Mode::Window))),
         )
         .render(rect, buf);
 }
@@ -61,7 +88,11 @@ pub fn picker(app: &App, selected: usize, area: Rect, buf: &mut Buffer) {
         .iter()
         .enumerate()
         .map(|(i, lesson)| {
-            let line = Line::from(format!(" {:<16} {} ", lesson.id, lesson.title));
+            let line = Line::from(vec![
+                Span::from(format!(" {:<18}", lesson.id)).dark_gray(),
+                Span::from("│ "),
+                Span::from(format!("{} ", lesson.title)).bold(),
+            ]);
             if i == selected { line.reversed() } else { line }
         })
         .collect();
@@ -125,68 +156,7 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
     };
     let [chart_area, text_area] =
         Layout::vertical([Constraint::Min(3), Constraint::Length(4)]).areas(inner);
-    let (mut x, mut y) = (
-        [f64::INFINITY, f64::NEG_INFINITY],
-        [f64::INFINITY, f64::NEG_INFINITY],
-    );
-    for (_, points) in &job.series {
-        for &(px, py) in points {
-            x = [x[0].min(px), x[1].max(px)];
-            y = [y[0].min(py), y[1].max(py)];
-        }
-    }
-    let widen = |r: [f64; 2]| {
-        if r[0].is_finite() {
-            [r[0].floor(), r[1].ceil().max(r[0].floor() + 1.0)]
-        } else {
-            [-6.0, 0.0]
-        }
-    };
-    let (x, y) = (widen(x), widen(y));
-    let datasets: Vec<Dataset> = job
-        .series
-        .iter()
-        .map(|&(integrator, ref points)| {
-            let order = report
-                .orders
-                .iter()
-                .find(|o| o.integrator == integrator)
-                .and_then(|o| o.order);
-            let label = match order {
-                Some(p) => format!("{} (order {p:.2})", integrator.label()),
-                None => integrator.label().to_owned(),
-            };
-            Dataset::default()
-                .name(label)
-                .marker(symbols::Marker::Braille)
-                .graph_type(GraphType::Line)
-                .style(Style::new().fg(super::color(integrator)))
-                .data(points)
-        })
-        .collect();
-    let decades = |r: [f64; 2]| -> Vec<String> {
-        (r[0] as i32..=r[1] as i32)
-            .map(|e| format!("1e{e}"))
-            .collect()
-    };
-    Chart::new(datasets)
-        .x_axis(
-            Axis::default()
-                .title("position error")
-                .bounds(x)
-                .labels(decades(x))
-                .dark_gray(),
-        )
-        .y_axis(
-            Axis::default()
-                .title("time")
-                .bounds(y)
-                .labels(decades(y).into_iter().map(|l| format!("{l} s")))
-                .dark_gray(),
-        )
-        .legend_position(Some(LegendPosition::BottomLeft))
-        .hidden_legend_constraints((Constraint::Percentage(60), Constraint::Percentage(60)))
-        .render(chart_area, buf);
+    work_precision(app, job, report, chart_area, buf);
     let stable: Vec<String> = report
         .orders
         .iter()
@@ -209,4 +179,66 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
     ])
     .wrap(ratatui::widgets::Wrap { trim: true })
     .render(text_area, buf);
+}
+
+/// Time against position error, both in decades, one line per method named with its order.
+fn work_precision(
+    app: &App,
+    job: &crate::tui::report::ReportJob,
+    report: &crate::report::LessonReport,
+    area: Rect,
+    buf: &mut Buffer,
+) {
+    let (mut x, mut y) = (
+        [f64::INFINITY, f64::NEG_INFINITY],
+        [f64::INFINITY, f64::NEG_INFINITY],
+    );
+    for (_, points) in &job.series {
+        for &(px, py) in points {
+            x = [x[0].min(px), x[1].max(px)];
+            y = [y[0].min(py), y[1].max(py)];
+        }
+    }
+    let widen = |r: [f64; 2]| {
+        if r[0].is_finite() {
+            [r[0].floor(), r[1].ceil().max(r[0].floor() + 1.0)]
+        } else {
+            [-6.0, 0.0]
+        }
+    };
+    let names: Vec<String> = job
+        .series
+        .iter()
+        .map(|(integrator, _)| {
+            let order = report
+                .orders
+                .iter()
+                .find(|o| o.integrator == *integrator)
+                .and_then(|o| o.order);
+            match order {
+                Some(p) => format!("{} (order {p:.2})", integrator.label()),
+                None => integrator.label().to_owned(),
+            }
+        })
+        .collect();
+    let series = job
+        .series
+        .iter()
+        .zip(&names)
+        .map(|((integrator, points), name)| Series {
+            name,
+            short: integrator.name(),
+            symbol: integrator.swatch().symbol,
+            color: super::color(*integrator),
+            stroke: Stroke::Solid,
+            points,
+        })
+        .collect();
+    Plot {
+        x: Axis::decades("position error [m]", widen(x)),
+        y: Axis::decades("time [s]", widen(y)),
+        series,
+        markers: app.markers,
+    }
+    .render(area, buf);
 }

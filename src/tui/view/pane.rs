@@ -1,4 +1,4 @@
-//! One integrator's pane: the trajectory canvas, the energy chart and the readout.
+//! One integrator's pane: the trajectory canvas with its axes, the energy plot and the readout.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Alignment, Constraint, Layout, Rect};
@@ -6,10 +6,14 @@ use ratatui::style::{Color, Style, Stylize};
 use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::canvas::{Canvas, Context, Line as Segment, Points};
-use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType, Paragraph, Widget};
+use ratatui::widgets::{Block, Paragraph, Widget};
 
+use super::plot::{Axis, Plot, Series, Stroke, clip};
 use super::{color, dim};
+use crate::core::Integrator;
+use crate::lesson::View;
 use crate::tui::app::{App, Markers};
+use crate::tui::camera::Bounds;
 use crate::tui::history::LaneHistory;
 use crate::tui::layout::PaneRects;
 use crate::units::short;
@@ -20,22 +24,20 @@ const MAX_DRAWN: usize = 4096;
 const TRAIL_SEGMENTS: usize = 1024;
 /// Points of the exact solution's curve.
 const EXACT_POINTS: usize = 240;
+/// The smallest energy error the log plot shows: roundoff of a double.
+const ERROR_FLOOR: f64 = 1e-16;
 
 /// One lane drawn from the app's state.
 pub struct Pane<'a> {
     pub app: &'a App,
     pub lane: usize,
-    /// The energy chart's y range, shared by every pane.
+    /// The energy plot's y range: shared with the other panes unless `own_scale`.
     pub energy_range: [f64; 2],
+    /// This pane's energies left the shared range: it has a scale of its own.
+    pub own_scale: bool,
 }
 
 impl Widget for Pane<'_> {
-    fn render(self, area: Rect, buf: &mut Buffer) {
-        (&self).render(area, buf);
-    }
-}
-
-impl Widget for &Pane<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let integrator = self.app.sim.method(self.lane);
         let tint = color(integrator);
@@ -68,7 +70,7 @@ impl Widget for &Pane<'_> {
                     .render(middle, buf);
             }
             None => {
-                self.canvas(rects.canvas, buf);
+                self.canvas(rects.canvas, rects.axis, buf);
                 if rects.chart.height > 0 {
                     self.chart(history, rects.chart, buf);
                 }
@@ -78,7 +80,18 @@ impl Widget for &Pane<'_> {
     }
 }
 
+/// Where a body that is off the canvas is drawn: on the edge, in its direction.
+struct OffView {
+    x: f64,
+    y: f64,
+    arrow: &'static str,
+}
+
 impl Pane<'_> {
+    fn integrator(&self) -> Integrator {
+        self.app.sim.method(self.lane)
+    }
+
     fn marker(&self) -> Marker {
         match self.app.markers {
             Markers::Braille => Marker::Braille,
@@ -87,12 +100,14 @@ impl Pane<'_> {
         }
     }
 
-    fn canvas(&self, area: Rect, buf: &mut Buffer) {
+    /// The trajectory, and below it a row that says what the axes are and where they end.
+    fn canvas(&self, drawing: Rect, axis_row: Rect, buf: &mut Buffer) {
         let app = self.app;
         let camera = &app.camera;
-        let (xb, yb) = camera.bounds(area, app.time());
-        let integrator = app.sim.method(self.lane);
         let t = app.time();
+        let bounds = camera.bounds(drawing, t);
+        let (xb, yb) = bounds;
+        let integrator = self.integrator();
         let ascii = app.markers == Markers::Ascii;
         Canvas::default()
             .marker(self.marker())
@@ -100,19 +115,19 @@ impl Pane<'_> {
             .y_bounds(yb)
             .paint(|ctx| {
                 if camera.is_spatial() {
-                    self.springs(ctx);
+                    self.springs(ctx, bounds);
                 }
                 if app.exact {
                     self.exact_curve(ctx, xb);
                 }
                 if app.trails {
-                    self.trails(ctx, integrator);
+                    self.trails(ctx, integrator, bounds);
                 }
                 if app.exact {
                     for body in self.exact_bodies() {
                         if let Some((r, v)) = app.sim.exact(body, t) {
                             let (x, y) = camera.project(r, v, t);
-                            ctx.print(x, y, Span::from(if ascii { "o" } else { "○" }).white());
+                            ctx.print(x, y, Span::from(if ascii { "o" } else { "○" }).reset());
                         }
                     }
                 }
@@ -124,22 +139,95 @@ impl Pane<'_> {
                     }
                     let (r, v) = app.sim.body(self.lane, body);
                     let (x, y) = camera.project(r, v, t);
-                    let (symbol, style) = if is_fixed {
-                        (fixed, Style::new().white())
+                    let style = if is_fixed {
+                        Style::new().fg(Color::Reset)
                     } else {
-                        (movable, Style::new().fg(color(integrator)).bold())
+                        Style::new().fg(color(integrator)).bold()
                     };
-                    ctx.print(x, y, Span::styled(symbol, style));
+                    match off_view((x, y), bounds, ascii) {
+                        Some(edge) if !is_fixed => {
+                            ctx.print(edge.x, edge.y, Span::styled(edge.arrow, style))
+                        }
+                        Some(_) => {}
+                        None => ctx.print(
+                            x,
+                            y,
+                            Span::styled(if is_fixed { fixed } else { movable }, style),
+                        ),
+                    }
                 }
                 if let Some(grab) = app.grab {
                     let (x, y) = camera.project(grab.target, [0.0; 3], t);
-                    ctx.print(x, y, Span::from("+").white().bold());
+                    ctx.print(x, y, Span::from("+").reset().bold());
                 }
             })
-            .render(area, buf);
+            .render(drawing, buf);
+        if axis_row.height > 0 {
+            self.axes(drawing, axis_row, bounds, buf);
+        }
     }
 
-    fn springs(&self, ctx: &mut Context) {
+    /// "v [m/s] 2.1" at the top left, the low end of y at the bottom left, and under the canvas
+    /// the ends of x with its name in the middle.
+    fn axes(&self, drawing: Rect, row: Rect, (xb, yb): Bounds, buf: &mut Buffer) {
+        let camera = &self.app.camera;
+        let style = Style::new().dark_gray();
+        let (across, up) = match camera.view {
+            View::Xy if camera.dimensions == 3 => {
+                let (yaw, pitch) = camera.rotation;
+                (
+                    format!(
+                        "turned {:.0}°/{:.0}° [m]",
+                        yaw.to_degrees(),
+                        pitch.to_degrees()
+                    ),
+                    "up".to_owned(),
+                )
+            }
+            View::Xy => ("x [m]".to_owned(), "y [m]".to_owned()),
+            View::Phase => ("x [m]".to_owned(), "v [m/s]".to_owned()),
+            View::Xt => ("t [s]".to_owned(), "x [m]".to_owned()),
+        };
+        let (left, right) = (short(xb[0]), short(xb[1]));
+        let line = Line::from(vec![
+            Span::from(left.clone()),
+            Span::from(" "),
+            Span::from(across.clone()),
+        ]);
+        if row.width as usize > left.len() + right.len() + across.chars().count() + 4 {
+            let middle = (row.width as usize).saturating_sub(across.chars().count()) / 2;
+            buf.set_stringn(row.x, row.y, &left, row.width as usize, style);
+            buf.set_stringn(
+                row.x + middle as u16,
+                row.y,
+                &across,
+                row.width as usize - middle,
+                style,
+            );
+            buf.set_stringn(
+                row.right() - right.len() as u16,
+                row.y,
+                &right,
+                right.len(),
+                style,
+            );
+        } else {
+            line.style(style).render(row, buf);
+        }
+        let top = format!("{} {up}", short(yb[1]));
+        buf.set_stringn(drawing.x, drawing.y, &top, drawing.width as usize, style);
+        if drawing.height > 2 {
+            buf.set_stringn(
+                drawing.x,
+                drawing.bottom() - 1,
+                short(yb[0]),
+                drawing.width as usize,
+                style,
+            );
+        }
+    }
+
+    fn springs(&self, ctx: &mut Context, (xb, yb): Bounds) {
         let app = self.app;
         let t = app.time();
         let at = |body| {
@@ -147,14 +235,15 @@ impl Pane<'_> {
             app.camera.project(r, v, t)
         };
         for &(a, b) in app.sim.springs().iter().take(MAX_DRAWN) {
-            let ((x1, y1), (x2, y2)) = (at(a), at(b));
-            ctx.draw(&Segment {
-                x1,
-                y1,
-                x2,
-                y2,
-                color: Color::DarkGray,
-            });
+            if let Some(((x1, y1), (x2, y2))) = clip(at(a), at(b), xb, yb) {
+                ctx.draw(&Segment {
+                    x1,
+                    y1,
+                    x2,
+                    y2,
+                    color: Color::DarkGray,
+                });
+            }
         }
     }
 
@@ -166,8 +255,8 @@ impl Pane<'_> {
 
     fn exact_curve(&self, ctx: &mut Context, xb: [f64; 2]) {
         let app = self.app;
-        let (start, end) = match app.lesson().view {
-            crate::lesson::View::Xt => (xb[0], xb[1]),
+        let (start, end) = match app.camera.view {
+            View::Xt => (xb[0], xb[1]),
             _ => (0.0, app.lesson().duration.max(app.time())),
         };
         for body in self.exact_bodies() {
@@ -177,6 +266,7 @@ impl Pane<'_> {
                     let (r, v) = app.sim.exact(body, t)?;
                     Some(app.camera.project(r, v, t))
                 })
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
                 .collect();
             ctx.draw(&Points {
                 coords: &coords,
@@ -186,7 +276,7 @@ impl Pane<'_> {
     }
 
     /// Older points dim, recent points in full colour.
-    fn trails(&self, ctx: &mut Context, integrator: crate::core::Integrator) {
+    fn trails(&self, ctx: &mut Context, integrator: Integrator, (xb, yb): Bounds) {
         let app = self.app;
         let trail = &app.histories[self.lane].trail;
         let (tint, dim) = (color(integrator), dim(integrator));
@@ -200,58 +290,111 @@ impl Pane<'_> {
                 .step_by(stride)
                 .map(|p| app.camera.project(p.position, p.velocity, p.t))
                 .collect();
-            for (i, (&(x1, y1), &(x2, y2))) in points.iter().zip(&points[1..]).enumerate() {
-                ctx.draw(&Segment {
-                    x1,
-                    y1,
-                    x2,
-                    y2,
-                    color: if i * stride < half { dim } else { tint },
-                });
+            for (i, (&a, &b)) in points.iter().zip(&points[1..]).enumerate() {
+                if let Some(((x1, y1), (x2, y2))) = clip(a, b, xb, yb) {
+                    ctx.draw(&Segment {
+                        x1,
+                        y1,
+                        x2,
+                        y2,
+                        color: if i * stride < half { dim } else { tint },
+                    });
+                }
             }
         }
     }
 
+    /// The energies against t, or with `e` the energy error on a log scale.
     fn chart(&self, history: &LaneHistory, area: Rect, buf: &mut Buffer) {
         let energy = &history.energy;
-        let tint = color(self.app.sim.method(self.lane));
+        let tint = color(self.integrator());
         let (t0, t1) = (energy.total.first().map_or(0.0, |p| p.0), energy.latest().t);
         let t1 = if t1 > t0 { t1 } else { t0 + self.app.sim.dt() };
+        let x = Axis::ends("t [s]", [t0, t1], short);
+        if self.app.log_energy {
+            let errors: Vec<(f64, f64)> = energy
+                .conserved
+                .iter()
+                .map(|&(t, e)| (t, energy.error_of(e).max(ERROR_FLOOR).log10()))
+                .collect();
+            let label = if energy.is_relative() {
+                "ΔE/E₀"
+            } else {
+                "ΔE/E*"
+            };
+            let name = format!("log₁₀|{label}|");
+            Plot {
+                x,
+                y: Axis::decades("log₁₀", self.energy_range),
+                series: vec![Series {
+                    name: &name,
+                    short: &name,
+                    symbol: '*',
+                    color: tint,
+                    stroke: Stroke::Solid,
+                    points: &errors,
+                }],
+                markers: self.app.markers,
+            }
+            .render(area, buf);
+            return;
+        }
         let e0 = energy.initial().conserved();
         let reference = [(t0, e0), (t1, e0)];
-        let marker = self.marker();
-        let line = |name: &'static str, data, color| {
-            Dataset::default()
-                .name(name)
-                .marker(marker)
-                .graph_type(GraphType::Line)
-                .style(Style::new().fg(color))
-                .data(data)
-        };
-        let mut datasets = vec![
-            line("E₀", &reference[..], Color::DarkGray),
-            line("kinetic", &energy.kinetic, Color::Blue),
-            line("potential", &energy.potential, Color::Magenta),
-            line("total", &energy.total, tint),
+        let mut series = vec![
+            Series {
+                name: "total",
+                short: "tot",
+                symbol: '*',
+                color: tint,
+                stroke: Stroke::Solid,
+                points: &energy.total,
+            },
+            Series {
+                name: "kinetic",
+                short: "kin",
+                symbol: 'k',
+                color: Color::Blue,
+                stroke: Stroke::Dotted,
+                points: &energy.kinetic,
+            },
+            Series {
+                name: "potential",
+                short: "pot",
+                symbol: 'p',
+                color: Color::Magenta,
+                stroke: Stroke::Dotted,
+                points: &energy.potential,
+            },
         ];
         if self.app.is_damped() {
-            datasets.push(line("total+dissipated", &energy.conserved, Color::White));
+            series.push(Series {
+                name: "total+dissipated",
+                short: "+diss",
+                symbol: '+',
+                color: Color::Reset,
+                stroke: Stroke::Solid,
+                points: &energy.conserved,
+            });
         }
-        let [lo, hi] = self.energy_range;
-        Chart::new(datasets)
-            .x_axis(
-                Axis::default()
-                    .bounds([t0, t1])
-                    .labels([short(t0), format!("{} s", short(t1))])
-                    .dark_gray(),
-            )
-            .y_axis(
-                Axis::default()
-                    .bounds([lo, hi])
-                    .labels([short(lo), short(hi)])
-                    .dark_gray(),
-            )
-            .render(area, buf);
+        // E₀ last, dashed, so that total + dissipated shows through its gaps where they agree.
+        series.push(Series {
+            name: "E₀",
+            short: "E₀",
+            symbol: '-',
+            color: Color::Reset,
+            stroke: Stroke::Dashed,
+            points: &reference,
+        });
+        // A scale of its own is marked on the axis, so it is not read against the others.
+        let title = if self.own_scale { "E [J]!" } else { "E [J]" };
+        Plot {
+            x,
+            y: Axis::ends(title, self.energy_range, short),
+            series,
+            markers: self.app.markers,
+        }
+        .render(area, buf);
     }
 
     fn readout(&self, history: &LaneHistory, area: Rect, buf: &mut Buffer) {
@@ -277,17 +420,51 @@ impl Pane<'_> {
             ],
             None => vec![
                 Line::from(format!(
-                    "{label} {} (max {})",
+                    "{label} {} max {}",
                     short(energy.error(energy.latest())),
                     short(energy.worst_error())
                 )),
-                match self.position_error() {
-                    Some(error) => Line::from(format!("|r − r_exact| {}", short(error))),
-                    None => Line::from(format!("E = {} J", short(energy.latest().conserved()))),
+                match (self.off_view(), self.position_error()) {
+                    _ if energy.latest().external != 0.0 => Line::from(format!(
+                        "work by mouse {} J",
+                        short(energy.latest().external)
+                    )),
+                    (Some((count, how_far)), _) => Line::from(format!(
+                        "{} off view ×{}",
+                        plural(count, "body", "bodies"),
+                        short(how_far)
+                    ))
+                    .fg(color(self.integrator())),
+                    (None, Some(error)) => Line::from(format!("|r − r_exact| {}", short(error))),
+                    (None, None) => {
+                        Line::from(format!("E = {} J", short(energy.latest().conserved())))
+                    }
                 },
             ],
         };
         Paragraph::new(lines).render(area, buf);
+    }
+
+    /// The movable bodies outside the view, and how far out the farthest is, in half-widths of
+    /// the view from its centre.
+    fn off_view(&self) -> Option<(usize, f64)> {
+        let app = self.app;
+        let canvas = app.screen().pane(self.lane)?.canvas;
+        let (xb, yb) = app.camera.bounds(canvas, app.time());
+        let (cx, cy) = ((xb[0] + xb[1]) / 2.0, (yb[0] + yb[1]) / 2.0);
+        let (hx, hy) = ((xb[1] - xb[0]) / 2.0, (yb[1] - yb[0]) / 2.0);
+        let t = app.time();
+        let (count, farthest) = (0..app.sim.body_count())
+            .filter(|&b| !app.sim.is_fixed(b))
+            .map(|b| {
+                let (r, v) = app.sim.body(self.lane, b);
+                let (x, y) = app.camera.project(r, v, t);
+                ((x - cx).abs() / hx).max((y - cy).abs() / hy)
+            })
+            // NaN (a body beyond any number) counts as out.
+            .filter(|out| out.is_nan() || *out > 1.0)
+            .fold((0, 0.0_f64), |(n, far), out| (n + 1, far.max(out)));
+        (count > 0).then_some((count, farthest))
     }
 
     /// The largest distance of a body from its exact position now.
@@ -312,26 +489,119 @@ impl Pane<'_> {
     }
 }
 
-/// One y range for every energy chart, so drift compares at a glance; clipped to a few times the
-/// scale of the initial energies so one exploding method does not flatten the others.
-pub fn energy_range(app: &App) -> [f64; 2] {
-    let initial = app.histories[0].energy.initial();
-    let scale = [initial.kinetic, initial.potential, initial.total()]
-        .iter()
-        .fold(0.0_f64, |m, e| m.max(e.abs()));
-    let scale = if scale > 0.0 { scale } else { 1.0 };
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for lane in app.shown_lanes() {
-        let e = &app.histories[lane].energy;
-        for series in [&e.kinetic, &e.potential, &e.total, &e.conserved] {
-            for &(_, value) in series.iter() {
-                lo = lo.min(value);
-                hi = hi.max(value);
+/// A point outside `bounds` moved onto the edge, towards it from the centre, with an arrow
+/// that points where it went; `None` for a point inside.
+fn off_view((x, y): (f64, f64), (xb, yb): Bounds, ascii: bool) -> Option<OffView> {
+    let inside = (xb[0]..=xb[1]).contains(&x) && (yb[0]..=yb[1]).contains(&y);
+    if inside {
+        return None;
+    }
+    let (cx, cy) = ((xb[0] + xb[1]) / 2.0, (yb[0] + yb[1]) / 2.0);
+    let (hx, hy) = ((xb[1] - xb[0]) / 2.0, (yb[1] - yb[0]) / 2.0);
+    // NaN goes nowhere in particular: straight up.
+    let (dx, dy) = if x.is_nan() || y.is_nan() {
+        (0.0, 1.0)
+    } else {
+        (
+            ((x - cx) / hx).clamp(-1e300, 1e300),
+            ((y - cy) / hy).clamp(-1e300, 1e300),
+        )
+    };
+    let scale = dx.abs().max(dy.abs()).max(1.0);
+    let (ex, ey) = (dx / scale, dy / scale);
+    let arrow = match (ex.abs() >= ey.abs(), ex > 0.0, ey > 0.0, ascii) {
+        (true, true, _, false) => "▶",
+        (true, false, _, false) => "◀",
+        (false, _, true, false) => "▲",
+        (false, _, false, false) => "▼",
+        (true, true, _, true) => ">",
+        (true, false, _, true) => "<",
+        (false, _, true, true) => "^",
+        (false, _, false, true) => "v",
+    };
+    // Just inside the edge, so that the canvas prints it.
+    let inset = 0.999;
+    Some(OffView {
+        x: cx + ex * hx * inset,
+        y: cy + ey * hy * inset,
+        arrow,
+    })
+}
+
+fn plural(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+/// The energy plots' y ranges, by lane: panes whose energies span about the same range share
+/// one, so drift compares at a glance; a pane whose energies run far beyond (Euler's growth) gets
+/// a range of its own instead of flattening the others, and says so. In the log view every pane
+/// shares one range of decades.
+pub fn energy_ranges(app: &App) -> Vec<([f64; 2], bool)> {
+    let lanes = app.shown_lanes();
+    let mut ranges = vec![([0.0, 1.0], false); app.histories.len()];
+    if app.log_energy {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &lane in &lanes {
+            let e = &app.histories[lane].energy;
+            for &(_, c) in &e.conserved {
+                let error = e.error_of(c).max(ERROR_FLOOR).log10();
+                if error.is_finite() {
+                    lo = lo.min(error);
+                    hi = hi.max(error);
+                }
             }
         }
+        let decades = if lo.is_finite() {
+            [lo.floor(), hi.ceil().max(lo.floor() + 1.0)]
+        } else {
+            [-16.0, 0.0]
+        };
+        for lane in lanes {
+            ranges[lane] = (decades, false);
+        }
+        return ranges;
     }
-    let e0 = initial.conserved();
-    let [lo, hi] =
-        crate::tui::camera::padded((lo.max(e0 - 4.0 * scale), hi.min(e0 + 4.0 * scale)), 0.05);
-    [lo, hi]
+    let own: Vec<(usize, [f64; 2])> = lanes
+        .iter()
+        .map(|&lane| (lane, data_range(app, lane)))
+        .collect();
+    let span = |r: &[f64; 2]| r[1] - r[0];
+    let narrowest = own
+        .iter()
+        .map(|(_, r)| span(r))
+        .filter(|s| *s > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    // Within twice the narrowest span, panes share one range.
+    let shares = |r: &[f64; 2]| span(r) <= 2.0 * narrowest || !narrowest.is_finite();
+    let shared = own
+        .iter()
+        .filter(|(_, r)| shares(r))
+        .fold(None, |acc: Option<[f64; 2]>, (_, r)| {
+            Some(acc.map_or(*r, |a| [a[0].min(r[0]), a[1].max(r[1])]))
+        });
+    for (lane, r) in own {
+        ranges[lane] = match shared {
+            Some(s) if shares(&r) => (s, false),
+            _ => (r, true),
+        };
+    }
+    ranges
+}
+
+/// The range of every energy series of one lane, and E₀, padded a little.
+fn data_range(app: &App, lane: usize) -> [f64; 2] {
+    let e = &app.histories[lane].energy;
+    let e0 = e.initial().conserved();
+    let (mut lo, mut hi) = (e0, e0);
+    let damped = app.is_damped();
+    for series in [&e.kinetic, &e.potential, &e.total]
+        .into_iter()
+        .chain(damped.then_some(&e.conserved))
+    {
+        for &(_, value) in series.iter().filter(|(_, v)| v.is_finite()) {
+            lo = lo.min(value);
+            hi = hi.max(value);
+        }
+    }
+    crate::tui::camera::padded((lo, hi), 0.05)
 }
