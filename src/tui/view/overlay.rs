@@ -37,7 +37,7 @@ pub fn help(app: &App, scroll: u16, area: Rect, buf: &mut Buffer) {
     lines.push(Line::default());
     lines.push(
         Line::from(
-            " Energy plot: * total (the pane's colour), k kinetic, p potential, - E₀, + total + dissipated.",
+            " Energy plot: * total, k kinetic, p potential, - E₀, + total + dissipated.",
         )
         .dark_gray(),
     );
