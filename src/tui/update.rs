@@ -21,7 +21,9 @@ pub const MAX_TICK: Duration = Duration::from_millis(100);
 const MAX_BODY_STEPS_PER_TICK: u64 = 3_000_000;
 /// dt may be doubled or halved this many times from the lesson's.
 const MAX_DT_DOUBLINGS: i32 = 10;
-const SPEEDS: std::ops::RangeInclusive<i32> = -6..=6;
+/// Speeds from 1/64 to 1024 simulated seconds per second: at ×1024 the oscillator (period π s)
+/// runs 10⁴ periods in half a minute.
+const SPEEDS: std::ops::RangeInclusive<i32> = -6..=10;
 
 impl App {
     /// Handles one terminal event: what it means in the current mode, applied.

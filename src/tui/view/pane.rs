@@ -270,7 +270,7 @@ impl Pane<'_> {
                 .collect();
             ctx.draw(&Points {
                 coords: &coords,
-                color: Color::Gray,
+                color: Color::DarkGray,
             });
         }
     }
