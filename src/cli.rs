@@ -2,6 +2,7 @@
 
 mod bench;
 mod check;
+mod record;
 mod report;
 mod run;
 mod screen;
@@ -49,6 +50,9 @@ pub enum Command {
     /// Print, as plain text, the frame the app shows after some simulated time.
     #[command(allow_negative_numbers = true)]
     Snapshot(SnapshotArgs),
+    /// Record the app's frames as an asciicast v2 file (for slides and READMEs), with keys at times.
+    #[command(allow_negative_numbers = true)]
+    Record(RecordArgs),
     /// List the built-in lessons: id, title and summary.
     Lessons,
     /// Validate lesson files, one line per file; exit 1 if any is invalid.
@@ -134,6 +138,28 @@ pub struct SnapshotArgs {
         value_parser = method()
     )]
     pub integrators: Vec<Integrator>,
+    /// Draw with plain ASCII markers.
+    #[arg(long)]
+    pub ascii: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct RecordArgs {
+    /// A built-in lesson id or a path to a lesson file.
+    pub lesson: String,
+    /// Seconds to record (of the app's own time, at speed ×1 unless a key changes it).
+    #[arg(long, value_name = "S", default_value_t = 10.0, value_parser = recording_seconds)]
+    pub time: f64,
+    /// Frames per second.
+    #[arg(long, value_name = "N", default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=60))]
+    pub fps: u32,
+    /// Terminal size, columns × rows.
+    #[arg(long, value_name = "WxH", default_value = "120x40", value_parser = terminal_size)]
+    pub size: (u16, u16),
+    /// Keys pressed during the recording, as SECONDS:KEY, e.g. "2:+ 4.5:c 6:space"; a key is one
+    /// character or space, tab, backtab, enter, esc, up, down, left, right, pgup, pgdn.
+    #[arg(long, value_name = "KEYS", default_value = "", value_parser = record::parse_keys)]
+    pub keys: record::Keys,
     /// Draw with plain ASCII markers.
     #[arg(long)]
     pub ascii: bool,
@@ -331,6 +357,14 @@ fn terminal_size(text: &str) -> Result<(u16, u16), String> {
     }
 }
 
+/// At most an hour: a recording is for slides, and its size grows with every frame.
+fn recording_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() && (0.0..=3600.0).contains(&x) => Ok(x),
+        _ => Err("expected seconds from 0 to 3600".into()),
+    }
+}
+
 fn positive_seconds(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
@@ -391,6 +425,7 @@ pub fn execute(command: Command, out: &mut impl io::Write) -> Result<(), Error> 
         Command::Check { files } => check::check(&files, out),
         Command::Tui(args) => screen::tui(&args),
         Command::Snapshot(args) => screen::snapshot(&args, out),
+        Command::Record(args) => record::record(&args, out),
         Command::Run(args) => run::run(&args, out),
         Command::Bench(args) => bench::bench(&args, out),
         Command::Report(args) => report::report(&args, out),

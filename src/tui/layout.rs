@@ -36,8 +36,8 @@ impl Screen {
             Constraint::Length(1),
         ])
         .areas(area);
-        let (main, text) = if text && has_room_for_text(area.width) {
-            let width = (area.width / 4).clamp(32, 50);
+        let (main, text) = if text && has_room_for_text(area.width, lanes.len()) {
+            let width = text_width(area.width);
             let [main, text] =
                 Layout::horizontal([Constraint::Min(0), Constraint::Length(width)]).areas(body);
             (main, Some(text))
@@ -115,9 +115,15 @@ impl Screen {
     }
 }
 
-/// Whether a terminal this wide shows the lesson text beside the panes (else in a window).
-pub fn has_room_for_text(width: u16) -> bool {
+/// Whether a terminal this wide shows the lesson text beside `lanes` panes (else in a window):
+/// only where the panes keep room to sit side by side.
+pub fn has_room_for_text(width: u16, lanes: usize) -> bool {
     width >= TEXT_MIN_WIDTH
+        && width.saturating_sub(text_width(width)) >= lanes as u16 * PANE_MIN_WIDTH
+}
+
+fn text_width(width: u16) -> u16 {
+    (width / 4).clamp(32, 50)
 }
 
 /// `count` equal parts of `area` along `direction`.

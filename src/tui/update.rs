@@ -101,7 +101,7 @@ impl App {
                     self.message = Some("this lesson has no exact solution".into());
                 }
             }
-            Action::ToggleText if !has_room_for_text(self.size.0) => {
+            Action::ToggleText if !has_room_for_text(self.size.0, self.shown_lanes().len()) => {
                 self.window_scroll = 0;
                 self.overlay = Some(Overlay::Text);
             }

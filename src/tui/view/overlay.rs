@@ -36,10 +36,8 @@ pub fn help(app: &App, scroll: u16, area: Rect, buf: &mut Buffer) {
         .collect();
     lines.push(Line::default());
     lines.push(
-        Line::from(
-            " Energy plot: * total, k kinetic, p potential, - E₀, + total + dissipated.",
-        )
-        .dark_gray(),
+        Line::from(" Energy plot: * total, k kinetic, p potential, - E₀, + total + dissipated.")
+            .dark_gray(),
     );
     lines.push(
         Line::from(" The mouse's work is counted apart: ΔE is measured against E₀ + that work.")
