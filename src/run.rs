@@ -114,19 +114,24 @@ impl<const D: usize> Run<D> {
     }
 
     /// Ties a body to a point in every lane, or lets go (`None`); the next step starts from the
-    /// forces that now act. The tether's work is counted in each lane's
-    /// [`State::external_work`], so that the energy balance measures the integrators alone.
+    /// forces that now act. The energy jumps when the tether is tied, moved or let go (its spring
+    /// appears, stretches or vanishes, and Verlet's reported velocity follows the new force):
+    /// that jump is the mouse's work, added to each lane's [`State::external_work`], so that the
+    /// energy balance measures the integrators alone.
     pub fn set_tether(&mut self, tether: Option<Tether<D>>) {
         let scene = &mut self.scene;
+        let total =
+            |forces: &_, state: &_| EnergySample::of(&scene.bodies, forces, state, 0.0).total();
+        let before: Vec<f64> = self
+            .lanes
+            .iter()
+            .map(|lane| total(&scene.forces, &lane.state))
+            .collect();
         scene.forces.tether = tether;
-        for lane in &mut self.lanes {
-            let kinetic =
-                |state: &_| EnergySample::of(&scene.bodies, &scene.forces, state, 0.0).kinetic;
-            let before = kinetic(&lane.state);
+        for (lane, before) in self.lanes.iter_mut().zip(before) {
             lane.integrator
                 .refresh(&scene.bodies, &scene.forces, &mut lane.state, self.dt);
-            // Verlet's reported velocity follows the new force: that jump is the mouse's too.
-            lane.state.external_work += kinetic(&lane.state) - before;
+            lane.state.external_work += total(&scene.forces, &lane.state) - before;
         }
     }
 

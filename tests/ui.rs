@@ -657,18 +657,45 @@ fn the_mouse_work_is_not_counted_as_error() {
     }
     app.update(&mouse(MouseEventKind::Up(MouseButton::Left), column, row));
     advance(&mut app, 2.0);
-    // Once the mouse lets go, the symplectic pair's energy error is their own again (0.2 % and
-    // 0.1 % here), though the mouse put a tenth of E₀ or more in: its work is counted apart.
-    for lane in [1, 2] {
+    // Once the mouse lets go, the symplectic pair's energy error is their own again, within the
+    // bands they keep without a mouse (Euler-Cromer ω·dt/2 = 5 %, Verlet (ω·dt)²/4 = 0.25 %, up to
+    // the tether's own part), though the mouse put a tenth of E₀ or more in or out.
+    for (lane, band) in [(1, 0.055), (2, 0.01)] {
         let energy = &app.histories()[lane].energy;
         let error = energy.error(energy.latest());
         assert!(
             energy.latest().external.abs() > 0.1,
             "lane {lane}: the mouse did work"
         );
-        assert!(error < 0.01, "lane {lane}: ΔE/E₀ = {error} after the drag");
+        assert!(error < band, "lane {lane}: ΔE/E₀ = {error} after the drag");
     }
     assert!(frame(&app).contains("work by mouse"));
+}
+
+/// The cursor can jump several cells between two steps (a slow run, a fast hand): the energy the
+/// tether gains at each jump is the mouse's, not the integrators'.
+#[test]
+fn a_jumpy_drag_between_steps_is_still_the_mouses_work() {
+    let mut app = app("oscillator");
+    let (column, row) = drawn_body(&app, 2);
+    app.update(&mouse(MouseEventKind::Down(MouseButton::Left), column, row));
+    for i in 0..60u16 {
+        app.update(&mouse(
+            MouseEventKind::Drag(MouseButton::Left),
+            column + i % 7,
+            row,
+        ));
+        if i % 4 == 0 {
+            app.step();
+        }
+    }
+    app.update(&mouse(MouseEventKind::Up(MouseButton::Left), column, row));
+    advance(&mut app, 2.0);
+    for (lane, band) in [(1, 0.055), (2, 0.01)] {
+        let energy = &app.histories()[lane].energy;
+        let error = energy.error(energy.latest());
+        assert!(error < band, "lane {lane}: ΔE/E₀ = {error} after the drag");
+    }
 }
 
 #[test]

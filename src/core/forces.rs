@@ -148,8 +148,10 @@ fn find_chains(springs: Vec<Spring>) -> (Vec<Chain>, Vec<Spring>) {
     (chains, rest)
 }
 
-/// A stiff damped spring from one body to a point that is not a body (the mouse cursor): an
-/// external force, whose work is counted apart (see [`Forces::external_power`]).
+/// A stiff damped spring from one body to a point that is not a body (the mouse cursor). Its spring
+/// energy counts as potential energy and its damper as dissipation, so that the integrators are
+/// judged on the scene with the tether as on any other; the mouse's work is the energy the tether
+/// gains or loses when it is tied, moved or let go (see `Run::set_tether`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tether<const D: usize> {
     pub body: usize,
@@ -160,10 +162,10 @@ pub struct Tether<const D: usize> {
 
 impl<const D: usize> Tether<D> {
     /// A tether that holds `body` (of mass `mass`) firmly without destabilising any method at
-    /// `dt`: ω·dt = 0.5 and damping ratio 0.7 for the held body alone, well inside every
+    /// `dt`: ω·dt = 0.2 and damping ratio 0.7 for the held body alone, well inside every
     /// integrator's stability limit.
     pub fn holding(body: usize, target: Vector<D>, mass: f64, dt: f64) -> Self {
-        let omega = 0.5 / dt;
+        let omega = 0.2 / dt;
         Self {
             body,
             target,
@@ -175,6 +177,11 @@ impl<const D: usize> Tether<D> {
     /// The pull on the held body: k·(target − r) − c·v.
     fn force(&self, position: &[Vector<D>], velocity: &[Vector<D>]) -> Vector<D> {
         (self.target - position[self.body]) * self.stiffness - velocity[self.body] * self.damping
+    }
+
+    /// ½k·|target − r|²: the energy in the tether's spring.
+    pub fn potential(&self, position: &[Vector<D>]) -> f64 {
+        0.5 * self.stiffness * (self.target - position[self.body]).norm_squared()
     }
 }
 
@@ -313,20 +320,19 @@ impl<const D: usize> Forces<D> {
         }
         if let Some(t) = &self.tether {
             force[t.body] += t.force(position, velocity);
+            if DISSIPATION {
+                power += t.damping * velocity[t.body].norm_squared();
+            }
         }
         power
     }
 
-    /// The power the tether (the mouse) puts into the system, F·v of the held body; 0 without one.
-    pub fn external_power(&self, position: &[Vector<D>], velocity: &[Vector<D>]) -> f64 {
-        self.tether
-            .as_ref()
-            .map_or(0.0, |t| t.force(position, velocity).dot(&velocity[t.body]))
-    }
-
-    /// The potential energy: −Σ m·g·r over movable bodies plus Σ ½k(|d| − L)² over springs.
+    /// The potential energy: −Σ m·g·r over movable bodies plus Σ ½k(|d| − L)² over springs,
+    /// and the tether's spring while the mouse holds a body.
     pub fn potential(&self, bodies: &Bodies, position: &[Vector<D>]) -> f64 {
-        self.terms
+        let tether = self.tether.as_ref().map_or(0.0, |t| t.potential(position));
+        let terms: f64 = self
+            .terms
             .iter()
             .map(|term| match term {
                 ForceTerm::Gravity(g) => -position
@@ -345,7 +351,8 @@ impl<const D: usize> Forces<D> {
                     .map(|pair| c.law.potential(pair[1] - pair[0]))
                     .sum(),
             })
-            .sum()
+            .sum();
+        terms + tether
     }
 }
 

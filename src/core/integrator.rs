@@ -209,7 +209,6 @@ impl Integrator {
                 *v = u + f * (w * dt / 2.0);
             }
         }
-        state.external_power = forces.external_power(&state.position, &state.velocity);
     }
 
     /// Advances `state` from step n to n+1 and evaluates the forces there; returns whether the
@@ -288,10 +287,6 @@ impl Integrator {
         if DISSIPATION {
             state.dissipated += (state.dissipated_power + power) * (dt / 2.0);
             state.dissipated_power = power;
-            // The mouse's work, by the same trapezoidal rule on the tether's power.
-            let external = forces.external_power(&state.position, &state.velocity);
-            state.external_work += (state.external_power + external) * (dt / 2.0);
-            state.external_power = external;
         }
         state.step += 1;
         finite

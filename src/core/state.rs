@@ -54,10 +54,9 @@ pub struct State<const D: usize> {
     pub dissipated: f64,
     /// Power of the dissipative forces at step n, kept for the trapezoidal rule.
     pub(crate) dissipated_power: f64,
-    /// Work done on the system so far from outside (the mouse's tether), by the same rule.
+    /// Work done on the system so far from outside: the energy the mouse's tether gained or lost
+    /// when it was tied, moved or let go (see `Run::set_tether`).
     pub external_work: f64,
-    /// Power of the outside forces at step n.
-    pub(crate) external_power: f64,
 }
 
 impl<const D: usize> State<D> {
@@ -73,7 +72,6 @@ impl<const D: usize> State<D> {
             dissipated: 0.0,
             dissipated_power: 0.0,
             external_work: 0.0,
-            external_power: 0.0,
         }
     }
 }

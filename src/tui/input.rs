@@ -226,6 +226,20 @@ fn table(mode: Mode) -> &'static [Binding] {
     }
 }
 
+/// What the help says after the keys: the symbols of the screen.
+pub const HELP_NOTES: &[&str] = &[
+    "",
+    " ● a body (■ fixed), ○ the exact solution, ▲▼◀▶ a body off the view (z fits it in).",
+    " Energy plot: * total, k kinetic, p potential, + total + dissipated, - E₀;",
+    " E [J]! a pane with a scale of its own. ΔE/E* is against the scene's energy scale when E₀ ≈ 0.",
+    " The mouse's work is counted apart: ΔE is measured against E₀ + that work.",
+];
+
+/// The rows of the help window: the pane keys, a row per binding row, then the notes.
+pub fn help_rows() -> usize {
+    1 + PANES.len() + HELP_NOTES.len()
+}
+
 /// The help overlay's rows, (keys, what they do): the pane keys named after `methods`, then
 /// every other binding of the panes.
 pub fn help(methods: &[&str]) -> Vec<(String, String)> {

@@ -137,6 +137,8 @@ fn split(area: Rect, count: usize, direction: Direction) -> std::rc::Rc<[Rect]> 
 /// The areas inside a pane's border.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct PaneRects {
+    /// The row above the canvas that names what is up and its range (empty when there is no room).
+    pub label: Rect,
     /// Where the trajectory is drawn.
     pub canvas: Rect,
     /// The row under the canvas that names its axes (empty when there is no room).
@@ -156,8 +158,9 @@ impl PaneRects {
         } else {
             0
         };
-        let axis_height = u16::from(inner.height.saturating_sub(chart_height + 2) >= 4);
-        let [canvas, axis, chart, readout] = Layout::vertical([
+        let axis_height = u16::from(inner.height.saturating_sub(chart_height + 2) >= 5);
+        let [label, canvas, axis, chart, readout] = Layout::vertical([
+            Constraint::Length(axis_height),
             Constraint::Min(1),
             Constraint::Length(axis_height),
             Constraint::Length(chart_height),
@@ -165,6 +168,7 @@ impl PaneRects {
         ])
         .areas(inner);
         Self {
+            label,
             canvas,
             axis,
             chart,

@@ -10,7 +10,7 @@ use crate::units::short;
 
 use super::app::{App, Grab, Overlay, fresh_run};
 use super::camera::point_at;
-use super::input::{Action, action_for};
+use super::input::{Action, action_for, help_rows};
 use super::layout::{has_room_for_text, scroll_limit};
 use super::report::ReportJob;
 
@@ -34,10 +34,10 @@ impl App {
     }
 
     pub fn apply(&mut self, action: Action) {
-        // A key clears the last message; the mouse and a resize leave it.
+        // A key or a release clears the last message; a press, a drag and a resize leave it.
         if !matches!(
             action,
-            Action::Press { .. } | Action::Drag { .. } | Action::Release | Action::Resize { .. }
+            Action::Press { .. } | Action::Drag { .. } | Action::Resize { .. }
         ) {
             self.message = None;
         }
@@ -277,11 +277,19 @@ impl App {
             return;
         }
         let sim = self.sim.as_ref();
-        let states = self.shown_lanes().into_iter().flat_map(|lane| {
+        let spatial = self.camera.is_spatial();
+        let lanes = self.shown_lanes();
+        // Where the bodies are now, and where their trails have been.
+        let now = lanes.iter().flat_map(|&lane| {
             (0..sim.body_count())
-                .filter(|&b| !sim.is_fixed(b) || self.camera.is_spatial())
+                .filter(move |&b| !sim.is_fixed(b) || spatial)
                 .map(move |b| sim.body(lane, b))
         });
+        let trails = lanes.iter().flat_map(|&lane| {
+            let trail = &self.histories[lane].trail;
+            (0..trail.bodies.len()).flat_map(move |k| trail.of(k).map(|p| (p.position, p.velocity)))
+        });
+        let states = now.chain(trails);
         match crate::extent::Extent::around(states, lesson_extent.window) {
             Some(fit) => {
                 self.fitted = true;
@@ -306,12 +314,20 @@ impl App {
     }
 
     fn scroll_window(&mut self, lines: i64) {
-        let scroll = match &mut self.overlay {
-            Some(Overlay::Help { scroll }) => scroll,
-            Some(Overlay::Text) => &mut self.window_scroll,
+        let last = match self.overlay {
+            Some(Overlay::Help { .. }) => {
+                // The help window is as tall as its lines and borders allow.
+                let rows = help_rows() as i64;
+                rows - (rows + 2).min(self.size.1 as i64) + 2
+            }
+            Some(Overlay::Text) => u16::MAX as i64,
             _ => return,
         };
-        *scroll = (*scroll as i64 + lines).clamp(0, u16::MAX as i64) as u16;
+        let scroll = match &mut self.overlay {
+            Some(Overlay::Help { scroll }) => scroll,
+            _ => &mut self.window_scroll,
+        };
+        *scroll = (*scroll as i64 + lines).clamp(0, last.max(0)) as u16;
     }
 
     fn scroll_text(&mut self, lines: i64) {

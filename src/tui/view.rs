@@ -90,7 +90,8 @@ fn header(app: &App, area: Rect, buf: &mut Buffer) {
         d => format!("×1/{}", 1u32 << -d),
     };
     let state = if app.paused {
-        Span::from(" ⏸ paused ").yellow()
+        // As wide as "running", so the header does not shift when the run pauses.
+        Span::from(" ⏸ paused  ").yellow()
     } else {
         Span::from(" ▶ running ").green()
     };

@@ -34,14 +34,10 @@ pub fn help(app: &App, scroll: u16, area: Rect, buf: &mut Buffer) {
             ])
         })
         .collect();
-    lines.push(Line::default());
-    lines.push(
-        Line::from(" Energy plot: * total, k kinetic, p potential, - E₀, + total + dissipated.")
-            .dark_gray(),
-    );
-    lines.push(
-        Line::from(" The mouse's work is counted apart: ΔE is measured against E₀ + that work.")
-            .dark_gray(),
+    lines.extend(
+        input::HELP_NOTES
+            .iter()
+            .map(|note| Line::from(*note).dark_gray()),
     );
     let rect = centered(area, 100, lines.len() as u16 + 2);
     let inner_height = rect.height.saturating_sub(2);

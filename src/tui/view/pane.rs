@@ -8,7 +8,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::canvas::{Canvas, Context, Line as Segment, Points};
 use ratatui::widgets::{Block, Paragraph, Widget};
 
-use super::plot::{Axis, Plot, Series, Stroke, clip};
+use super::plot::{Axis, Plot, Series, Stroke, clip, label};
 use super::{color, dim};
 use crate::core::Integrator;
 use crate::lesson::View;
@@ -41,6 +41,7 @@ impl Widget for Pane<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let integrator = self.app.sim.method(self.lane);
         let tint = color(integrator);
+        let rects = PaneRects::new(area);
         Block::bordered()
             .title(
                 Line::from(format!(" {} ", integrator.label()))
@@ -49,7 +50,6 @@ impl Widget for Pane<'_> {
             )
             .border_style(Style::new().fg(tint))
             .render(area, buf);
-        let rects = PaneRects::new(area);
         let history = &self.app.histories[self.lane];
         match self.app.sim.diverged_at(self.lane) {
             Some(step) => {
@@ -70,7 +70,7 @@ impl Widget for Pane<'_> {
                     .render(middle, buf);
             }
             None => {
-                self.canvas(rects.canvas, rects.axis, buf);
+                self.canvas(rects, buf);
                 if rects.chart.height > 0 {
                     self.chart(history, rects.chart, buf);
                 }
@@ -100,8 +100,9 @@ impl Pane<'_> {
         }
     }
 
-    /// The trajectory, and below it a row that says what the axes are and where they end.
-    fn canvas(&self, drawing: Rect, axis_row: Rect, buf: &mut Buffer) {
+    /// The trajectory; above it what is up and its range, below it the same for what is across.
+    fn canvas(&self, rects: PaneRects, buf: &mut Buffer) {
+        let drawing = rects.canvas;
         let app = self.app;
         let camera = &app.camera;
         let t = app.time();
@@ -109,6 +110,21 @@ impl Pane<'_> {
         let (xb, yb) = bounds;
         let integrator = self.integrator();
         let ascii = app.markers == Markers::Ascii;
+        // The exact path under everything, on a canvas of its own so that in ASCII it has its
+        // own symbol (':'), apart from the trails ('.').
+        if app.exact {
+            let marker = if ascii {
+                Marker::Custom(':')
+            } else {
+                self.marker()
+            };
+            Canvas::default()
+                .marker(marker)
+                .x_bounds(xb)
+                .y_bounds(yb)
+                .paint(|ctx| self.exact_curve(ctx, xb))
+                .render(drawing, buf);
+        }
         Canvas::default()
             .marker(self.marker())
             .x_bounds(xb)
@@ -116,9 +132,6 @@ impl Pane<'_> {
             .paint(|ctx| {
                 if camera.is_spatial() {
                     self.springs(ctx, bounds);
-                }
-                if app.exact {
-                    self.exact_curve(ctx, xb);
                 }
                 if app.trails {
                     self.trails(ctx, integrator, bounds);
@@ -162,17 +175,15 @@ impl Pane<'_> {
                 }
             })
             .render(drawing, buf);
-        if axis_row.height > 0 {
-            self.axes(drawing, axis_row, bounds, buf);
+        if rects.axis.height > 0 {
+            self.axes(rects.label, rects.axis, bounds, buf);
         }
     }
 
-    /// "v [m/s] 2.1" at the top left, the low end of y at the bottom left, and under the canvas
-    /// the ends of x with its name in the middle.
-    fn axes(&self, drawing: Rect, row: Rect, (xb, yb): Bounds, buf: &mut Buffer) {
+    /// What is across and what is up on the canvas.
+    fn axis_names(&self) -> (String, String) {
         let camera = &self.app.camera;
-        let style = Style::new().dark_gray();
-        let (across, up) = match camera.view {
+        match camera.view {
             View::Xy if camera.dimensions == 3 => {
                 let (yaw, pitch) = camera.rotation;
                 (
@@ -181,49 +192,38 @@ impl Pane<'_> {
                         yaw.to_degrees(),
                         pitch.to_degrees()
                     ),
-                    "up".to_owned(),
+                    "up [m]".to_owned(),
                 )
             }
             View::Xy => ("x [m]".to_owned(), "y [m]".to_owned()),
             View::Phase => ("x [m]".to_owned(), "v [m/s]".to_owned()),
             View::Xt => ("t [s]".to_owned(), "x [m]".to_owned()),
-        };
-        let (left, right) = (short(xb[0]), short(xb[1]));
-        let line = Line::from(vec![
-            Span::from(left.clone()),
-            Span::from(" "),
-            Span::from(across.clone()),
-        ]);
-        if row.width as usize > left.len() + right.len() + across.chars().count() + 4 {
-            let middle = (row.width as usize).saturating_sub(across.chars().count()) / 2;
-            buf.set_stringn(row.x, row.y, &left, row.width as usize, style);
+        }
+    }
+
+    /// Over the canvas, what is up and from where to where; under it, the ends of what is across
+    /// with its name in the middle.
+    fn axes(&self, over: Rect, row: Rect, (xb, yb): Bounds, buf: &mut Buffer) {
+        let style = Style::new().dark_gray();
+        let (across, up) = self.axis_names();
+        let up = format!("{up} {} … {}", label(yb[0]), label(yb[1]));
+        buf.set_stringn(over.x, over.y, up, over.width as usize, style);
+        let (left, right) = (label(xb[0]), label(xb[1]));
+        let width = |s: &str| s.chars().count();
+        let room = row.width as usize;
+        if room > width(&left) + width(&right) + width(&across) + 2 {
+            let middle = room.saturating_sub(width(&across)) / 2;
+            buf.set_stringn(row.x, row.y, &left, room, style);
+            buf.set_stringn(row.x + middle as u16, row.y, &across, room - middle, style);
             buf.set_stringn(
-                row.x + middle as u16,
-                row.y,
-                &across,
-                row.width as usize - middle,
-                style,
-            );
-            buf.set_stringn(
-                row.right() - right.len() as u16,
+                row.right() - width(&right) as u16,
                 row.y,
                 &right,
-                right.len(),
+                width(&right),
                 style,
             );
         } else {
-            line.style(style).render(row, buf);
-        }
-        let top = format!("{} {up}", short(yb[1]));
-        buf.set_stringn(drawing.x, drawing.y, &top, drawing.width as usize, style);
-        if drawing.height > 2 {
-            buf.set_stringn(
-                drawing.x,
-                drawing.bottom() - 1,
-                short(yb[0]),
-                drawing.width as usize,
-                style,
-            );
+            buf.set_stringn(row.x, row.y, format!("{left} {across}"), room, style);
         }
     }
 
@@ -310,7 +310,7 @@ impl Pane<'_> {
         let tint = color(self.integrator());
         let (t0, t1) = (energy.total.first().map_or(0.0, |p| p.0), energy.latest().t);
         let t1 = if t1 > t0 { t1 } else { t0 + self.app.sim.dt() };
-        let x = Axis::ends("t [s]", [t0, t1], short);
+        let x = Axis::ends("t [s]", [t0, t1], label);
         if self.app.log_energy {
             let errors: Vec<(f64, f64)> = energy
                 .conserved
@@ -370,7 +370,7 @@ impl Pane<'_> {
         if self.app.is_damped() {
             series.push(Series {
                 name: "total+dissipated",
-                short: "+diss",
+                short: "diss",
                 symbol: '+',
                 color: Color::Reset,
                 stroke: Stroke::Solid,
@@ -390,7 +390,7 @@ impl Pane<'_> {
         let title = if self.own_scale { "E [J]!" } else { "E [J]" };
         Plot {
             x,
-            y: Axis::ends(title, self.energy_range, short),
+            y: Axis::ends(title, self.energy_range, label),
             series,
             markers: self.app.markers,
         }
@@ -429,12 +429,10 @@ impl Pane<'_> {
                         "work by mouse {} J",
                         short(energy.latest().external)
                     )),
-                    (Some((count, how_far)), _) => Line::from(format!(
-                        "{} off view ×{}",
-                        plural(count, "body", "bodies"),
-                        short(how_far)
-                    ))
-                    .fg(color(self.integrator())),
+                    (Some((count, how_far)), _) => {
+                        Line::from(format!("off view: {count}, ×{}", short(how_far)))
+                            .fg(color(self.integrator()))
+                    }
                     (None, Some(error)) => Line::from(format!("|r − r_exact| {}", short(error))),
                     (None, None) => {
                         Line::from(format!("E = {} J", short(energy.latest().conserved())))
@@ -526,10 +524,6 @@ fn off_view((x, y): (f64, f64), (xb, yb): Bounds, ascii: bool) -> Option<OffView
         y: cy + ey * hy * inset,
         arrow,
     })
-}
-
-fn plural(n: usize, one: &str, many: &str) -> String {
-    format!("{n} {}", if n == 1 { one } else { many })
 }
 
 /// The energy plots' y ranges, by lane: panes whose energies span about the same range share

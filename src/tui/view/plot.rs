@@ -106,9 +106,14 @@ impl Widget for Plot<'_> {
         buf[(data.x - 1, labels_row)]
             .set_symbol("└")
             .set_style(style);
+        // A label on every row it has to itself: with more decades than rows, some are skipped.
+        let mut last_row = None;
         for (value, label) in &self.y.ticks {
             let row = data.y + cell(*value, self.y.bounds, data.height, true);
-            put(buf, area.x, row, gutter - 1, label, style);
+            if last_row.is_none_or(|last: u16| last.abs_diff(row) >= 2) {
+                put(buf, area.x, row, gutter - 1, label, style);
+                last_row = Some(row);
+            }
         }
         // The y title under the y labels, on the row of the x labels.
         put(buf, area.x, labels_row, gutter - 1, &self.y.title, style);
@@ -285,6 +290,16 @@ pub fn sane_bounds([lo, hi]: [f64; 2]) -> [f64; 2] {
         (true, true) => [lo, hi],
         (true, false) => [lo - 0.5 * lo.abs().max(1.0), lo + 0.5 * lo.abs().max(1.0)],
         (false, _) => [0.0, 1.0],
+    }
+}
+
+/// A tick label: three significant digits, or a one-digit mantissa where that would be long.
+pub fn label(x: f64) -> String {
+    let text = crate::units::short(x);
+    if text.chars().count() > 6 {
+        format!("{x:.0e}")
+    } else {
+        text
     }
 }
 
