@@ -5,6 +5,7 @@ mod builtin;
 mod schema;
 mod source;
 mod validate;
+mod wording;
 
 use std::fmt;
 use std::path::Path;
@@ -19,9 +20,14 @@ use crate::scene::Scene;
 use crate::simulation::{Simulated, Simulation};
 
 pub use builtin::{BUILTIN, builtin};
+pub use source::escape_controls;
 
-/// Lesson files larger than this are refused before they are read.
-pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
+/// Lesson files larger than this are refused: parsing takes about 75 bytes of memory per byte of
+/// a file of dense arrays (see the README's limits).
+pub const MAX_FILE_BYTES: u64 = 4 * 1024 * 1024;
+/// The smallest dt, duration or mass ruch computes with, in a file or on the command line: below
+/// it an inverse overflows or a step count loses its meaning.
+pub const SMALLEST_POSITIVE: f64 = 1e-300;
 /// The most bodies a lesson may have, counting those its chains generate.
 pub const MAX_BODIES: usize = 1_000_000;
 
@@ -120,6 +126,18 @@ pub struct LessonError {
     pub message: String,
 }
 
+impl LessonError {
+    /// An error whose text can be printed safely: every control character of the origin and the
+    /// message (which may quote keys, variants or names from the file) is escaped.
+    pub fn new(origin: &str, location: Option<(usize, usize)>, message: impl AsRef<str>) -> Self {
+        Self {
+            origin: escape_controls(origin),
+            location,
+            message: escape_controls(message.as_ref()),
+        }
+    }
+}
+
 impl fmt::Display for LessonError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.location {
@@ -137,28 +155,18 @@ impl Lesson {
         validate::lesson(source, origin)
     }
 
-    /// Reads and validates a lesson file.
+    /// Reads and validates a lesson file: a regular file (a FIFO or a device could block or
+    /// never end) of at most [`MAX_FILE_BYTES`], in UTF-8.
     pub fn from_file(path: &Path) -> Result<Self, LessonError> {
         let origin = path.display().to_string();
-        let fail = |message: String| LessonError {
-            origin: origin.clone(),
-            location: None,
-            message,
-        };
-        let size = std::fs::metadata(path)
-            .map_err(|e| fail(format!("cannot read: {e}")))?
-            .len();
-        if size > MAX_FILE_BYTES {
-            return Err(fail(format!(
-                "the file is {size} bytes; lesson files may be at most {MAX_FILE_BYTES} bytes (16 MiB)"
-            )));
-        }
-        let source =
-            std::fs::read_to_string(path).map_err(|e| fail(format!("cannot read: {e}")))?;
-        Self::parse(&source, &origin)
+        let bytes = source::read_bounded(path, MAX_FILE_BYTES)
+            .map_err(|message| LessonError::new(&origin, None, message))?;
+        let text = source::utf8(&bytes, &origin)?;
+        Self::parse(text, &origin)
     }
 
-    /// A built-in lesson by id, or else a lesson file by path.
+    /// A built-in lesson by id, or else a lesson file by path. The id wins when a file of the same
+    /// name exists (see [`Lesson::shadowed`]); `./NAME` names the file.
     pub fn find(name: &str) -> Result<Self, LessonError> {
         if let Some(lesson) = builtin(name) {
             return Ok(lesson);
@@ -168,13 +176,25 @@ impl Lesson {
             return Self::from_file(path);
         }
         let ids: Vec<&str> = BUILTIN.iter().map(|(id, _)| *id).collect();
-        Err(LessonError {
-            origin: name.to_owned(),
-            location: None,
-            message: format!(
+        Err(LessonError::new(
+            name,
+            None,
+            format!(
                 "no built-in lesson has this id and no file has this name; built-in lessons: {}",
                 ids.join(", ")
             ),
+        ))
+    }
+
+    /// The note to give when `name` is both a built-in id and a file: [`Lesson::find`] takes the
+    /// built-in one.
+    pub fn shadowed(name: &str) -> Option<String> {
+        (builtin(name).is_some() && Path::new(name).exists()).then(|| {
+            format!(
+                "note: {} is the built-in lesson; for the file of that name write ./{}",
+                escape_controls(name),
+                escape_controls(name)
+            )
         })
     }
 

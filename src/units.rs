@@ -40,3 +40,62 @@ pub fn duration(seconds: f64) -> String {
         s => format!("{} ns", number(s * 1e9)),
     }
 }
+
+/// `x` for a message: at most 10 significant digits, trailing zeros dropped ("52.26" for
+/// 52.260000000000005, "1e-320", "2.5e12"). Exact values belong in the CSV and JSON.
+pub fn precise(x: f64) -> String {
+    let s = significant(x, 10);
+    match s.split_once('e') {
+        Some((mantissa, exponent)) if mantissa.contains('.') => {
+            let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+            format!("{mantissa}e{exponent}")
+        }
+        _ => s,
+    }
+}
+
+/// `x` exactly (shortest round-trip), in exponent form when very large or small: `{}` would
+/// print 1e100 as 101 digits. The form of the CSV, and of a value quoted back to its author.
+pub fn round_trip(x: f64) -> String {
+    let a = x.abs();
+    if a != 0.0 && !(1e-5..1e16).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn precise_drops_roundoff_and_zeros() {
+        assert_eq!(precise(52.260000000000005), "52.26");
+        assert_eq!(precise(-1.0), "-1");
+        assert_eq!(precise(1e-300), "1e-300");
+        assert_eq!(precise(2.5e12), "2.5e12");
+        assert_eq!(precise(0.0), "0");
+    }
+
+    #[test]
+    fn round_trip_is_exact_and_short() {
+        for x in [
+            1e100,
+            -1e16,
+            1e-6,
+            0.1,
+            52.260000000000005,
+            1e15,
+            12345.0,
+            f64::MAX,
+        ] {
+            assert_eq!(round_trip(x).parse::<f64>().unwrap(), x);
+        }
+        assert_eq!(round_trip(1e100), "1e100");
+        assert_eq!(round_trip(123.5), "123.5");
+        assert_eq!(round_trip(1e-6), "1e-6");
+        assert_eq!(round_trip(0.0), "0");
+        assert_eq!(round_trip(f64::NAN), "NaN");
+    }
+}

@@ -50,7 +50,8 @@ impl SpringLaw {
         )
     }
 
-    fn potential<const D: usize>(&self, d: Vector<D>) -> f64 {
+    /// ½k(|d| − L)², the energy stored at stretch d = r_b − r_a.
+    pub fn potential<const D: usize>(&self, d: Vector<D>) -> f64 {
         let stretch = d.norm() - self.rest_length;
         0.5 * self.stiffness * stretch * stretch
     }

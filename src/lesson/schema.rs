@@ -23,8 +23,7 @@ pub(super) struct Meta {
     pub id: Spanned<String>,
     pub title: Spanned<String>,
     pub summary: Spanned<String>,
-    #[serde(default)]
-    pub text: String,
+    pub text: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]

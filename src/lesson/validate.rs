@@ -6,7 +6,9 @@ use toml::Spanned;
 
 use super::schema::{self, LessonFile};
 use super::source::Source;
+use super::wording;
 use super::{BodyDef, ExactFit, ExactKind, Lesson, LessonError, MAX_BODIES, SpringDef, View};
+use crate::units;
 
 /// The body names, each with its index in the lesson's bodies.
 type Index = HashMap<String, usize>;
@@ -34,6 +36,7 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
         chain(&src, c, &mut index, &mut bodies, &mut springs)?;
     }
     any_movable(&src, &bodies, &file.sim)?;
+    finite_energy(&src, &file, &bodies, &springs, &sim.gravity)?;
     let exact = exact(
         &src,
         file.sim.get_ref().exact.as_ref(),
@@ -46,7 +49,7 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
         id: meta.id.into_inner(),
         title: meta.title.into_inner(),
         summary: meta.summary.into_inner(),
-        text: meta.text,
+        text: meta.text.map(Spanned::into_inner).unwrap_or_default(),
         origin: origin.to_owned(),
         dimensions: sim.dimensions,
         dt: sim.dt,
@@ -60,19 +63,24 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
     })
 }
 
-/// The TOML text as the schema's tables: bad syntax, unknown keys and wrong types end here.
+/// The TOML text as the schema's tables: bad syntax, unknown keys and wrong types end here, a
+/// wrong type said in the lesson's words (see [`wording`]).
 fn parse(src: &Source) -> Result<LessonFile, LessonError> {
-    toml::from_str(src.text).map_err(|e| match e.span() {
-        Some(span) => src.error(span, e.message().trim_end()),
-        None => LessonError {
-            origin: src.origin.to_owned(),
-            location: None,
-            message: e.message().trim_end().to_owned(),
-        },
+    toml::from_str(src.text).map_err(|e| {
+        let message = e.message().trim_end();
+        match e.span() {
+            Some(span) => {
+                let message = wording::wrong_type(src.text, &span, message)
+                    .unwrap_or_else(|| message.to_owned());
+                src.error(span, message)
+            }
+            None => LessonError::new(src.origin, None, message),
+        }
     })
 }
 
-/// `[lesson]`: an id of a-z, 0-9 and '-', and a title and summary that are not blank.
+/// `[lesson]`: an id of a-z, 0-9 and '-', a title and summary that are not blank, and no
+/// control characters in the text people read.
 fn meta(src: &Source, meta: &schema::Meta) -> Result<(), LessonError> {
     let id = meta.id.get_ref();
     if id.is_empty()
@@ -89,8 +97,12 @@ fn meta(src: &Source, meta: &schema::Meta) -> Result<(), LessonError> {
         if field.get_ref().trim().is_empty() {
             return Err(src.at(field, format!("the lesson {name} must not be empty")));
         }
+        src.printable(field, &format!("the lesson {name}"), false)?;
     }
-    Ok(())
+    match &meta.text {
+        Some(text) => src.printable(text, "the lesson text", true),
+        None => Ok(()),
+    }
 }
 
 /// `[sim]` but for `exact`, which needs the bodies and springs: see [`exact`].
@@ -109,14 +121,27 @@ fn sim(src: &Source, sim: &schema::Sim) -> Result<Sim, LessonError> {
         Some(d) => src.positive(d, "duration")?,
         None => 10.0,
     };
-    if duration / dt > 1e12 {
-        return Err(src.at(
-            &sim.dt,
-            format!(
-                "duration / dt is {:.3e} steps; at most 1e12 are allowed",
-                duration / dt
-            ),
-        ));
+    match crate::run::steps_for(duration, dt) {
+        Err(_) => {
+            return Err(src.at(
+                &sim.dt,
+                format!(
+                    "duration / dt is {:.3e} steps; at most 1e12 are allowed",
+                    duration / dt
+                ),
+            ));
+        }
+        Ok(0) => {
+            return Err(src.at(
+                &sim.dt,
+                format!(
+                    "duration / dt rounds to 0 steps (duration {} s, dt {} s): a run would take no step",
+                    units::precise(duration),
+                    units::precise(dt)
+                ),
+            ));
+        }
+        Ok(_) => {}
     }
     let gravity = match &sim.gravity {
         Some(g) => src.vector(g, "gravity", dimensions)?,
@@ -204,9 +229,9 @@ fn body(
         (None, true) => None,
         (None, false) => return Err(src.at(spanned, at("needs a mass (or fixed = true)"))),
     };
-    let position = src.vector(&b.position, &at("position"), dimensions)?;
+    let position = src.state_vector(&b.position, &at("position"), dimensions)?;
     let velocity = match &b.velocity {
-        Some(v) => src.vector(v, &at("velocity"), dimensions)?,
+        Some(v) => src.state_vector(v, &at("velocity"), dimensions)?,
         None => [0.0; 3],
     };
     if b.fixed && velocity != [0.0; 3] {
@@ -257,7 +282,7 @@ fn springs(
         let label = format!("spring {:?}–{:?}", a.get_ref(), b.get_ref());
         let stiffness = src.non_negative(Some(&s.stiffness), &format!("{label}: stiffness"))?;
         let rest_length = match &s.rest_length {
-            Some(l) => src.non_negative(Some(l), &format!("{label}: rest_length"))?,
+            Some(l) => src.length(l, &format!("{label}: rest_length"))?,
             None => distance(&bodies[ia].position, &bodies[ib].position),
         };
         let damping = src.non_negative(s.damping.as_ref(), &format!("{label}: damping"))?;
@@ -341,6 +366,91 @@ fn any_movable(
         Err(src.at(
             sim,
             "the lesson needs at least one movable body (one with a mass and not fixed)",
+        ))
+    }
+}
+
+/// The initial energy, term by term and in total, must be a number: a mass of 1e308 moving at
+/// 1e100 m/s has an infinite kinetic energy, and a run would print `inf` from step 0. The error
+/// points at the body or spring whose term overflows (at its `[[chain]]` for generated ones).
+fn finite_energy(
+    src: &Source,
+    file: &LessonFile,
+    bodies: &[BodyDef],
+    springs: &[SpringDef],
+    gravity: &[f64; 3],
+) -> Result<(), LessonError> {
+    let dot = |a: &[f64; 3], b: &[f64; 3]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let kinetic = |b: &BodyDef| {
+        b.mass
+            .map_or(0.0, |m| 0.5 * m * dot(&b.velocity, &b.velocity))
+    };
+    let weight = |b: &BodyDef| b.mass.map_or(0.0, |m| -m * dot(gravity, &b.position));
+    let stored = |s: &SpringDef| {
+        let (a, b) = (&bodies[s.a].position, &bodies[s.b].position);
+        let law = crate::core::SpringLaw {
+            stiffness: s.stiffness,
+            rest_length: s.rest_length,
+            damping: s.damping,
+        };
+        law.potential(crate::core::Vector::<3>::from_fn(|i, _| b[i] - a[i]))
+    };
+    // Where generated bodies and springs come from: chain k made `count` of each, plus a spring.
+    let chain_of = |mut i: usize, extra: usize| {
+        file.chain.iter().find(|c| {
+            let made = *c.get_ref().count.get_ref() as usize + extra;
+            let here = i < made;
+            i = i.saturating_sub(made);
+            here
+        })
+    };
+    let place = |declared: Option<std::ops::Range<usize>>,
+                 generated: Option<&Spanned<schema::Chain>>| {
+        declared
+            .or_else(|| generated.map(Spanned::span))
+            .unwrap_or(0..0)
+    };
+    let overflow = "its initial energy overflows (it is not a finite number)";
+    if let Some((i, b)) = bodies
+        .iter()
+        .enumerate()
+        .find(|(_, b)| !(kinetic(b) + weight(b)).is_finite())
+    {
+        let declared = file.body.get(i).map(Spanned::span);
+        let generated = chain_of(i.saturating_sub(file.body.len()), 0);
+        return Err(src.error(
+            place(declared, generated),
+            format!(
+                "body {:?}: {overflow}: mass, velocity or height too large",
+                b.name
+            ),
+        ));
+    }
+    if let Some((i, s)) = springs
+        .iter()
+        .enumerate()
+        .find(|(_, s)| !stored(s).is_finite())
+    {
+        let declared = file.spring.get(i).map(Spanned::span);
+        let generated = chain_of(i.saturating_sub(file.spring.len()), 1);
+        return Err(src.error(
+            place(declared, generated),
+            format!(
+                "spring {:?}–{:?}: {overflow}: stiffness or stretch too large",
+                bodies[s.a].name, bodies[s.b].name
+            ),
+        ));
+    }
+    let kinetic: f64 = bodies.iter().map(kinetic).sum();
+    let potential =
+        bodies.iter().map(weight).sum::<f64>() + springs.iter().map(stored).sum::<f64>();
+    if (kinetic + potential).is_finite() {
+        Ok(())
+    } else {
+        Err(LessonError::new(
+            src.origin,
+            None,
+            "the scene's initial energy overflows (its terms are finite, their sum is not)",
         ))
     }
 }
