@@ -42,11 +42,16 @@ pub const DT: f64 = 0.001;
 
 /// One integrator's result.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Measurement {
-    pub integrator: Integrator,
-    pub ns_per_body_step: f64,
-    /// Σ(x + y) over all bodies after the run: the same number on every machine for the same build.
-    pub checksum: f64,
+pub enum Measurement {
+    /// Every step ran: the time per body-step, and Σ(x + y) over all bodies after the run (the
+    /// same number on every machine for the same build).
+    Timed {
+        ns_per_body_step: f64,
+        checksum: f64,
+    },
+    /// The chain diverged at this step (heavy damping makes the explicit methods unstable);
+    /// nothing after it ran, so nothing is timed.
+    Diverged { step: u64 },
 }
 
 /// Runs the chain for `steps` steps under one integrator and times the step loop alone.
@@ -55,12 +60,18 @@ pub fn measure(bodies: usize, steps: u64, damping: f64, integrator: Integrator) 
     let start = Instant::now();
     for _ in 0..steps {
         run.step();
+        // A diverged lane stops stepping: the loop would go on timing nothing.
+        if run.all_diverged() {
+            break;
+        }
     }
     let seconds = start.elapsed().as_secs_f64();
-    let checksum = run.lanes[0].state.position.iter().map(|r| r.x + r.y).sum();
-    Measurement {
-        integrator,
+    run.stop_overflowing();
+    if let Some(step) = run.lanes[0].diverged_at {
+        return Measurement::Diverged { step };
+    }
+    Measurement::Timed {
         ns_per_body_step: seconds * 1e9 / (steps as f64 * bodies as f64),
-        checksum,
+        checksum: run.lanes[0].state.position.iter().map(|r| r.x + r.y).sum(),
     }
 }

@@ -2,13 +2,14 @@
 
 mod bench;
 mod check;
+mod interrupt;
 mod report;
 mod run;
 mod screen;
 mod stability;
 
 use std::fmt;
-use std::io;
+use std::io::{self, Write};
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -295,12 +296,13 @@ fn sampling_interval(text: &str) -> Result<u64, String> {
     }
 }
 
+/// Bodies of the benchmark chain: as many as a lesson may have (about 140 bytes each).
 fn body_count(text: &str) -> Result<usize, String> {
     match text.parse::<usize>() {
-        Ok(n) if (3..=crate::lesson::MAX_BODIES * 10).contains(&n) => Ok(n),
+        Ok(n) if (3..=crate::lesson::MAX_BODIES).contains(&n) => Ok(n),
         _ => Err(format!(
             "expected a whole number of bodies from 3 to {}",
-            crate::lesson::MAX_BODIES * 10
+            crate::lesson::MAX_BODIES
         )),
     }
 }
@@ -331,10 +333,15 @@ fn terminal_size(text: &str) -> Result<(u16, u16), String> {
     }
 }
 
+/// dt or a duration: the rule of a lesson file's (finite, at least
+/// [`SMALLEST_POSITIVE`](crate::lesson::SMALLEST_POSITIVE)).
 fn positive_seconds(text: &str) -> Result<f64, String> {
+    use crate::lesson::SMALLEST_POSITIVE;
     match text.parse::<f64>() {
-        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
-        _ => Err("expected a finite number of seconds > 0".into()),
+        Ok(x) if x.is_finite() && x >= SMALLEST_POSITIVE => Ok(x),
+        _ => Err(format!(
+            "expected a finite number of seconds, at least {SMALLEST_POSITIVE:e}"
+        )),
     }
 }
 
@@ -347,6 +354,9 @@ pub enum Error {
     Diverged(Vec<String>),
     /// Writing the output failed.
     Io(io::Error),
+    /// SIGINT or SIGTERM stopped a run after `step` (exit 128 + the signal); its output was
+    /// closed on a whole row.
+    Interrupted { signal: i32, step: u64 },
 }
 
 impl Error {
@@ -354,8 +364,18 @@ impl Error {
         match self {
             Self::Invalid(_) | Self::Io(_) => 1,
             Self::Diverged(_) => 3,
+            Self::Interrupted { signal, .. } => (128 + signal) as u8,
         }
     }
+}
+
+/// "euler diverged at t = 52.26 (step 1045)": t to 10 digits for people, exact in the output.
+fn divergence(integrator: Integrator, step: u64, t: f64) -> String {
+    format!(
+        "{} diverged at t = {} (step {step})",
+        integrator.name(),
+        crate::units::precise(t)
+    )
 }
 
 impl fmt::Display for Error {
@@ -364,6 +384,11 @@ impl fmt::Display for Error {
             Self::Invalid(message) => f.write_str(message),
             Self::Diverged(lines) => f.write_str(&lines.join("; ")),
             Self::Io(e) => write!(f, "cannot write the output: {e}"),
+            Self::Interrupted { signal, step } => write!(
+                f,
+                "stopped by {} after step {step}; the output ends on a whole row",
+                interrupt::name(*signal)
+            ),
         }
     }
 }
@@ -380,6 +405,36 @@ impl From<crate::lesson::LessonError> for Error {
     }
 }
 
+/// A lesson by id or path, as [`Lesson::find`](crate::lesson::Lesson::find) takes it, with a note
+/// on stderr when a file has the name of a built-in id (the built-in lesson is used).
+fn find_lesson(name: &str) -> Result<crate::lesson::Lesson, crate::lesson::LessonError> {
+    if let Some(note) = crate::lesson::Lesson::shadowed(name) {
+        warn(&note);
+    }
+    crate::lesson::Lesson::find(name)
+}
+
+/// Refuses, before any work, a lesson too big for `what` (the many runs `why` describes) to end
+/// in reasonable time: beyond [`MAX_FORCE_TERMS`](crate::stability::MAX_FORCE_TERMS) bodies and
+/// springs.
+fn small_enough(lesson: &crate::lesson::Lesson, what: &str, why: &str) -> Result<(), Error> {
+    let terms = lesson.bodies.len() + lesson.springs.len();
+    let most = crate::stability::MAX_FORCE_TERMS;
+    if terms > most {
+        return Err(Error::Invalid(format!(
+            "{}: {terms} bodies and springs; {what} takes at most {most} ({why})",
+            lesson.origin
+        )));
+    }
+    Ok(())
+}
+
+/// One line on stderr, `ruch: ` first. A closed or full stderr has nowhere to say so: the
+/// error is dropped (the exit code still tells).
+pub fn warn(message: &str) {
+    let _ = writeln!(io::stderr(), "ruch: {message}");
+}
+
 /// Carries out a subcommand, writing its output to `out`.
 pub fn execute(command: Command, out: &mut impl io::Write) -> Result<(), Error> {
     match command {
@@ -393,7 +448,10 @@ pub fn execute(command: Command, out: &mut impl io::Write) -> Result<(), Error> 
         Command::Stability(args) => stability::stability(&args, out),
         Command::Completions { shell } => {
             use clap::CommandFactory;
-            clap_complete::generate(shell, &mut Cli::command(), "ruch", out);
+            // clap_complete panics on a failed write: the script is made first, then written.
+            let mut script = Vec::new();
+            clap_complete::generate(shell, &mut Cli::command(), "ruch", &mut script);
+            out.write_all(&script)?;
             Ok(())
         }
     }

@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use crate::core::Integrator;
 use crate::run::Run;
+use crate::units::round_trip;
 
 /// The exact CSV header; the column order is a public contract.
 pub const CSV_HEADER: &str = "integrator,step,t,body,x,y,z,vx,vy,vz,kinetic,potential,total";
@@ -79,7 +80,8 @@ impl<W: Write> Exporter<W> {
 
     /// Writes every body of every running lane at its current step.
     pub fn write_step<const D: usize>(&mut self, run: &Run<D>) -> io::Result<()> {
-        let component = |v: &crate::core::Vector<D>, i: usize| if i < D { v[i] } else { 0.0 };
+        // −0 + 0 = +0: a row never says "-0.0", which reads as a sign where there is none.
+        let component = |v: &crate::core::Vector<D>, i: usize| if i < D { v[i] + 0.0 } else { 0.0 };
         for lane in run.lanes.iter().filter(|lane| lane.is_running()) {
             let energy = run.energy(lane);
             let state = &lane.state;
@@ -96,9 +98,9 @@ impl<W: Write> Exporter<W> {
                     vx: component(v, 0),
                     vy: component(v, 1),
                     vz: component(v, 2),
-                    kinetic: energy.kinetic,
-                    potential: energy.potential,
-                    total: energy.total(),
+                    kinetic: energy.kinetic + 0.0,
+                    potential: energy.potential + 0.0,
+                    total: energy.total() + 0.0,
                 })?;
             }
         }
@@ -112,17 +114,17 @@ impl<W: Write> Exporter<W> {
                 "{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 row.integrator.name(),
                 row.step,
-                row.t,
+                round_trip(row.t),
                 csv_field(row.body),
-                row.x,
-                row.y,
-                row.z,
-                row.vx,
-                row.vy,
-                row.vz,
-                row.kinetic,
-                row.potential,
-                row.total
+                round_trip(row.x),
+                round_trip(row.y),
+                round_trip(row.z),
+                round_trip(row.vx),
+                round_trip(row.vy),
+                round_trip(row.vz),
+                round_trip(row.kinetic),
+                round_trip(row.potential),
+                round_trip(row.total)
             )?,
             Format::Json => {
                 if self.rows_written > 0 {
@@ -133,6 +135,12 @@ impl<W: Write> Exporter<W> {
         }
         self.rows_written += 1;
         Ok(())
+    }
+
+    /// Hands what is written so far to the output, so that a reader sees sparse samples as they
+    /// come, not when a buffer fills.
+    pub fn flush(&mut self) -> io::Result<()> {
+        self.out.flush()
     }
 
     /// Closes the document; JSON lists the lanes that diverged.

@@ -20,8 +20,8 @@ impl fmt::Display for TooManySteps {
         write!(
             f,
             "{} s at dt = {} s would take {:e} steps; at most {MAX_STEPS} are allowed",
-            self.duration,
-            self.dt,
+            crate::units::precise(self.duration),
+            crate::units::precise(self.dt),
             (self.duration / self.dt).round()
         )
     }
@@ -125,6 +125,19 @@ impl<const D: usize> Run<D> {
             &lane.state,
             self.time(lane.state.step),
         )
+    }
+
+    /// Stops, as diverged at its current step, every running lane whose energy is not a finite
+    /// number: a tame state can still overflow it (a mass of 1e10 at 1e150 m/s). Checked where
+    /// the energy is read, not in the step loop, which it would slow down by a pass.
+    pub fn stop_overflowing(&mut self) {
+        for i in 0..self.lanes.len() {
+            let lane = &self.lanes[i];
+            let overflowed = lane.is_running() && !self.energy(lane).total().is_finite();
+            if overflowed {
+                self.lanes[i].diverged_at = Some(self.lanes[i].state.step);
+            }
+        }
     }
 
     pub fn all_diverged(&self) -> bool {

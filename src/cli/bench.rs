@@ -5,7 +5,7 @@ use std::io::Write;
 use serde::Serialize;
 
 use super::{BenchArgs, Error, TableFormat};
-use crate::bench::measure;
+use crate::bench::{Measurement, measure};
 use crate::core::{Integrator, VerletStart};
 
 #[derive(Serialize)]
@@ -13,6 +13,7 @@ struct Report {
     bodies: usize,
     steps: u64,
     results: Vec<Timing>,
+    diverged: Vec<Divergence>,
 }
 
 #[derive(Serialize)]
@@ -22,19 +23,36 @@ struct Timing {
     checksum: f64,
 }
 
+#[derive(Serialize)]
+struct Divergence {
+    integrator: Integrator,
+    step: u64,
+    t: f64,
+}
+
 pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error> {
-    let results: Vec<Timing> = args
-        .integrator
-        .integrators(VerletStart::Taylor)
-        .into_iter()
-        .map(|integrator| {
-            let m = measure(args.bodies, args.steps, args.damping, integrator);
-            Timing {
+    let mut results = Vec::new();
+    let mut diverged = Vec::new();
+    for integrator in args.integrator.integrators(VerletStart::Taylor) {
+        match measure(args.bodies, args.steps, args.damping, integrator) {
+            Measurement::Timed {
+                ns_per_body_step,
+                checksum,
+            } => results.push(Timing {
                 integrator,
-                ns_per_body_step: m.ns_per_body_step,
-                checksum: m.checksum,
-            }
-        })
+                ns_per_body_step,
+                checksum,
+            }),
+            Measurement::Diverged { step } => diverged.push(Divergence {
+                integrator,
+                step,
+                t: step as f64 * crate::bench::DT,
+            }),
+        }
+    }
+    let said: Vec<String> = diverged
+        .iter()
+        .map(|d| super::divergence(d.integrator, d.step, d.t))
         .collect();
     match args.format {
         TableFormat::Json => {
@@ -42,6 +60,7 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
                 bodies: args.bodies,
                 steps: args.steps,
                 results,
+                diverged,
             };
             writeln!(
                 out,
@@ -72,7 +91,21 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
                     r.checksum
                 )?;
             }
+            for d in &diverged {
+                writeln!(
+                    out,
+                    "{:<14}{:>18}  (step {} of {}: not timed)",
+                    d.integrator.name(),
+                    "diverged",
+                    d.step,
+                    args.steps
+                )?;
+            }
         }
     }
-    Ok(())
+    if said.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::Diverged(said))
+    }
 }

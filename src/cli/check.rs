@@ -30,7 +30,7 @@ pub(super) fn list(out: &mut impl Write) -> Result<(), Error> {
 pub(super) fn check(files: &[String], out: &mut impl Write) -> Result<(), Error> {
     let mut invalid = 0;
     for file in files {
-        match Lesson::find(file) {
+        match super::find_lesson(file) {
             Ok(l) => {
                 writeln!(
                     out,

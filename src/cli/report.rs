@@ -1,11 +1,13 @@
 //! `ruch report`: speed against error for each lesson.
 
+use std::fs::{File, OpenOptions};
 use std::io::{IsTerminal, Write};
+use std::path::Path;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::{Error, ReportArgs, ReportFormat};
-use crate::lesson::{BUILTIN, Lesson, SceneOverride};
+use crate::lesson::{BUILTIN, SceneOverride};
 use crate::report::{self, format};
 
 pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Error> {
@@ -16,8 +18,15 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
     };
     let lessons = names
         .iter()
-        .map(|name| Lesson::find(name))
+        .map(|name| super::find_lesson(name))
         .collect::<Result<Vec<_>, _>>()?;
+    for lesson in &lessons {
+        super::small_enough(
+            lesson,
+            "a report",
+            "two dozen timed runs over the lesson's duration, and a reference run",
+        )?;
+    }
     if let Some(path) = &args.plot
         && path.extension().is_none_or(|e| e != "svg")
     {
@@ -26,6 +35,12 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
             path.display()
         )));
     }
+    // The destination is opened before the sweep, which can take minutes, not after it.
+    let plot = args
+        .plot
+        .as_ref()
+        .map(|path| Plot::open(path))
+        .transpose()?;
     // A progress bar only for a person watching; pipes and CI get silence.
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::new(0)
@@ -59,18 +74,61 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
             Ok(report)
         })
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e: report::SweepError| Error::Invalid(e.to_string()))?;
+        .map_err(|e: report::SweepError| {
+            if let Some(plot) = &plot {
+                plot.abandon();
+            }
+            Error::Invalid(e.to_string())
+        })?;
     bar.finish_and_clear();
     match args.format {
         ReportFormat::Md => format::markdown(&reports, out)?,
         ReportFormat::Csv => format::csv(&reports, out)?,
         ReportFormat::Json => format::json(&reports, out)?,
     }
-    if let Some(path) = &args.plot {
+    if let Some(plot) = plot {
         let svg = report::plot::svg(&reports)
             .map_err(|e| Error::Invalid(format!("cannot draw the plot: {e}")))?;
-        std::fs::write(path, svg)
-            .map_err(|e| Error::Invalid(format!("cannot write {}: {e}", path.display())))?;
+        plot.write(svg.as_bytes())?;
     }
     Ok(())
+}
+
+/// The plot's file, opened (created if need be) before the sweep.
+struct Plot<'a> {
+    path: &'a Path,
+    file: File,
+    created: bool,
+}
+
+impl<'a> Plot<'a> {
+    fn open(path: &'a Path) -> Result<Self, Error> {
+        let created = !path.exists();
+        let file = OpenOptions::new()
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(path)
+            .map_err(|e| Error::Invalid(format!("--plot {}: cannot write: {e}", path.display())))?;
+        Ok(Self {
+            path,
+            file,
+            created,
+        })
+    }
+
+    /// The sweep failed: a file made for the plot goes again.
+    fn abandon(&self) {
+        if self.created {
+            let _ = std::fs::remove_file(self.path);
+        }
+    }
+
+    fn write(mut self, svg: &[u8]) -> Result<(), Error> {
+        let fail = |e: std::io::Error| {
+            Error::Invalid(format!("cannot write {}: {e}", self.path.display()))
+        };
+        self.file.set_len(0).map_err(fail)?;
+        self.file.write_all(svg).map_err(fail)
+    }
 }

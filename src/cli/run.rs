@@ -1,21 +1,35 @@
 //! `ruch run`: a lesson integrated headless, its rows streamed to the output.
 
 use std::io::Write;
+use std::time::{Duration, Instant};
 
+use super::interrupt::Interrupt;
 use super::{Error, RunArgs};
 use crate::core::{Integrator, VerletStart};
 use crate::export::{Exporter, Header};
-use crate::lesson::Lesson;
 use crate::run::Run;
+use crate::units::precise;
 use crate::with_dimension;
 
 pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
-    let lesson = Lesson::find(&args.lesson)?;
+    let lesson = super::find_lesson(&args.lesson)?;
     let dt = args.dt.unwrap_or(lesson.dt);
     let steps = match (args.steps, args.duration) {
         (Some(steps), _) => steps,
-        (None, duration) => crate::run::steps_for(duration.unwrap_or(lesson.duration), dt)
-            .map_err(|e| Error::Invalid(e.to_string()))?,
+        (None, duration) => {
+            let duration = duration.unwrap_or(lesson.duration);
+            match crate::run::steps_for(duration, dt) {
+                Ok(0) => {
+                    return Err(Error::Invalid(format!(
+                        "a duration of {} s at dt = {} s is 0 steps: the run would take no step",
+                        precise(duration),
+                        precise(dt)
+                    )));
+                }
+                Ok(steps) => steps,
+                Err(e) => return Err(Error::Invalid(e.to_string())),
+            }
+        }
     };
     let start = VerletStart::from(args.verlet_start);
     let integrators: Vec<Integrator> = args
@@ -36,31 +50,48 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         },
         integrators: integrators.clone(),
     };
-    let diverged = with_dimension!(lesson.dimensions, D => {
+    let interrupt = Interrupt::listen()?;
+    let (diverged, interrupted) = with_dimension!(lesson.dimensions, D => {
         let mut run = Run::new(lesson.scene::<D>(), &integrators, dt);
         let mut exporter = Exporter::begin(out, args.format.into(), &header)?;
+        let mut flushed = Instant::now();
+        let mut interrupted = None;
         for n in 0..=steps {
             if n % args.every == 0 || n == steps {
+                run.stop_overflowing();
                 exporter.write_step(&run)?;
+                // Sparse samples and slow runs reach the reader as they are written.
+                if args.every > 1 || flushed.elapsed() > FLUSH_AFTER {
+                    exporter.flush()?;
+                    flushed = Instant::now();
+                }
             }
             if n == steps || run.all_diverged() {
+                break;
+            }
+            // Between steps, so the output ends on a whole row and the document is closed.
+            if let Some(signal) = interrupt.received() {
+                interrupted = Some((signal, n));
                 break;
             }
             run.step();
         }
         exporter.finish(&run)?;
-        run.lanes
+        let diverged = run
+            .lanes
             .iter()
-            .filter_map(|lane| {
-                lane.diverged_at.map(|step| {
-                    format!("{} diverged at t = {} (step {step})", lane.integrator.name(), run.time(step))
-                })
-            })
-            .collect::<Vec<_>>()
+            .filter_map(|lane| lane.diverged_at.map(|step| super::divergence(lane.integrator, step, run.time(step))))
+            .collect::<Vec<_>>();
+        (diverged, interrupted)
     });
-    if diverged.is_empty() {
+    if let Some((signal, step)) = interrupted {
+        Err(Error::Interrupted { signal, step })
+    } else if diverged.is_empty() {
         Ok(())
     } else {
         Err(Error::Diverged(diverged))
     }
 }
+
+/// The longest a written row waits in the buffer when samples are dense.
+const FLUSH_AFTER: Duration = Duration::from_millis(100);

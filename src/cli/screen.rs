@@ -7,7 +7,7 @@ use crate::lesson::Lesson;
 use crate::tui::{self, App, Options};
 
 fn lessons(name: Option<&str>) -> Result<(Vec<Lesson>, usize), Error> {
-    let extra = name.map(Lesson::find).transpose()?;
+    let extra = name.map(super::find_lesson).transpose()?;
     Ok(tui::lessons_with(extra))
 }
 

@@ -6,7 +6,6 @@ use serde::Serialize;
 
 use super::{Error, StabilityArgs, TableFormat};
 use crate::core::{Integrator, VerletStart};
-use crate::lesson::Lesson;
 use crate::stability::{Criterion, limits};
 use crate::units::significant;
 
@@ -25,16 +24,12 @@ struct LimitRow {
 }
 
 pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<(), Error> {
-    let lesson = Lesson::find(&args.lesson)?;
-    let terms = lesson.bodies.len() + lesson.springs.len();
-    if terms > crate::stability::MAX_FORCE_TERMS {
-        return Err(Error::Invalid(format!(
-            "{}: {terms} bodies and springs; a stability search takes at most {} (some forty runs of \
-             thousands of steps each)",
-            lesson.origin,
-            crate::stability::MAX_FORCE_TERMS
-        )));
-    }
+    let lesson = super::find_lesson(&args.lesson)?;
+    super::small_enough(
+        &lesson,
+        "a stability search",
+        "some forty runs of thousands of steps each",
+    )?;
     let criterion = Criterion::for_lesson(&lesson);
     let found = limits(
         &lesson,
