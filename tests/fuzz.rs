@@ -16,7 +16,9 @@ fn survives(text: &str, origin: &str) {
     let lesson = match Lesson::parse(text, origin) {
         Ok(lesson) => lesson,
         Err(e) => {
-            assert!(e.to_string().starts_with(origin), "{e}");
+            let shown = e.to_string();
+            assert!(shown.starts_with(origin), "{shown}");
+            assert!(!shown.chars().any(char::is_control), "{shown:?}");
             return;
         }
     };

@@ -18,7 +18,9 @@ fn optional(x: Option<f64>) -> String {
 pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
     writeln!(out, "# Speed against error\n")?;
     for report in reports {
-        writeln!(out, "## {} — {}\n", report.lesson, report.title)?;
+        // Validation keeps control characters out of titles; escaped again, as any lesson content.
+        let title = crate::lesson::escape_controls(&report.title);
+        writeln!(out, "## {} — {title}\n", report.lesson)?;
         writeln!(
             out,
             "{} s simulated; position error at the end against {}; energy error = max |E − E₀|/|E₀| of \
