@@ -261,6 +261,15 @@ fn control_characters_never_reach_the_terminal() {
             "{said}"
         );
     }
+    // A file's name is lesson content too when a glob finds it.
+    let path = temp_lesson("\u{1b}]0;PWNED\u{7}.toml", &bob("", "1", "0", "0"));
+    let o = ruch(&["check", &path]);
+    assert!(o.status.success(), "{}", o.stdout);
+    assert!(
+        !o.stdout.trim_end().chars().any(char::is_control),
+        "{:?}",
+        o.stdout
+    );
     // Newlines and tabs (and a CRLF file's CR) are welcome in the text.
     let path = temp_lesson(
         "crlf.toml",
@@ -574,6 +583,21 @@ fn bench_reports_a_divergence_and_times_nothing_that_did_not_run() {
         assert!(!diverged.is_empty() && diverged.iter().all(|d| d["step"].as_u64() < Some(10_000)));
         assert!(o.stderr.contains("diverged at t = "), "{}", o.stderr);
     }
+    let o = ruch(&[
+        "bench",
+        "--bodies",
+        "3",
+        "--steps",
+        "1",
+        "--damping",
+        "1e300",
+    ]);
+    assert!(
+        o.stdout
+            .starts_with("chain of 3 bodies, 1 steps of dt = 0.001 s, damping 1e300\n"),
+        "{}",
+        o.stdout
+    );
     let o = ruch(&["bench", "--bodies", "1000001"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(o.stderr.contains("from 3 to 1000000"), "{}", o.stderr);

@@ -7,6 +7,7 @@ use serde::Serialize;
 use super::{BenchArgs, Error, TableFormat};
 use crate::bench::{Measurement, measure};
 use crate::core::{Integrator, VerletStart};
+use crate::units::round_trip;
 
 #[derive(Serialize)]
 struct Report {
@@ -75,7 +76,7 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
                 args.bodies,
                 args.steps,
                 crate::bench::DT,
-                args.damping
+                round_trip(args.damping)
             )?;
             writeln!(
                 out,
@@ -88,7 +89,7 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
                     "{:<14}{:>18.3}  {}",
                     r.integrator.name(),
                     r.ns_per_body_step,
-                    r.checksum
+                    round_trip(r.checksum)
                 )?;
             }
             for d in &diverged {

@@ -3,7 +3,7 @@
 use std::io::Write;
 
 use super::Error;
-use crate::lesson::{BUILTIN, Lesson, builtin};
+use crate::lesson::{BUILTIN, Lesson, builtin, escape_controls};
 
 pub(super) fn list(out: &mut impl Write) -> Result<(), Error> {
     let lessons: Vec<Lesson> = BUILTIN.iter().filter_map(|(id, _)| builtin(id)).collect();
@@ -34,7 +34,8 @@ pub(super) fn check(files: &[String], out: &mut impl Write) -> Result<(), Error>
             Ok(l) => {
                 writeln!(
                     out,
-                    "{file}: ok: lesson {:?}, {}-D, {}, {}",
+                    "{}: ok: lesson {:?}, {}-D, {}, {}",
+                    escape_controls(file),
                     l.id,
                     l.dimensions,
                     count(l.bodies.len(), "body", "bodies"),
