@@ -289,7 +289,7 @@ fn type_errors_name_the_key_in_the_lessons_words() {
     let body = |line: &str| format!("{HEAD}[[body]]\nname = \"bob\"\n{line}\nposition = [0]\n");
     for (name, text, said) in [
         (
-            "heavy.toml",
+            "string-mass.toml",
             body("mass = \"heavy\""),
             ":10:8: body \"bob\": mass must be a number (it is the string \"heavy\")",
         ),
@@ -479,7 +479,7 @@ fn rows_have_no_negative_zero_and_huge_values_in_exponent_form() {
     assert!(!o.stdout.contains("-0.0"), "{}", o.stdout);
     let o = ruch(&["run", &path, "--steps", "1"]);
     assert!(!o.stdout.contains("-0"), "{}", o.stdout);
-    let path = temp_lesson("far.toml", &bob("", "1", "1e100", "-1e-7"));
+    let path = temp_lesson("exponents.toml", &bob("", "1", "1e100", "-1e-7"));
     let o = ruch(&["run", &path, "--steps", "0", "--integrator", "verlet"]);
     let row: Vec<&str> = o.stdout.lines().nth(1).unwrap().split(',').collect();
     assert_eq!((row[4], row[7]), ("1e100", "-1e-7"), "{}", o.stdout);
