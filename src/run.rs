@@ -44,8 +44,9 @@ pub fn steps_for(duration: f64, dt: f64) -> Result<u64, TooManySteps> {
 pub struct Lane<const D: usize> {
     pub integrator: Integrator,
     pub state: State<D>,
-    /// The first step whose state was not tame (see [`DIVERGED_BEYOND`](crate::core::DIVERGED_BEYOND));
-    /// the lane stops there.
+    /// The first step whose state was not tame (see [`DIVERGED_BEYOND`](crate::core::DIVERGED_BEYOND)),
+    /// or whose energy was not finite where it was read (see [`Run::stop_overflowing`]); the lane
+    /// stops there.
     pub diverged_at: Option<u64>,
 }
 
