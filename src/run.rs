@@ -20,8 +20,8 @@ impl fmt::Display for TooManySteps {
         write!(
             f,
             "{} s at dt = {} s would take {:e} steps; at most {MAX_STEPS} are allowed",
-            self.duration,
-            self.dt,
+            crate::units::precise(self.duration),
+            crate::units::precise(self.dt),
             (self.duration / self.dt).round()
         )
     }
@@ -44,8 +44,9 @@ pub fn steps_for(duration: f64, dt: f64) -> Result<u64, TooManySteps> {
 pub struct Lane<const D: usize> {
     pub integrator: Integrator,
     pub state: State<D>,
-    /// The first step whose state was not tame (see [`DIVERGED_BEYOND`](crate::core::DIVERGED_BEYOND));
-    /// the lane stops there.
+    /// The first step whose state was not tame (see [`DIVERGED_BEYOND`](crate::core::DIVERGED_BEYOND)),
+    /// or whose energy was not finite where it was read (see [`Run::stop_overflowing`]); the lane
+    /// stops there.
     pub diverged_at: Option<u64>,
 }
 
@@ -147,6 +148,19 @@ impl<const D: usize> Run<D> {
             &lane.state,
             self.time(lane.state.step),
         )
+    }
+
+    /// Stops, as diverged at its current step, every running lane whose energy is not a finite
+    /// number: a tame state can still overflow it (a mass of 1e10 at 1e150 m/s). Checked where
+    /// the energy is read, not in the step loop, which it would slow down by a pass.
+    pub fn stop_overflowing(&mut self) {
+        for i in 0..self.lanes.len() {
+            let lane = &self.lanes[i];
+            let overflowed = lane.is_running() && !self.energy(lane).total().is_finite();
+            if overflowed {
+                self.lanes[i].diverged_at = Some(self.lanes[i].state.step);
+            }
+        }
     }
 
     pub fn all_diverged(&self) -> bool {

@@ -775,7 +775,7 @@ fn a_narrow_terminal_opens_the_lesson_text_in_a_window() {
 /// A lesson ruch accepts whose numbers are extreme must draw in bounded time, in every marker.
 #[test]
 fn extreme_values_draw_a_frame_in_every_marker_mode() {
-    for (dt, stiffness) in [("1e308", "4.0"), ("0.05", "1e308")] {
+    for (dt, stiffness) in [("1e308\nduration = 1e308", "4.0"), ("0.05", "1e300")] {
         let text = common::oscillator_text(1.0, 4.0, 0.0, 1.0, 0.0)
             .replace("dt = 0.01", &format!("dt = {dt}"))
             .replace("stiffness = 4.0", &format!("stiffness = {stiffness}"));

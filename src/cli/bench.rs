@@ -5,14 +5,16 @@ use std::io::Write;
 use serde::Serialize;
 
 use super::{BenchArgs, Error, TableFormat};
-use crate::bench::measure;
+use crate::bench::{Measurement, measure};
 use crate::core::{Integrator, VerletStart};
+use crate::units::round_trip;
 
 #[derive(Serialize)]
 struct Report {
     bodies: usize,
     steps: u64,
     results: Vec<Timing>,
+    diverged: Vec<Divergence>,
 }
 
 #[derive(Serialize)]
@@ -22,19 +24,36 @@ struct Timing {
     checksum: f64,
 }
 
+#[derive(Serialize)]
+struct Divergence {
+    integrator: Integrator,
+    step: u64,
+    t: f64,
+}
+
 pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error> {
-    let results: Vec<Timing> = args
-        .integrator
-        .integrators(VerletStart::Taylor)
-        .into_iter()
-        .map(|integrator| {
-            let m = measure(args.bodies, args.steps, args.damping, integrator);
-            Timing {
+    let mut results = Vec::new();
+    let mut diverged = Vec::new();
+    for integrator in args.integrator.integrators(VerletStart::Taylor) {
+        match measure(args.bodies, args.steps, args.damping, integrator) {
+            Measurement::Timed {
+                ns_per_body_step,
+                checksum,
+            } => results.push(Timing {
                 integrator,
-                ns_per_body_step: m.ns_per_body_step,
-                checksum: m.checksum,
-            }
-        })
+                ns_per_body_step,
+                checksum,
+            }),
+            Measurement::Diverged { step } => diverged.push(Divergence {
+                integrator,
+                step,
+                t: step as f64 * crate::bench::DT,
+            }),
+        }
+    }
+    let said: Vec<String> = diverged
+        .iter()
+        .map(|d| super::divergence(d.integrator, d.step, d.t))
         .collect();
     match args.format {
         TableFormat::Json => {
@@ -42,6 +61,7 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
                 bodies: args.bodies,
                 steps: args.steps,
                 results,
+                diverged,
             };
             writeln!(
                 out,
@@ -56,7 +76,7 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
                 args.bodies,
                 args.steps,
                 crate::bench::DT,
-                args.damping
+                round_trip(args.damping)
             )?;
             writeln!(
                 out,
@@ -69,10 +89,24 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
                     "{:<14}{:>18.3}  {}",
                     r.integrator.name(),
                     r.ns_per_body_step,
-                    r.checksum
+                    round_trip(r.checksum)
+                )?;
+            }
+            for d in &diverged {
+                writeln!(
+                    out,
+                    "{:<14}{:>18}  (step {} of {}: not timed)",
+                    d.integrator.name(),
+                    "diverged",
+                    d.step,
+                    args.steps
                 )?;
             }
         }
     }
-    Ok(())
+    if said.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::Diverged(said))
+    }
 }

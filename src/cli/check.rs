@@ -3,7 +3,7 @@
 use std::io::Write;
 
 use super::Error;
-use crate::lesson::{BUILTIN, Lesson, builtin};
+use crate::lesson::{BUILTIN, Lesson, builtin, escape_controls};
 
 pub(super) fn list(out: &mut impl Write) -> Result<(), Error> {
     let lessons: Vec<Lesson> = BUILTIN.iter().filter_map(|(id, _)| builtin(id)).collect();
@@ -30,11 +30,12 @@ pub(super) fn list(out: &mut impl Write) -> Result<(), Error> {
 pub(super) fn check(files: &[String], out: &mut impl Write) -> Result<(), Error> {
     let mut invalid = 0;
     for file in files {
-        match Lesson::find(file) {
+        match super::find_lesson(file) {
             Ok(l) => {
                 writeln!(
                     out,
-                    "{file}: ok: lesson {:?}, {}-D, {}, {}",
+                    "{}: ok: lesson {:?}, {}-D, {}, {}",
+                    escape_controls(file),
                     l.id,
                     l.dimensions,
                     count(l.bodies.len(), "body", "bodies"),

@@ -7,7 +7,7 @@ use crate::lesson::Lesson;
 use crate::tui::{self, App, Options};
 
 fn lessons(name: Option<&str>) -> Result<(Vec<Lesson>, usize), Error> {
-    let extra = name.map(Lesson::find).transpose()?;
+    let extra = name.map(super::find_lesson).transpose()?;
     Ok(tui::lessons_with(extra))
 }
 
@@ -34,7 +34,7 @@ pub(super) fn tui(args: &TuiArgs) -> Result<(), Error> {
     };
     match tui::run(lessons, current, options)? {
         tui::Ending::Quit => Ok(()),
-        tui::Ending::Signal(signal) => Err(Error::Signal(signal)),
+        tui::Ending::Signal(signal) => Err(Error::Interrupted { signal, step: None }),
     }
 }
 
