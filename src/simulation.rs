@@ -15,6 +15,8 @@ pub struct Hold {
 pub trait Simulation: Send {
     fn dimensions(&self) -> usize;
     fn dt(&self) -> f64;
+    /// One step of every running lane; a lane whose energy is no longer a finite number stops
+    /// as diverged, as in `ruch run` (see [`Run::stop_overflowing`]).
     fn step(&mut self);
     fn lane_count(&self) -> usize;
     /// The method of one lane.
@@ -68,6 +70,7 @@ impl<const D: usize> Simulation for Simulated<D> {
     }
     fn step(&mut self) {
         self.run.step();
+        self.run.stop_overflowing();
     }
     fn lane_count(&self) -> usize {
         self.run.lanes.len()
