@@ -1,6 +1,7 @@
 //! Drawing: widgets that render from a shared reference to the [`App`] and change nothing.
 //! The geometry comes from [`layout`](super::layout) and [`camera`](super::camera).
 
+mod energy;
 mod overlay;
 mod pane;
 pub mod plot;
@@ -57,7 +58,7 @@ impl Widget for &App {
         }
         header(self, screen.header, buf);
         footer(self).render(screen.footer, buf);
-        let ranges = pane::energy_ranges(self);
+        let ranges = energy::energy_ranges(self);
         for &(lane, rect) in &screen.panes {
             let (energy_range, own_scale) = ranges[lane];
             Pane {
