@@ -14,7 +14,9 @@ pub mod state;
 pub use energy::{EnergySample, EnergyTrace};
 pub use exact::{Exact, Oscillator};
 pub use forces::{Chain, ForceTerm, Forces, Spring, SpringLaw, Tether};
-pub use integrator::{DIVERGED_BEYOND, Integrator, Swatch, Verlet, VerletStart};
+pub use integrator::{
+    DIVERGED_BEYOND, Integrator, Swatch, VelocityPrediction, Verlet, VerletStart,
+};
 pub use state::{Bodies, State};
 
 /// A position, velocity or force in `D` dimensions.

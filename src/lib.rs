@@ -11,6 +11,7 @@ pub mod core;
 pub mod export;
 pub mod extent;
 pub mod lesson;
+pub mod linear;
 pub mod report;
 pub mod run;
 pub mod scene;

@@ -469,7 +469,7 @@ fn stability_finds_the_limits_beside_theory() {
         doc["criterion"]
             .as_str()
             .unwrap()
-            .contains("kinetic energy")
+            .contains("energy of the deviation")
     );
     let results = doc["results"].as_array().unwrap();
     assert_eq!(
@@ -481,12 +481,14 @@ fn stability_finds_the_limits_beside_theory() {
             r["max_stable_dt"].as_f64().unwrap(),
             r["theory_dt"].as_f64().unwrap(),
         );
-        assert!((found / theory - 1.0).abs() < 1e-4, "{r}");
+        // An orbit at 0.9999 of the limit swings its energy by 1/(1 − (ω·dt/2)²) ≈ 5000, near
+        // the criterion's bound of 10⁴.
+        assert!((found / theory - 1.0).abs() < 2e-4, "{r}");
     }
     let text = ruch(&["stability", "free-fall", "--integrator", "verlet"]);
     assert!(
-        stdout(&text).contains("every dt tried"),
-        "a falling body is never unstable"
+        stdout(&text).contains("no static equilibrium"),
+        "a falling body has no equilibrium to be stable about"
     );
     assert_eq!(ruch(&["stability", "nope"]).status.code(), Some(1));
 }

@@ -37,7 +37,7 @@ fn survives(text: &str, origin: &str) {
     }
     let quick = ruch::stability::Criterion {
         steps: 200,
-        ratio: 10.0,
+        bound: 1e4,
     };
     for limit in ruch::stability::limits(&lesson, &[Integrator::VERLET], quick) {
         assert!(limit.max_stable_dt.is_none_or(|dt| dt >= 0.0));

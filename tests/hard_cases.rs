@@ -4,95 +4,105 @@
 mod common;
 
 use common::{lesson, oscillator, run_1d};
+use ruch::core::VelocityPrediction;
 use ruch::core::integrator::DIVERGED_BEYOND;
 use ruch::core::{Integrator, VerletStart};
+use ruch::linear::{Equilibrium, Theory};
 use ruch::run::Run;
-use ruch::stability::{Criterion, is_bounded, limits, oscillator_limit, perturbed, theory};
+use ruch::stability::{Criterion, Trial, limits, oscillator_limit};
 
 const EULER: Integrator = Integrator::Euler;
 const CROMER: Integrator = Integrator::EulerCromer;
 const VERLET: Integrator = Integrator::VERLET;
 
-/// N = 10 equal masses on 11 equal linear springs between two fixed ends, in 1-D.
-fn chain10() -> ruch::lesson::Lesson {
+/// N equal masses on N + 1 springs between two fixed ends, in 1-D, springs of rest length `rest`
+/// (0: linear; the spacing: an L > 0 chain at its rest state, nonlinear once a link flips).
+fn chain_text(n: usize, rest: f64) -> ruch::lesson::Lesson {
     let mut text = String::from(
         "[lesson]\nid = \"c\"\ntitle = \"t\"\nsummary = \"s\"\n[sim]\ndimensions = 1\ndt = 0.01\n",
     );
-    for i in 0..12 {
-        let kind = if i == 0 || i == 11 {
+    for i in 0..n + 2 {
+        let kind = if i == 0 || i == n + 1 {
             "fixed = true".to_owned()
         } else {
             "mass = 0.2".to_owned()
         };
         text += &format!("[[body]]\nname = \"b{i}\"\n{kind}\nposition = [{i}.0]\n");
     }
-    for i in 0..11 {
+    for i in 0..=n {
         text += &format!(
-            "[[spring]]\nbetween = [\"b{i}\", \"b{}\"]\nstiffness = 50.0\nrest_length = 0.0\n",
+            "[[spring]]\nbetween = [\"b{i}\", \"b{}\"]\nstiffness = 50.0\nrest_length = {rest:?}\n",
             i + 1
         );
     }
     lesson(&text)
 }
 
+/// The measured limit agrees with linear theory to 1 %, a run at 0.99× it stays bounded over ten
+/// times a trial, and one at 1.02× does not.
+fn assert_limit_holds(lesson: &ruch::lesson::Lesson, integrator: Integrator) -> f64 {
+    let criterion = Criterion::for_lesson(lesson);
+    let limit = limits(lesson, &[integrator], criterion)[0];
+    let (found, theory) = (limit.max_stable_dt.unwrap(), limit.theory_dt().unwrap());
+    assert!(
+        (found / theory - 1.0).abs() < 0.01,
+        "{}, {integrator:?}: {found} vs {theory}",
+        lesson.id
+    );
+    let scene = lesson.scene::<1>();
+    let trial = Trial::new(&scene, &Equilibrium::of(&scene).unwrap());
+    let long = Criterion {
+        steps: 10 * criterion.steps,
+        ..criterion
+    };
+    assert!(
+        trial.is_bounded(integrator, 0.99 * found, long),
+        "{integrator:?} at 0.99×"
+    );
+    assert!(
+        !trial.is_bounded(integrator, 1.02 * found, criterion),
+        "{integrator:?} at 1.02×"
+    );
+    theory
+}
+
 #[test]
 fn the_fixed_fixed_chain_breaks_exactly_at_two_over_omega_max() {
-    let chain = chain10();
     let omega_max = 2.0 * (50.0_f64 / 0.2).sqrt() * (10.0 * std::f64::consts::PI / 22.0).sin();
     let dt_c = 2.0 / omega_max;
-    assert!((theory(&chain, VERLET).unwrap() / dt_c - 1.0).abs() < 1e-12);
-    let scene = perturbed(chain.scene::<1>());
-    let criterion = Criterion::for_lesson(&chain);
-    for integrator in [CROMER, VERLET] {
-        assert!(
-            is_bounded(&scene, integrator, 0.999 * dt_c, criterion),
-            "{integrator:?} at 0.999 dt_c"
-        );
-        assert!(
-            !is_bounded(&scene, integrator, 1.001 * dt_c, criterion),
-            "{integrator:?} at 1.001 dt_c"
-        );
-    }
-    for limit in limits(&chain, &[CROMER, VERLET], criterion) {
-        let found = limit.max_stable_dt.unwrap();
-        assert!(
-            (found / dt_c - 1.0).abs() < 0.005,
-            "{:?}: {found} vs {dt_c}",
-            limit.integrator
+    for rest in [0.0, 1.0] {
+        let chain = chain_text(10, rest);
+        for integrator in [CROMER, VERLET] {
+            let theory = assert_limit_holds(&chain, integrator);
+            assert!(
+                (theory / dt_c - 1.0).abs() < 1e-6,
+                "L = {rest}, {integrator:?}: {theory} vs {dt_c}"
+            );
+        }
+        let euler = limits(&chain, &[EULER], Criterion::for_lesson(&chain))[0];
+        assert_eq!(
+            euler.theory,
+            Theory::Never,
+            "undamped, Euler has no stable dt"
         );
     }
-    assert_eq!(
-        theory(&chain, EULER),
-        Some(0.0),
-        "undamped, Euler has no stable dt"
-    );
 }
 
 #[test]
 fn damped_limits_are_found_within_one_percent() {
     let lesson = ruch::lesson::builtin("damped-oscillator").unwrap();
     let (omega, zeta): (f64, f64) = (2.0, 0.05);
-    let found = limits(
-        &lesson,
-        &[EULER, CROMER, VERLET],
-        Criterion::for_lesson(&lesson),
-    );
-    let closed_forms = [
-        2.0 * zeta / omega,
-        2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega,
-        2.0 * ((1.0 + 4.0 * zeta * zeta).sqrt() - 2.0 * zeta) / omega,
-    ];
-    for (limit, theory) in found.into_iter().zip(closed_forms) {
+    for integrator in [
+        EULER,
+        CROMER,
+        VERLET,
+        VERLET.predicting(VelocityPrediction::OnePoint),
+    ] {
+        let theory = assert_limit_holds(&lesson, integrator);
+        let closed = oscillator_limit(integrator, omega, zeta);
         assert!(
-            (limit.theory_dt.unwrap() / theory - 1.0).abs() < 1e-12,
-            "{:?}",
-            limit.integrator
-        );
-        let measured = limit.max_stable_dt.unwrap();
-        assert!(
-            (measured / theory - 1.0).abs() < 0.01,
-            "{:?}: {measured} vs {theory}",
-            limit.integrator
+            (theory / closed - 1.0).abs() < 1e-6,
+            "{integrator:?}: {theory} vs {closed}"
         );
     }
 }
@@ -111,7 +121,13 @@ fn critically_and_over_damped_limits_are_measured_too() {
             &[EULER, CROMER, VERLET],
             Criterion::for_lesson(&lesson),
         ) {
-            let (found, theory) = (limit.max_stable_dt.unwrap(), limit.theory_dt.unwrap());
+            let (found, theory) = (limit.max_stable_dt.unwrap(), limit.theory_dt().unwrap());
+            let closed = oscillator_limit(limit.integrator, omega, zeta);
+            assert!(
+                (theory / closed - 1.0).abs() < 1e-6,
+                "ζ = {zeta}, {:?}: {theory} vs {closed}",
+                limit.integrator
+            );
             assert!(
                 (found / theory - 1.0).abs() < 0.01,
                 "ζ = {zeta}, {:?}: {found} vs {theory}",

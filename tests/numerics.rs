@@ -3,7 +3,7 @@
 mod common;
 
 use common::{lesson, oscillator, run_1d};
-use ruch::core::{EnergySample, Integrator, Vector, Verlet, VerletStart};
+use ruch::core::{EnergySample, Integrator, Vector, VelocityPrediction, Verlet, VerletStart};
 use ruch::report::observed_order;
 use ruch::run::Run;
 
@@ -13,6 +13,7 @@ const VERLET: Integrator = Integrator::VERLET;
 const VERLET_EULER_START: Integrator = Integrator::Verlet(Verlet {
     start: VerletStart::Euler,
     compensated: false,
+    prediction: VelocityPrediction::TwoPoint,
 });
 
 fn free_fall_run(integrators: &[Integrator], dt: f64, steps: u64) -> Run<2> {
@@ -269,10 +270,12 @@ fn damped_stability_limits() {
     let cases = [
         (EULER, 2.0 * zeta / omega),
         (CROMER, 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega),
-        // The velocity prediction costs Verlet some of Euler-Cromer's margin: its limit is
-        // Euler-Cromer's at twice the damping ratio.
+        // The two-point velocity prediction keeps Euler-Cromer's limit…
+        (VERLET, 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega),
+        // …the one-point prediction costs Verlet some of it: Euler-Cromer's limit at twice the
+        // damping ratio.
         (
-            VERLET,
+            VERLET.predicting(VelocityPrediction::OnePoint),
             2.0 * ((1.0 + 4.0 * zeta * zeta).sqrt() - 2.0 * zeta) / omega,
         ),
     ];

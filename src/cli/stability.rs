@@ -7,6 +7,7 @@ use serde::Serialize;
 use super::{Error, StabilityArgs, TableFormat};
 use crate::core::{Integrator, VerletStart};
 use crate::lesson::Lesson;
+use crate::linear::Theory;
 use crate::stability::{Criterion, limits};
 use crate::units::significant;
 
@@ -22,6 +23,10 @@ struct LimitRow {
     integrator: Integrator,
     max_stable_dt: Option<f64>,
     theory_dt: Option<f64>,
+    /// What the theory is, or why there is none.
+    theory: String,
+    /// Why the measured limit is more than 1 % from theory, where it is.
+    note: Option<String>,
 }
 
 pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<(), Error> {
@@ -51,7 +56,9 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
                     .map(|l| LimitRow {
                         integrator: l.integrator,
                         max_stable_dt: l.max_stable_dt,
-                        theory_dt: l.theory_dt,
+                        theory_dt: l.theory_dt(),
+                        theory: l.theory.explain(),
+                        note: l.disagreement(criterion),
                     })
                     .collect(),
             };
@@ -64,7 +71,8 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
         TableFormat::Text => {
             writeln!(
                 out,
-                "{}: the largest dt at which each run stays bounded",
+                "{}: the largest dt at which each run stays bounded, and linear theory (spectral radius \
+                 of the integrator's own step, linearised about the static equilibrium, at most 1)",
                 lesson.id
             )?;
             writeln!(out, "criterion: {}\n", criterion.describe())?;
@@ -74,16 +82,18 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
                 "integrator", "largest stable dt", "theory", "ratio"
             )?;
             for l in &found {
-                let measured = l.max_stable_dt.map_or_else(
-                    || "every dt tried".to_owned(),
-                    |dt| format!("{} s", significant(dt, 6)),
-                );
-                let theory = match l.theory_dt {
-                    Some(0.0) => "none (never)".to_owned(),
-                    Some(dt) => format!("{} s", significant(dt, 6)),
-                    None => "—".to_owned(),
+                let measured = match (l.max_stable_dt, l.theory) {
+                    (_, Theory::NoEquilibrium) => "—".to_owned(),
+                    (None, _) => "every dt tried".to_owned(),
+                    (Some(dt), _) => format!("{} s", significant(dt, 6)),
                 };
-                let ratio = match (l.max_stable_dt, l.theory_dt) {
+                let theory = match l.theory {
+                    Theory::Never => "never stable".to_owned(),
+                    t => t
+                        .dt()
+                        .map_or("—".to_owned(), |dt| format!("{} s", significant(dt, 6))),
+                };
+                let ratio = match (l.max_stable_dt, l.theory_dt()) {
                     (Some(m), Some(t)) if t > 0.0 => format!("{:.5}", m / t),
                     _ => String::new(),
                 };
@@ -93,12 +103,18 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
                     l.integrator.name()
                 )?;
             }
-            if found.iter().any(|l| l.theory_dt == Some(0.0)) {
-                writeln!(
-                    out,
-                    "\n\"none (never)\": the method grows at every dt; the dt shown is where the growth drops below \
-                     what the criterion can see."
-                )?;
+            for l in &found {
+                if !matches!(l.theory, Theory::Stable { .. }) {
+                    writeln!(
+                        out,
+                        "{}: theory: {}",
+                        l.integrator.name(),
+                        l.theory.explain()
+                    )?;
+                }
+                if let Some(note) = l.disagreement(criterion) {
+                    writeln!(out, "{}: measured ≠ theory: {note}", l.integrator.name())?;
+                }
             }
         }
     }

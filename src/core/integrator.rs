@@ -25,9 +25,9 @@ pub enum Integrator {
     /// The reported velocity v_n = (r_{n+1} − r_{n−1})/(2dt) = u_{n−1/2} + a_n·dt/2 belongs to the
     /// same instant as r_n.
     ///
-    /// Velocity-dependent forces (drag, spring damping) at step n+1 see the prediction
-    /// v̂_{n+1} = u_{n+1/2} + a_n·dt/2, which differs from v_{n+1} by O(dt²): the method stays second
-    /// order, and stays explicit.
+    /// Velocity-dependent forces (drag, spring damping) at step n+1 see a prediction v̂_{n+1}
+    /// (see [`VelocityPrediction`]), which differs from v_{n+1} by O(dt²): the method stays
+    /// second order, and stays explicit.
     Verlet(Verlet),
 }
 
@@ -38,6 +38,19 @@ pub struct Verlet {
     /// Kahan-compensated sums of the velocity and position updates: the low-order bits each sum
     /// drops are kept and fed back, so that 10⁷ tiny steps lose no digits.
     pub compensated: bool,
+    pub prediction: VelocityPrediction,
+}
+
+/// The velocity the forces at step n+1 see under Verlet, before a_{n+1} (and so v_{n+1}) is known.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum VelocityPrediction {
+    /// v̂_{n+1} = v_n + dt·(3a_n + a_{n−1})/4 = u_{n+1/2} + (a_n + a_{n−1})·dt/4: one stored vector
+    /// more, and a damped oscillator keeps Euler-Cromer's limit ω·dt = 2(√(1 + ζ²) − ζ).
+    #[default]
+    TwoPoint,
+    /// v̂_{n+1} = v_n + a_n·dt = u_{n+1/2} + a_n·dt/2 (Groot–Warren's modified velocity Verlet with
+    /// λ = 1): the limit falls to ω·dt = 2(√(1 + 4ζ²) − 2ζ), Euler-Cromer's at twice the damping.
+    OnePoint,
 }
 
 /// How Verlet, a two-step method, obtains r_1.
@@ -68,6 +81,7 @@ impl Integrator {
     pub const VERLET: Self = Self::Verlet(Verlet {
         start: VerletStart::Taylor,
         compensated: false,
+        prediction: VelocityPrediction::TwoPoint,
     });
 
     /// The methods every lesson is shown with, in the order they are shown everywhere; Verlet
@@ -78,7 +92,7 @@ impl Integrator {
             Self::EulerCromer,
             Self::Verlet(Verlet {
                 start,
-                compensated: false,
+                ..Verlet::default()
             }),
         ]
     }
@@ -103,6 +117,17 @@ impl Integrator {
         }
     }
 
+    /// The same method with Verlet's forces seeing `prediction`; the other methods predict nothing.
+    pub fn predicting(self, prediction: VelocityPrediction) -> Self {
+        match self {
+            Self::Verlet(options) => Self::Verlet(Verlet {
+                prediction,
+                ..options
+            }),
+            other => other,
+        }
+    }
+
     /// The name used on the command line and in exported files.
     pub fn name(self) -> &'static str {
         match self {
@@ -111,6 +136,10 @@ impl Integrator {
             Self::Verlet(Verlet {
                 compensated: true, ..
             }) => "verlet-compensated",
+            Self::Verlet(Verlet {
+                prediction: VelocityPrediction::OnePoint,
+                ..
+            }) => "verlet-one-point",
             Self::Verlet(_) => "verlet",
         }
     }
@@ -123,6 +152,10 @@ impl Integrator {
             Self::Verlet(Verlet {
                 compensated: true, ..
             }) => "Verlet (compensated)",
+            Self::Verlet(Verlet {
+                prediction: VelocityPrediction::OnePoint,
+                ..
+            }) => "Verlet (one-point prediction)",
             Self::Verlet(_) => "Verlet",
         }
     }
@@ -161,7 +194,12 @@ impl Integrator {
         let mut state = State::new(position, velocity);
         state.dissipated_power =
             forces.accumulate::<true>(bodies, &state.position, &state.velocity, &mut state.force);
-        if let Self::Verlet(Verlet { start, compensated }) = self {
+        if let Self::Verlet(Verlet {
+            start,
+            compensated,
+            prediction,
+        }) = self
+        {
             // u_{1/2} = u_{−1/2} + a_0·dt must be v_0 + a_0·dt/2 (Taylor) or v_0 + a_0·dt (Euler).
             let back = match start {
                 VerletStart::Taylor => dt / 2.0,
@@ -176,6 +214,9 @@ impl Integrator {
                 .collect();
             if compensated {
                 state.carry = vec![(Vector::zeros(), Vector::zeros()); state.position.len()];
+            }
+            if prediction == VelocityPrediction::TwoPoint {
+                state.previous_force = state.force.clone(); // a_{−1} := a_0
             }
         }
         state
@@ -196,6 +237,7 @@ impl Integrator {
             velocity: v,
             half_step_velocity: u,
             force: f,
+            previous_force,
             carry,
             ..
         } = state;
@@ -218,17 +260,37 @@ impl Integrator {
                 }
             }
             Self::Verlet(Verlet {
-                compensated: false, ..
+                compensated: false,
+                prediction: VelocityPrediction::TwoPoint,
+                ..
+            }) => {
+                for (((r, v, f, w), u), p) in zipped(r, v, f, w)
+                    .zip(u.iter_mut())
+                    .zip(previous_force.iter_mut())
+                {
+                    let a = f * w;
+                    *u += a * dt;
+                    *r += *u * dt;
+                    *v = *u + (a + *p * w) * (dt / 4.0); // v̂_{n+1}, the prediction the forces see
+                    *p = *f;
+                }
+            }
+            Self::Verlet(Verlet {
+                compensated: false,
+                prediction: VelocityPrediction::OnePoint,
+                ..
             }) => {
                 for ((r, v, f, w), u) in zipped(r, v, f, w).zip(u.iter_mut()) {
                     let a = f * w;
                     *u += a * dt;
                     *r += *u * dt;
-                    *v = *u + a * (dt / 2.0); // v̂_{n+1}, the prediction the forces see
+                    *v = *u + a * (dt / 2.0);
                 }
             }
             Self::Verlet(Verlet {
-                compensated: true, ..
+                compensated: true,
+                prediction,
+                ..
             }) => {
                 // The same two sums, compensated (see Verlet::compensated).
                 for (((r, v, f, w), u), (cu, cr)) in
@@ -238,6 +300,16 @@ impl Integrator {
                     compensated_add(u, a * dt, cu);
                     compensated_add(r, *u * dt, cr);
                     *v = *u + a * (dt / 2.0);
+                }
+                if prediction == VelocityPrediction::TwoPoint {
+                    for ((v, p), (f, w)) in v
+                        .iter_mut()
+                        .zip(previous_force.iter_mut())
+                        .zip(f.iter().zip(w))
+                    {
+                        *v += (*p - f) * (w * dt / 4.0);
+                        *p = *f;
+                    }
                 }
             }
         }

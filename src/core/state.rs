@@ -48,6 +48,8 @@ pub struct State<const D: usize> {
     pub(crate) carry: Vec<(Vector<D>, Vector<D>)>,
     /// F(r_n, v_n): evaluated once per step, at the end of the previous one.
     pub(crate) force: Vec<Vector<D>>,
+    /// F_{n−1}, for Verlet's two-point velocity prediction; empty otherwise.
+    pub(crate) previous_force: Vec<Vector<D>>,
     /// n.
     pub step: u64,
     /// Work done so far by the dissipative forces (trapezoidal rule on their power).
@@ -65,6 +67,7 @@ impl<const D: usize> State<D> {
             half_step_velocity: Vec::new(),
             carry: Vec::new(),
             force,
+            previous_force: Vec::new(),
             step: 0,
             dissipated: 0.0,
             dissipated_power: 0.0,

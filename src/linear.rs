@@ -1,0 +1,517 @@
+//! Linear stability from the step itself: the scene's static equilibrium, the Jacobian of an
+//! integrator's own one-step map about it (by finite differences of [`Integrator::step`]), and
+//! the largest dt at which that map's spectral radius is at most 1.
+//!
+//! Nothing here knows a closed form: the oscillator's ω·dt = 2, Euler's 2ζ/ω and the chain's
+//! 2/ω_max come out of the eigenvalues (the tests check them to 10⁻⁶).
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::core::{Integrator, State, Vector, VelocityPrediction, Verlet};
+use crate::scene::Scene;
+
+/// The most degrees of freedom (movable bodies × dimension) a dense eigenproblem is built for:
+/// Verlet's map then has 3 × 1500 rows, and some forty eigendecompositions of it take minutes.
+pub const MAX_DEGREES_OF_FREEDOM: usize = 1500;
+
+/// How far above 1 a spectral radius may be and still count as 1: roundoff in the finite
+/// differences. Undamped symplectic maps have |λ| = 1 exactly below their limit.
+const ROUNDOFF_RADIUS: f64 = 1e-9;
+
+/// What linear theory says about one integrator on one scene.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Theory {
+    /// The spectral radius of the step is at most 1 for every dt up to `max_dt` (to 10⁻⁹ relative).
+    Stable { max_dt: f64 },
+    /// The linearised step grows at every dt > 0: some mode is undamped (explicit Euler).
+    Never,
+    /// No static equilibrium to linearise about: free fall, a free body, a scene that never rests.
+    NoEquilibrium,
+    /// Too many degrees of freedom for a dense eigenproblem.
+    TooLarge { degrees_of_freedom: usize },
+}
+
+impl Theory {
+    /// The largest stable dt as a number: 0 for [`Theory::Never`], `None` where there is no theory.
+    pub fn dt(self) -> Option<f64> {
+        match self {
+            Self::Stable { max_dt } => Some(max_dt),
+            Self::Never => Some(0.0),
+            Self::NoEquilibrium | Self::TooLarge { .. } => None,
+        }
+    }
+
+    /// Why there is no number, or what the number means, in words.
+    pub fn explain(self) -> String {
+        match self {
+            Self::Stable { .. } => "spectral radius of the linearised step ≤ 1".into(),
+            Self::Never => "never stable: the linearised step grows at every dt".into(),
+            Self::NoEquilibrium => "no static equilibrium to linearise about".into(),
+            Self::TooLarge { degrees_of_freedom } => format!(
+                "{degrees_of_freedom} degrees of freedom; linear theory is computed for at most \
+                 {MAX_DEGREES_OF_FREEDOM}"
+            ),
+        }
+    }
+}
+
+/// The scene's static equilibrium: the coordinates of the movable bodies.
+#[derive(Clone, Debug)]
+pub struct Equilibrium<const D: usize> {
+    pub position: Vec<Vector<D>>,
+    /// (body, axis) of every degree of freedom.
+    coordinates: Vec<(usize, usize)>,
+}
+
+impl<const D: usize> Equilibrium<D> {
+    /// Where the forces at rest vanish, found from the initial positions by Levenberg–Marquardt
+    /// steps on the potential energy (so it descends to a resting state, not a balanced
+    /// inverted one). `None` when the scene has no springs (free fall, a free body) or the search
+    /// does not settle.
+    pub fn of(scene: &Scene<D>) -> Option<Self> {
+        let springs = scene.forces.springs();
+        if springs.is_empty() {
+            return None;
+        }
+        let coordinates: Vec<(usize, usize)> = (0..scene.len())
+            .filter(|&b| !scene.bodies.is_fixed(b))
+            .flat_map(|b| (0..D).map(move |k| (b, k)))
+            .collect();
+        let weight = (0..scene.len())
+            .map(|b| scene.bodies.mass[b] * gravity(scene))
+            .fold(0.0, f64::max);
+        let tension = springs
+            .iter()
+            .map(|s| s.law.stiffness * s.law.rest_length.max(scene.size()))
+            .fold(0.0, f64::max);
+        let tolerance = 1e-11 * (weight + tension).max(f64::MIN_POSITIVE);
+        let mut equilibrium = Self {
+            position: scene.position.clone(),
+            coordinates,
+        };
+        let mut damping = 1e-3;
+        for _ in 0..500 {
+            let force = equilibrium.rest_force(scene, &equilibrium.position);
+            if force.amax() <= tolerance {
+                return Some(equilibrium);
+            }
+            let stiffness = equilibrium.stiffness(scene);
+            let scale = stiffness.diagonal().amax().max(f64::MIN_POSITIVE);
+            let shifted =
+                &stiffness + DMatrix::identity(force.len(), force.len()) * (damping * scale);
+            let Some(step) = shifted.lu().solve(&force) else {
+                damping *= 10.0;
+                continue;
+            };
+            let trial = equilibrium.moved(&step);
+            let before = scene.forces.potential(&scene.bodies, &equilibrium.position);
+            let after = scene.forces.potential(&scene.bodies, &trial);
+            let trial_force = equilibrium.rest_force(scene, &trial).amax();
+            if after < before || (after <= before && trial_force < force.amax()) {
+                equilibrium.position = trial;
+                damping = (damping / 10.0).max(1e-12);
+            } else {
+                damping *= 10.0;
+                if damping > 1e12 {
+                    return None;
+                }
+            }
+        }
+        None
+    }
+
+    pub fn degrees_of_freedom(&self) -> usize {
+        self.coordinates.len()
+    }
+
+    /// The force at rest (v = 0) at `position`, on the degrees of freedom.
+    fn rest_force(&self, scene: &Scene<D>, position: &[Vector<D>]) -> DVector<f64> {
+        let mut force = vec![Vector::<D>::zeros(); scene.len()];
+        let rest = vec![Vector::<D>::zeros(); scene.len()];
+        scene
+            .forces
+            .accumulate::<false>(&scene.bodies, position, &rest, &mut force);
+        DVector::from_iterator(
+            self.coordinates.len(),
+            self.coordinates.iter().map(|&(b, k)| force[b][k]),
+        )
+    }
+
+    /// The positions moved by `step` on the degrees of freedom.
+    fn moved(&self, step: &DVector<f64>) -> Vec<Vector<D>> {
+        let mut position = self.position.clone();
+        for (&(b, k), dx) in self.coordinates.iter().zip(step.iter()) {
+            position[b][k] += dx;
+        }
+        position
+    }
+
+    /// −∂F/∂r at rest, by central differences.
+    fn stiffness(&self, scene: &Scene<D>) -> DMatrix<f64> {
+        let n = self.coordinates.len();
+        let h = 1e-6 * scene.size().max(1.0);
+        let mut k = DMatrix::zeros(n, n);
+        for j in 0..n {
+            let mut shift = DVector::zeros(n);
+            shift[j] = h;
+            let plus = self.rest_force(scene, &self.moved(&shift));
+            let minus = self.rest_force(scene, &self.moved(&-shift));
+            k.set_column(j, &((minus - plus) / (2.0 * h)));
+        }
+        k
+    }
+
+    /// The Jacobian of one step of `integrator` at `dt` about the equilibrium at rest, over the
+    /// quantities the step carries from one step to the next (see [`Field::carried_by`]): the
+    /// matrix of the method's own one-step map.
+    pub fn step_jacobian(&self, scene: &Scene<D>, integrator: Integrator, dt: f64) -> DMatrix<f64> {
+        // Compensated sums are the same map up to roundoff, and roundoff is what they track.
+        let integrator = match integrator {
+            Integrator::Verlet(options) => Integrator::Verlet(Verlet {
+                compensated: false,
+                ..options
+            }),
+            other => other,
+        };
+        let rest = vec![Vector::<D>::zeros(); scene.len()];
+        let base = integrator.start(
+            &scene.bodies,
+            &scene.forces,
+            self.position.clone(),
+            rest,
+            dt,
+        );
+        // Perturbations that move a position by about h in one step, whatever the quantity.
+        let h = 1e-4 * scene.size().max(1.0);
+        let carried: Vec<(Field, usize, usize, f64)> = Field::carried_by(integrator)
+            .iter()
+            .flat_map(|&field| {
+                self.coordinates.iter().map(move |&(b, k)| {
+                    let scale = match field {
+                        Field::Position => h,
+                        Field::Velocity | Field::HalfStepVelocity => h / dt,
+                        Field::Force | Field::PreviousForce => h * scene.bodies.mass[b] / (dt * dt),
+                    };
+                    (field, b, k, scale)
+                })
+            })
+            .collect();
+        let n = carried.len();
+        let after = |shift: usize, by: f64| -> DVector<f64> {
+            let mut state = base.clone();
+            let (field, b, k, scale) = carried[shift];
+            field.of_mut(&mut state)[b][k] += by * scale;
+            if !matches!(integrator, Integrator::Verlet(_)) {
+                // A one-step method's forces are F(r, v) of its own state.
+                let State {
+                    position,
+                    velocity,
+                    force,
+                    ..
+                } = &mut state;
+                scene
+                    .forces
+                    .accumulate::<false>(&scene.bodies, position, velocity, force);
+            }
+            integrator.step::<D, false>(&scene.bodies, &scene.forces, &mut state, dt);
+            DVector::from_iterator(
+                n,
+                carried
+                    .iter()
+                    .map(|&(field, b, k, scale)| field.of(&state)[b][k] / scale),
+            )
+        };
+        // Central differences at h and h/2, extrapolated (Richardson): the error is O(h⁴).
+        let mut jacobian = DMatrix::zeros(n, n);
+        for j in 0..n {
+            let wide = (after(j, 1.0) - after(j, -1.0)) / 2.0;
+            let narrow = after(j, 0.5) - after(j, -0.5);
+            jacobian.set_column(j, &((narrow * 4.0 - wide) / 3.0));
+        }
+        jacobian
+    }
+
+    /// The spectral radius of one step of `integrator` at `dt`.
+    pub fn spectral_radius(&self, scene: &Scene<D>, integrator: Integrator, dt: f64) -> f64 {
+        spectral_radius(self.step_jacobian(scene, integrator, dt))
+    }
+
+    /// Linear theory for `integrator`, searched from the lesson's dt `start`.
+    pub fn theory(&self, scene: &Scene<D>, integrator: Integrator, start: f64) -> Theory {
+        if self.degrees_of_freedom() > MAX_DEGREES_OF_FREEDOM {
+            return Theory::TooLarge {
+                degrees_of_freedom: self.degrees_of_freedom(),
+            };
+        }
+        if integrator == Integrator::Euler {
+            return self.euler_theory(scene, start);
+        }
+        let stable = |dt: f64| self.spectral_radius(scene, integrator, dt) <= 1.0 + ROUNDOFF_RADIUS;
+        // 10⁻⁹: an eigendecomposition is cheap, and the closed forms are checked to 10⁻⁶.
+        match bisect(stable, start, 1e-9) {
+            Some(0.0) => Theory::Never,
+            Some(max_dt) => Theory::Stable { max_dt },
+            None => Theory::NoEquilibrium, // stable at every dt: nothing restores, nothing limits
+        }
+    }
+
+    /// Explicit Euler's map is exactly I + dt·A (A the linearised equation of motion), so its
+    /// eigenvalues are 1 + dt·μ for the eigenvalues μ of A = (J − I)/dt, J its own Jacobian.
+    /// |1 + dt·μ| ≤ 1 gives dt ≤ −2·Re μ/|μ|²; an undamped mode (Re μ = 0, up to roundoff) grows at
+    /// every dt, however small — which a tolerance on the radius itself could not tell apart
+    /// from roundoff, since the growth 1 + (|μ|·dt)²/2 tends to 1.
+    fn euler_theory(&self, scene: &Scene<D>, start: f64) -> Theory {
+        let jacobian = self.step_jacobian(scene, Integrator::Euler, start);
+        let n = jacobian.nrows();
+        let motion = (jacobian - DMatrix::identity(n, n)) / start;
+        let Some(mu) = eigenvalues(motion) else {
+            return Theory::NoEquilibrium;
+        };
+        let fastest = mu.iter().map(|m| m.norm()).fold(0.0, f64::max);
+        let mut limit = f64::INFINITY;
+        for m in mu.iter().filter(|m| m.norm() > 1e-9 * fastest) {
+            if m.re >= -ROUNDOFF_RADIUS * m.norm() {
+                return Theory::Never;
+            }
+            limit = limit.min(-2.0 * m.re / m.norm_sqr());
+        }
+        if limit.is_finite() {
+            Theory::Stable { max_dt: limit }
+        } else {
+            Theory::NoEquilibrium
+        }
+    }
+}
+
+/// The eigenvalues of a square matrix, by the real Schur form; `None` if the QR iteration does
+/// not converge (nalgebra's plain `complex_eigenvalues` would loop for ever).
+pub fn eigenvalues(matrix: DMatrix<f64>) -> Option<Vec<nalgebra::Complex<f64>>> {
+    let n = matrix.nrows();
+    nalgebra::linalg::Schur::try_new(matrix, f64::EPSILON, 1000 * n.max(1))
+        .map(|schur| schur.complex_eigenvalues().iter().copied().collect())
+}
+
+/// The largest |λ| of a square matrix; infinite if its eigenvalues cannot be found.
+pub fn spectral_radius(matrix: DMatrix<f64>) -> f64 {
+    eigenvalues(matrix).map_or(f64::INFINITY, |lambda| {
+        lambda.iter().map(|l| l.norm()).fold(0.0, f64::max)
+    })
+}
+
+/// The largest dt at which `stable` holds, by doubling or halving from `start` to bracket it,
+/// then bisection to `relative`; `Some(0)` if unstable down to 2⁻⁴⁰·start, `None` if stable
+/// up to 2⁴⁰·start. Shared by the theory and the measured search.
+pub fn bisect(mut stable: impl FnMut(f64) -> bool, start: f64, relative: f64) -> Option<f64> {
+    let (mut lo, mut hi) = if stable(start) {
+        let mut lo = start;
+        loop {
+            if lo > start * 2f64.powi(40) {
+                return None;
+            }
+            if !stable(2.0 * lo) {
+                break (lo, 2.0 * lo);
+            }
+            lo *= 2.0;
+        }
+    } else {
+        let mut hi = start;
+        loop {
+            if hi < start * 2f64.powi(-40) || hi / 2.0 == 0.0 {
+                return Some(0.0);
+            }
+            if stable(hi / 2.0) {
+                break (hi / 2.0, hi);
+            }
+            hi /= 2.0;
+        }
+    };
+    while (hi - lo) > relative * hi {
+        let mid = (lo + hi) / 2.0;
+        if mid <= lo || mid >= hi {
+            break; // no double between them
+        }
+        if stable(mid) { lo = mid } else { hi = mid }
+    }
+    Some(lo)
+}
+
+/// The size of gravity, 0 without it.
+fn gravity<const D: usize>(scene: &Scene<D>) -> f64 {
+    scene
+        .forces
+        .terms()
+        .iter()
+        .find_map(|t| match t {
+            crate::core::ForceTerm::Gravity(g) => Some(g.norm()),
+            _ => None,
+        })
+        .unwrap_or(0.0)
+}
+
+/// The per-body vectors a step carries from one step to the next.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Field {
+    Position,
+    Velocity,
+    HalfStepVelocity,
+    Force,
+    PreviousForce,
+}
+
+impl Field {
+    /// What one step of `integrator` reads and is not recomputed from the rest: r and v for the
+    /// one-step methods (their forces are F(r, v)); r, u_{n−1/2} and F_n for Verlet (F_n saw the
+    /// predicted velocity, not v_n), and F_{n−1} for its two-point prediction.
+    fn carried_by(integrator: Integrator) -> &'static [Field] {
+        match integrator {
+            Integrator::Euler | Integrator::EulerCromer => &[Self::Position, Self::Velocity],
+            Integrator::Verlet(Verlet {
+                prediction: VelocityPrediction::TwoPoint,
+                ..
+            }) => &[
+                Self::Position,
+                Self::HalfStepVelocity,
+                Self::Force,
+                Self::PreviousForce,
+            ],
+            Integrator::Verlet(_) => &[Self::Position, Self::HalfStepVelocity, Self::Force],
+        }
+    }
+
+    fn of<const D: usize>(self, state: &State<D>) -> &[Vector<D>] {
+        match self {
+            Self::Position => &state.position,
+            Self::Velocity => &state.velocity,
+            Self::HalfStepVelocity => &state.half_step_velocity,
+            Self::Force => &state.force,
+            Self::PreviousForce => &state.previous_force,
+        }
+    }
+
+    fn of_mut<const D: usize>(self, state: &mut State<D>) -> &mut [Vector<D>] {
+        match self {
+            Self::Position => &mut state.position,
+            Self::Velocity => &mut state.velocity,
+            Self::HalfStepVelocity => &mut state.half_step_velocity,
+            Self::Force => &mut state.force,
+            Self::PreviousForce => &mut state.previous_force,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::{Bodies, ForceTerm, Forces, Spring, SpringLaw};
+    use crate::stability::oscillator_limit;
+
+    /// N equal masses m on N + 1 equal springs (k, rest length `rest`, damper c) between two
+    /// fixed ends one apart, in 1-D, under gravity g along the line.
+    fn chain(n: usize, k: f64, m: f64, c: f64, rest: f64, g: f64) -> Scene<1> {
+        let bodies = Bodies::new((0..n + 2).map(|i| (i > 0 && i <= n).then_some(m)));
+        let position = (0..n + 2).map(|i| Vector::<1>::new(i as f64)).collect();
+        let law = SpringLaw {
+            stiffness: k,
+            rest_length: rest,
+            damping: c,
+        };
+        let springs = (0..=n).map(|a| Spring { a, b: a + 1, law }).collect();
+        Scene {
+            names: (0..n + 2).map(|i| i.to_string()).collect(),
+            bodies,
+            position,
+            velocity: vec![Vector::zeros(); n + 2],
+            forces: Forces::new([
+                ForceTerm::Gravity(Vector::<1>::new(g)),
+                ForceTerm::Springs(springs),
+            ]),
+            exact: None,
+        }
+    }
+
+    fn theory(scene: &Scene<1>, integrator: Integrator) -> Theory {
+        Equilibrium::of(scene)
+            .unwrap()
+            .theory(scene, integrator, 0.01)
+    }
+
+    fn one_point() -> Integrator {
+        Integrator::VERLET.predicting(VelocityPrediction::OnePoint)
+    }
+
+    #[test]
+    fn the_oscillator_limits_come_out_of_the_step() {
+        let omega: f64 = 2.0;
+        for zeta in [0.0, 0.05, 0.5, 1.0, 3.0] {
+            // One mass between a fixed end and nothing: the chain of one with one spring cut.
+            let mut scene = chain(1, omega * omega, 1.0, 2.0 * zeta * omega, 0.0, -1.0);
+            let spring = scene.forces.springs()[0];
+            scene.forces = Forces::new([
+                ForceTerm::Gravity(Vector::<1>::new(-1.0)),
+                ForceTerm::Springs(vec![spring]),
+            ]);
+            for integrator in [
+                Integrator::Euler,
+                Integrator::EulerCromer,
+                Integrator::VERLET,
+                one_point(),
+            ] {
+                let found = theory(&scene, integrator);
+                if zeta == 0.0 && integrator == Integrator::Euler {
+                    assert_eq!(found, Theory::Never);
+                    continue;
+                }
+                let closed = oscillator_limit(integrator, omega, zeta);
+                let dt = found.dt().unwrap();
+                assert!(
+                    (dt / closed - 1.0).abs() < 1e-6,
+                    "ζ = {zeta}, {integrator:?}: {dt} vs {closed}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_linear_chain_breaks_at_two_over_omega_max() {
+        let (n, k, m): (usize, f64, f64) = (10, 50.0, 0.2);
+        let omega_max =
+            2.0 * (k / m).sqrt() * (n as f64 * std::f64::consts::PI / (2.0 * (n + 1) as f64)).sin();
+        // With gravity along the line the equilibrium is no longer evenly spaced.
+        let scene = chain(n, k, m, 0.0, 0.0, -9.81);
+        for integrator in [Integrator::EulerCromer, Integrator::VERLET, one_point()] {
+            let dt = theory(&scene, integrator).dt().unwrap();
+            assert!(
+                (dt * omega_max / 2.0 - 1.0).abs() < 1e-6,
+                "{integrator:?}: {dt}"
+            );
+        }
+        assert_eq!(theory(&scene, Integrator::Euler), Theory::Never);
+    }
+
+    #[test]
+    fn the_equilibrium_of_a_hanging_chain_balances_its_weight() {
+        let scene = chain(3, 100.0, 0.5, 0.0, 0.25, -9.81);
+        let equilibrium = Equilibrium::of(&scene).unwrap();
+        // Gravity pulls towards the first end: each mass makes the link above it stretch by m·g/k
+        // more than the one below, so the last link is 3·m·g/k longer than the first.
+        let r: Vec<f64> = equilibrium.position.iter().map(|p| p.x).collect();
+        let (first, last) = (r[1] - r[0], r[4] - r[3]);
+        assert!((last - first - 3.0 * 0.5 * 9.81 / 100.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn free_fall_has_no_equilibrium_and_big_scenes_are_refused() {
+        let mut scene = chain(2, 1.0, 1.0, 0.0, 0.0, -9.81);
+        scene.forces = Forces::new([ForceTerm::Gravity(Vector::<1>::new(-9.81))]);
+        assert!(Equilibrium::of(&scene).is_none());
+        let big = chain(MAX_DEGREES_OF_FREEDOM + 1, 1.0, 1.0, 0.0, 0.0, 0.0);
+        let equilibrium = Equilibrium {
+            position: big.position.clone(),
+            coordinates: (1..=MAX_DEGREES_OF_FREEDOM + 1).map(|b| (b, 0)).collect(),
+        };
+        assert!(matches!(
+            equilibrium.theory(&big, Integrator::EulerCromer, 0.01),
+            Theory::TooLarge { .. }
+        ));
+    }
+}
