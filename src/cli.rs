@@ -51,11 +51,15 @@ pub enum Command {
     Snapshot(SnapshotArgs),
     /// List the built-in lessons: id, title and summary.
     Lessons,
-    /// Validate lesson files, one line per file; exit 1 if any is invalid.
+    /// Validate lesson files and check their `[[expect]]` claims, one line per file; exit 1 if
+    /// any is invalid or any claim fails.
     Check {
         /// Lesson files (or built-in ids) to check.
         #[arg(required = true, value_name = "FILE")]
         files: Vec<String>,
+        /// Validate only: skip the `[[expect]]` claims.
+        #[arg(long)]
+        no_expect: bool,
     },
     /// Run a lesson without a screen and print its trajectory and energy to stdout.
     #[command(allow_negative_numbers = true)]
@@ -384,7 +388,7 @@ impl From<crate::lesson::LessonError> for Error {
 pub fn execute(command: Command, out: &mut impl io::Write) -> Result<(), Error> {
     match command {
         Command::Lessons => check::list(out),
-        Command::Check { files } => check::check(&files, out),
+        Command::Check { files, no_expect } => check::check(&files, !no_expect, out),
         Command::Tui(args) => screen::tui(&args),
         Command::Snapshot(args) => screen::snapshot(&args, out),
         Command::Run(args) => run::run(&args, out),

@@ -8,6 +8,7 @@
 pub mod bench;
 pub mod cli;
 pub mod core;
+pub mod expect;
 pub mod export;
 pub mod extent;
 pub mod lesson;

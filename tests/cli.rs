@@ -533,3 +533,38 @@ fn run_compensated_changes_only_verlet() {
         "the compensated sums round differently"
     );
 }
+
+#[test]
+fn check_evaluates_expectations_and_no_expect_skips_them() {
+    let dir = std::env::temp_dir().join(format!("ruch-expect-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("false-claim.toml");
+    let text = ruch::lesson::BUILTIN
+        .iter()
+        .find(|(id, _)| *id == "oscillator")
+        .unwrap()
+        .1
+        .to_owned()
+        + "\n[[expect]]\nintegrator = \"euler\"\nat = 20.0\nquantity = \"energy_ratio\"\nvalue = 5.0\ntolerance = 0.01\n";
+    std::fs::write(&file, &text).unwrap();
+    let path = file.to_str().unwrap();
+    let o = ruch(&["check", path]);
+    assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));
+    // The false claim's `quantity`, 1-based.
+    let lines: Vec<&str> = text.lines().collect();
+    let quantity = lines
+        .iter()
+        .rposition(|l| l.starts_with("quantity"))
+        .unwrap()
+        + 1;
+    let message = stdout(&o);
+    assert!(
+        message.contains(&format!(
+            "{path}:{quantity}:12: expectation failed: euler energy_ratio"
+        )) && message.contains("measured 5.35")
+            && message.contains("expected 5e0 within 1e-2 relative"),
+        "{message}"
+    );
+    assert!(ruch(&["check", "--no-expect", path]).status.success());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -359,3 +359,58 @@ fn a_million_bodies_and_a_nanosecond_step() {
     finite_or_diverged(&run, 3);
     assert!(run.lanes.iter().all(|l| l.is_running()));
 }
+
+/// A built-in lesson: the measured limits of the symplectic pair agree with linear theory to
+/// 1 % or say why not, hold at 0.99× over ten times a trial and break at 1.02×.
+fn breaks_where_its_linearised_step_says(id: &str) {
+    let lesson = ruch::lesson::builtin(id).unwrap();
+    let criterion = Criterion::for_lesson(&lesson);
+    ruch::with_dimension!(lesson.dimensions, D => {
+        let scene = lesson.scene::<D>();
+        let Some(equilibrium) = Equilibrium::of(&scene) else {
+            assert_eq!(id, "free-fall", "only free fall has no equilibrium");
+            return;
+        };
+        let trial = Trial::new(&scene, &equilibrium);
+        for limit in limits(&lesson, &[CROMER, VERLET], criterion) {
+            let (found, theory) = (limit.max_stable_dt.unwrap(), limit.theory_dt().unwrap());
+            assert!(
+                (found / theory - 1.0).abs() < 0.01 || limit.disagreement(criterion).is_some(),
+                "{id}, {:?}: {found} vs {theory}",
+                limit.integrator
+            );
+            let long = Criterion { steps: 10 * criterion.steps, ..criterion };
+            assert!(trial.is_bounded(limit.integrator, 0.99 * found, long), "{id} at 0.99×");
+            assert!(!trial.is_bounded(limit.integrator, 1.02 * found, criterion), "{id} at 1.02×");
+        }
+    });
+}
+
+/// One test per lesson, so that the harness spreads them over the cores.
+macro_rules! lesson_limits {
+    ($($name:ident => $id:literal),* $(,)?) => {
+        $(#[test]
+        fn $name() {
+            breaks_where_its_linearised_step_says($id);
+        })*
+        #[test]
+        fn every_builtin_lesson_has_its_limit_test() {
+            let tested = [$($id),*];
+            for (id, _) in ruch::lesson::BUILTIN {
+                assert!(tested.contains(id), "{id} has no limit test");
+            }
+        }
+    };
+}
+
+lesson_limits! {
+    free_fall_limits => "free-fall",
+    oscillator_limits => "oscillator",
+    spring_chain_limits => "spring-chain",
+    damped_oscillator_limits => "damped-oscillator",
+    stability_limit_limits => "stability-limit",
+    elastic_pendulum_limits => "elastic-pendulum",
+    braid_limits => "braid",
+    goo_bridge_limits => "goo-bridge",
+    jelly_cube_limits => "jelly-cube",
+}

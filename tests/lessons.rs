@@ -187,3 +187,26 @@ proptest! {
         }
     }
 }
+
+/// Every claim a built-in lesson's text makes holds, measured by the code `run`, `report` and
+/// `stability` use.
+#[test]
+fn every_builtin_expectation_holds() {
+    for (id, _) in ruch::lesson::BUILTIN {
+        let lesson = ruch::lesson::builtin(id).unwrap();
+        assert!(
+            !lesson.expectations.is_empty(),
+            "{id} makes no checked claim"
+        );
+        let failures = ruch::expect::check(&lesson);
+        assert!(
+            failures.is_empty(),
+            "{}",
+            failures
+                .iter()
+                .map(|f| f.to_string())
+                .collect::<Vec<_>>()
+                .join("\n")
+        );
+    }
+}

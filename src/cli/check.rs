@@ -27,14 +27,38 @@ pub(super) fn list(out: &mut impl Write) -> Result<(), Error> {
     Ok(())
 }
 
-pub(super) fn check(files: &[String], out: &mut impl Write) -> Result<(), Error> {
+pub(super) fn check(
+    files: &[String],
+    expectations: bool,
+    out: &mut impl Write,
+) -> Result<(), Error> {
     let mut invalid = 0;
     for file in files {
         match Lesson::find(file) {
             Ok(l) => {
+                let failures = if expectations {
+                    crate::expect::check(&l)
+                } else {
+                    Vec::new()
+                };
+                for failure in &failures {
+                    writeln!(out, "{failure}")?;
+                }
+                let claims = if expectations {
+                    format!(
+                        ", {}",
+                        count(l.expectations.len(), "expectation", "expectations")
+                    )
+                } else {
+                    String::new()
+                };
+                if !failures.is_empty() {
+                    invalid += 1;
+                    continue;
+                }
                 writeln!(
                     out,
-                    "{file}: ok: lesson {:?}, {}-D, {}, {}",
+                    "{file}: ok: lesson {:?}, {}-D, {}, {}{claims}",
                     l.id,
                     l.dimensions,
                     count(l.bodies.len(), "body", "bodies"),
@@ -50,7 +74,7 @@ pub(super) fn check(files: &[String], out: &mut impl Write) -> Result<(), Error>
     match invalid {
         0 => Ok(()),
         n => Err(Error::Invalid(format!(
-            "{n} of {} lesson files are invalid",
+            "{n} of {} lesson files are invalid or make claims that do not hold",
             files.len()
         ))),
     }

@@ -15,6 +15,8 @@ pub(super) struct LessonFile {
     pub spring: Vec<Spanned<Spring>>,
     #[serde(default)]
     pub chain: Vec<Spanned<Chain>>,
+    #[serde(default)]
+    pub expect: Vec<Spanned<Expect>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -68,4 +70,27 @@ pub(super) struct Chain {
     pub mass: Spanned<f64>,
     pub stiffness: Spanned<f64>,
     pub damping: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct Expect {
+    pub integrator: Spanned<String>,
+    pub versus: Option<Spanned<String>>,
+    pub dt: Option<Spanned<f64>>,
+    pub at: Option<Spanned<f64>>,
+    pub steps: Option<Spanned<i64>>,
+    pub quantity: Spanned<super::Quantity>,
+    pub value: Option<Spanned<ExpectValue>>,
+    pub tolerance: Option<Spanned<f64>>,
+    pub below: Option<Spanned<f64>>,
+    pub above: Option<Spanned<f64>>,
+}
+
+/// A number, or a yes / no for `overflowed`.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum ExpectValue {
+    Flag(bool),
+    Number(f64),
 }

@@ -6,7 +6,11 @@ use toml::Spanned;
 
 use super::schema::{self, LessonFile};
 use super::source::Source;
-use super::{BodyDef, ExactFit, ExactKind, Lesson, LessonError, MAX_BODIES, SpringDef, View};
+use super::{
+    BodyDef, Bound, ExactFit, ExactKind, Expectation, Lesson, LessonError, MAX_BODIES, Quantity,
+    SpringDef, View,
+};
+use crate::core::{Integrator, VerletStart};
 
 /// The body names, each with its index in the lesson's bodies.
 type Index = HashMap<String, usize>;
@@ -41,6 +45,11 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
         &springs,
         sim.drag,
     )?;
+    let expectations = file
+        .expect
+        .iter()
+        .map(|e| expectation(&src, e, &sim, exact.is_some()))
+        .collect::<Result<_, _>>()?;
     let meta = file.lesson;
     Ok(Lesson {
         id: meta.id.into_inner(),
@@ -57,6 +66,7 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
         exact,
         bodies,
         springs,
+        expectations,
     })
 }
 
@@ -369,6 +379,136 @@ fn exact(
         })
 }
 
+/// A method by its contract name: `euler`, `euler-cromer` or `verlet`.
+pub fn method_named(name: &str) -> Option<Integrator> {
+    Integrator::all(VerletStart::Taylor)
+        .into_iter()
+        .find(|i| i.name() == name)
+}
+
+/// One `[[expect]]`: known methods, a dt > 0, one of `at` and `steps`, a bound that fits the
+/// quantity, and what the quantity needs (an exact solution, a second method).
+fn expectation(
+    src: &Source,
+    spanned: &Spanned<schema::Expect>,
+    sim: &Sim,
+    has_exact: bool,
+) -> Result<Expectation, LessonError> {
+    use schema::ExpectValue;
+    let e = spanned.get_ref();
+    let fail = |message: String| src.at(spanned, format!("expectation: {message}"));
+    let method = |name: &Spanned<String>| {
+        method_named(name.get_ref()).ok_or_else(|| {
+            src.at(
+                name,
+                format!(
+                    "expectation: integrator {:?} must be euler, euler-cromer, verlet or all",
+                    name.get_ref()
+                ),
+            )
+        })
+    };
+    let integrators = match e.integrator.get_ref().as_str() {
+        "all" => Integrator::all(VerletStart::Taylor).to_vec(),
+        _ => vec![method(&e.integrator)?],
+    };
+    let quantity = *e.quantity.get_ref();
+    let versus = e.versus.as_ref().map(method).transpose()?;
+    if (quantity == Quantity::Distance) != versus.is_some() {
+        return Err(fail(
+            "`versus` (a second method) goes with quantity \"distance\" and only with it".into(),
+        ));
+    }
+    if quantity == Quantity::PositionError && !has_exact {
+        return Err(fail(
+            "position_error needs a lesson with an exact solution".into(),
+        ));
+    }
+    let dt = match &e.dt {
+        Some(dt) => src.positive(dt, "expectation: dt")?,
+        None => sim.dt,
+    };
+    let steps = match (&e.at, &e.steps) {
+        (Some(_), Some(steps)) => {
+            return Err(src.at(steps, "expectation: give `at` or `steps`, not both"));
+        }
+        (Some(at), None) => {
+            let at = src.number(at, "expectation: at", ">= 0", |x| x >= 0.0)?;
+            crate::run::steps_for(at, dt).map_err(|why| fail(why.to_string()))?
+        }
+        (None, Some(steps)) => u64::try_from(*steps.get_ref())
+            .ok()
+            .filter(|&n| n <= crate::run::MAX_STEPS)
+            .ok_or_else(|| src.at(steps, "expectation: steps must be between 0 and 1e12"))?,
+        (None, None) => {
+            crate::run::steps_for(sim.duration, dt).map_err(|why| fail(why.to_string()))?
+        }
+    };
+    let positive = |x: &Option<Spanned<f64>>, what: &str| {
+        x.as_ref()
+            .map(|x| {
+                src.number(
+                    x,
+                    &format!("expectation: {what}"),
+                    "(finite)",
+                    f64::is_finite,
+                )
+            })
+            .transpose()
+    };
+    let (tolerance, above, below) = (
+        positive(&e.tolerance, "tolerance")?,
+        positive(&e.above, "above")?,
+        positive(&e.below, "below")?,
+    );
+    let bound = match (&e.value, tolerance, above, below) {
+        (Some(v), tolerance, None, None) => match v.get_ref() {
+            ExpectValue::Flag(flag) if quantity == Quantity::Overflowed && tolerance.is_none() => {
+                Bound::Is(*flag)
+            }
+            ExpectValue::Number(value) if quantity != Quantity::Overflowed && value.is_finite() => {
+                Bound::Near {
+                    value: *value,
+                    tolerance: tolerance.filter(|t| *t >= 0.0).ok_or_else(|| {
+                        fail("a `value` needs a `tolerance` >= 0 (relative)".into())
+                    })?,
+                }
+            }
+            _ if quantity == Quantity::Overflowed => {
+                return Err(src.at(v, "expectation: overflowed takes value = true or false"));
+            }
+            _ => return Err(src.at(v, "expectation: value must be a finite number")),
+        },
+        (None, None, above, below)
+            if quantity != Quantity::Overflowed && (above.is_some() || below.is_some()) =>
+        {
+            Bound::Between { above, below }
+        }
+        _ => {
+            return Err(fail(format!(
+                "{} needs {}",
+                quantity.name(),
+                if quantity == Quantity::Overflowed {
+                    "value = true or false"
+                } else {
+                    "value and tolerance, or below and/or above"
+                }
+            )));
+        }
+    };
+    // The claim is named by its quantity, where the reader's eye goes.
+    let span = src.at(&e.quantity, "");
+    Ok(Expectation {
+        integrators,
+        versus,
+        dt,
+        steps,
+        quantity,
+        bound,
+        location: span.location.unwrap_or((0, 0)),
+    })
+}
+
 fn check_name(src: &Source, name: &Spanned<String>) -> Result<(), LessonError> {
     let n = name.get_ref();
     if n.trim().is_empty() || n.chars().any(char::is_control) {
@@ -535,6 +675,49 @@ position = [1, 0]
         let ends: Vec<_> = l.springs.iter().map(|s| (s.a, s.b)).collect();
         assert_eq!(ends, [(0, 2), (2, 3), (3, 4), (4, 1)]);
         assert!(l.springs.iter().all(|s| s.rest_length == 0.25));
+    }
+
+    #[test]
+    fn expectations_are_validated_where_they_stand() {
+        let claim = |body: &str| format!("{VALID}[[expect]]\n{body}");
+        let l = lesson(
+            &claim("integrator = \"all\"\nquantity = \"energy_error\"\nbelow = 0.1\n"),
+            "t",
+        )
+        .unwrap();
+        assert_eq!(l.expectations[0].integrators.len(), 3);
+        assert_eq!(l.expectations[0].steps, 100);
+        assert_eq!(l.expectations[0].location, (19, 12));
+        assert_eq!(
+            error(&claim(
+                "integrator = \"rk4\"\nquantity = \"energy_error\"\nbelow = 0.1\n"
+            )),
+            "t.toml:18:14: expectation: integrator \"rk4\" must be euler, euler-cromer, verlet or all"
+        );
+        assert!(
+            error(&claim(
+                "integrator = \"euler\"\nquantity = \"energy_error\"\nvalue = 1.0\n"
+            ))
+            .contains("a `value` needs a `tolerance`")
+        );
+        assert!(
+            error(&claim(
+                "integrator = \"euler\"\nquantity = \"distance\"\nbelow = 1.0\n"
+            ))
+            .contains("`versus`")
+        );
+        assert!(
+            error(&claim(
+                "integrator = \"euler\"\nquantity = \"position_error\"\nbelow = 1.0\n"
+            ))
+            .contains("exact solution")
+        );
+        assert!(
+            error(&claim(
+                "integrator = \"euler\"\nquantity = \"overflowed\"\nvalue = 1.0\n"
+            ))
+            .contains("true or false")
+        );
     }
 
     #[test]

@@ -1,0 +1,145 @@
+//! A lesson's `[[expect]]` claims, measured with the code `run`, `report` and `stability` use.
+
+use std::fmt;
+
+use crate::core::{EnergyTrace, Integrator};
+use crate::lesson::{Expectation, Lesson, Quantity};
+use crate::linear::Equilibrium;
+use crate::run::Run;
+use crate::scene::Scene;
+use crate::stability::{Criterion, limits};
+use crate::with_dimension;
+
+/// An expectation that did not hold, for one of its methods.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Failure {
+    pub origin: String,
+    pub expectation: Expectation,
+    pub integrator: Integrator,
+    /// What was measured, or why nothing could be.
+    pub measured: Result<f64, String>,
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let e = &self.expectation;
+        let (line, column) = e.location;
+        let versus = e
+            .versus
+            .map_or(String::new(), |v| format!(" from {}", v.name()));
+        write!(
+            f,
+            "{}:{line}:{column}: expectation failed: {} {}{versus} after {} steps at dt = {} s: ",
+            self.origin,
+            self.integrator.name(),
+            e.quantity.name(),
+            e.steps,
+            e.dt
+        )?;
+        match &self.measured {
+            Ok(value) => write!(f, "measured {value:e}, expected {}", e.bound),
+            Err(why) => write!(f, "{why}, expected {}", e.bound),
+        }
+    }
+}
+
+/// Every expectation of `lesson`, each method on its own; the ones that fail.
+pub fn check(lesson: &Lesson) -> Vec<Failure> {
+    lesson
+        .expectations
+        .iter()
+        .flat_map(|e| e.integrators.iter().map(move |&i| (e, i)))
+        .filter_map(|(e, integrator)| {
+            let measured = measure(lesson, e, integrator);
+            let holds = measured.as_ref().is_ok_and(|&value| e.bound.holds(value));
+            (!holds).then(|| Failure {
+                origin: lesson.origin.clone(),
+                expectation: e.clone(),
+                integrator,
+                measured,
+            })
+        })
+        .collect()
+}
+
+/// The quantity of `e` under `integrator`.
+pub fn measure(lesson: &Lesson, e: &Expectation, integrator: Integrator) -> Result<f64, String> {
+    let criterion = Criterion::for_lesson(lesson);
+    match e.quantity {
+        Quantity::StableDt => limits(lesson, &[integrator], criterion)[0]
+            .max_stable_dt
+            .ok_or_else(|| {
+                "no largest stable dt (bounded at every dt tried, or no equilibrium)".into()
+            }),
+        Quantity::TheoryDt => with_dimension!(lesson.dimensions, D => {
+            let scene = lesson.scene::<D>();
+            let theory = Equilibrium::of(&scene)
+                .map(|eq| eq.theory(&scene, integrator, lesson.dt))
+                .ok_or("no static equilibrium to linearise about")?;
+            theory.dt().ok_or_else(|| theory.explain())
+        }),
+        _ => {
+            with_dimension!(lesson.dimensions, D => run_measure(lesson.scene::<D>(), e, integrator))
+        }
+    }
+}
+
+/// The quantities a run measures.
+fn run_measure<const D: usize>(
+    scene: Scene<D>,
+    e: &Expectation,
+    integrator: Integrator,
+) -> Result<f64, String> {
+    let methods: Vec<Integrator> = [integrator].into_iter().chain(e.versus).collect();
+    let mut run = Run::new(scene, &methods, e.dt);
+    let initial = run.energy(&run.lanes[0]);
+    let mut trace = EnergyTrace::new(initial, run.scene.energy_scale(), 2);
+    let mut distance = 0.0_f64;
+    for _ in 0..e.steps {
+        run.step();
+        if !run.lanes[0].is_running() {
+            break;
+        }
+        trace.push(run.energy(&run.lanes[0]));
+        if let [lane, other] = &run.lanes[..] {
+            if !other.is_running() {
+                return Err(format!("{} overflowed", other.integrator.name()));
+            }
+            let apart = lane
+                .state
+                .position
+                .iter()
+                .zip(&other.state.position)
+                .map(|(a, b)| (a - b).norm())
+                .fold(0.0, f64::max);
+            distance = distance.max(apart);
+        }
+    }
+    let lane = &run.lanes[0];
+    if e.quantity == Quantity::Overflowed {
+        return Ok(if lane.is_running() { 0.0 } else { 1.0 });
+    }
+    if let Some(step) = lane.diverged_at {
+        return Err(format!("overflowed at t = {} s", run.time(step)));
+    }
+    let end = run.energy(lane);
+    Ok(match e.quantity {
+        Quantity::EnergyRatio => end.total() / initial.total(),
+        Quantity::EnergyError => trace.worst_error(),
+        Quantity::KineticEnergy => end.kinetic,
+        Quantity::Distance => distance,
+        Quantity::PositionError => {
+            let exact = run.scene.exact.as_ref().ok_or("no exact solution")?;
+            let t = run.time(lane.state.step);
+            lane.state
+                .position
+                .iter()
+                .enumerate()
+                .map(|(b, r)| (r - exact.state(b, t).0).norm())
+                .fold(0.0, f64::max)
+        }
+        Quantity::Overflowed | Quantity::TheoryDt | Quantity::StableDt => {
+            unreachable!("measured above")
+        }
+    })
+}
