@@ -27,13 +27,18 @@ pub struct Row {
     pub steps: u64,
     /// The fastest of several timed runs, without energy bookkeeping.
     pub seconds: f64,
+    /// The median of the same runs.
+    pub median_seconds: f64,
+    /// How many runs were timed (after one warm-up).
+    pub timed_runs: u32,
     pub ns_per_step: f64,
-    /// Largest distance of a body from the reference at the end; `None` once diverged.
+    /// Largest distance of a body from the reference at the end; `None` once overflowed.
     pub position_error: Option<f64>,
-    /// max over the run of |E − E₀| / |E₀|, E = total + dissipated; `None` once diverged.
+    /// max over the run of |E − E₀| / |E₀|, E = total + dissipated; `None` once overflowed.
     pub energy_error: Option<f64>,
-    /// The state stopped being finite, or the energy error passed 1.
-    pub diverged: bool,
+    /// The state overflowed (see [`DIVERGED_BEYOND`](crate::core::DIVERGED_BEYOND)) and the run
+    /// stopped. A large but bounded energy error is just a large error.
+    pub overflowed: bool,
 }
 
 /// What the position error is measured against.
@@ -62,8 +67,14 @@ impl std::fmt::Display for Reference {
 pub struct Order {
     pub lesson: String,
     pub integrator: Integrator,
-    /// Least-squares slope of log(position error) against log(dt) over the rows that did not diverge.
+    /// Least-squares slope of log(position error) against log(dt) over the asymptotic rows: the
+    /// finest consecutive pairs whose pairwise orders agree to ±0.1 (at least two pairs);
+    /// `None` when none do (not yet asymptotic) or when there is nothing to fit.
     pub order: Option<f64>,
+    /// The order between each pair of consecutive rows, coarsest pair first.
+    pub pairwise: Vec<f64>,
+    /// The largest stable dt of linear theory (see [`linear`](crate::linear); 0: never stable),
+    /// as `ruch stability` prints it; `None` without an equilibrium.
     pub max_stable_dt: Option<f64>,
     /// Every stable row's error is at roundoff level (Verlet on free fall): no order to fit.
     #[serde(skip)]
@@ -106,6 +117,16 @@ pub fn observed_order(points: &[(f64, f64)]) -> Option<f64> {
     Some(sxy / sxx)
 }
 
+/// Where the asymptotic range starts: the first of the finest consecutive pairwise orders that all
+/// lie within ±0.1 of their mean, if at least two do.
+pub fn asymptotic_pairs(pairwise: &[f64]) -> Option<usize> {
+    let agree = |run: &[f64]| {
+        let mean = run.iter().sum::<f64>() / run.len() as f64;
+        run.iter().all(|p| (p - mean).abs() <= 0.1)
+    };
+    (0..pairwise.len().saturating_sub(1)).find(|&first| agree(&pairwise[first..]))
+}
+
 /// The methods that have rows, in the order their rows come.
 fn methods(rows: &[Row]) -> Vec<Integrator> {
     let mut methods: Vec<Integrator> = rows.iter().map(|r| r.integrator).collect();
@@ -114,25 +135,36 @@ fn methods(rows: &[Row]) -> Vec<Integrator> {
 }
 
 /// Orders and stable limits of each integrator that has rows.
-pub fn orders(lesson: &str, rows: &[Row]) -> Vec<Order> {
+pub fn orders(
+    lesson: &str,
+    rows: &[Row],
+    theory: impl Fn(Integrator) -> Option<f64>,
+) -> Vec<Order> {
     methods(rows)
         .into_iter()
         .map(|integrator| {
             let stable: Vec<&Row> = rows
                 .iter()
-                .filter(|r| r.integrator == integrator && !r.diverged)
+                .filter(|r| r.integrator == integrator && !r.overflowed)
                 .collect();
             // Errors at roundoff level (Verlet on free fall) say nothing about the order.
-            let points: Vec<(f64, f64)> = stable
+            let mut points: Vec<(f64, f64)> = stable
                 .iter()
                 .filter_map(|r| Some((r.dt, r.position_error?)))
                 .filter(|(_, e)| *e > ROUNDOFF)
                 .collect();
+            points.sort_by(|a, b| b.0.total_cmp(&a.0));
+            let pairwise: Vec<f64> = points
+                .windows(2)
+                .map(|w| (w[0].1 / w[1].1).ln() / (w[0].0 / w[1].0).ln())
+                .collect();
             Order {
                 lesson: lesson.to_owned(),
                 integrator,
-                order: observed_order(&points),
-                max_stable_dt: stable.iter().map(|r| r.dt).reduce(f64::max),
+                order: asymptotic_pairs(&pairwise)
+                    .and_then(|first| observed_order(&points[first..])),
+                pairwise,
+                max_stable_dt: theory(integrator),
                 exact_to_roundoff: !stable.is_empty()
                     && stable
                         .iter()
@@ -143,7 +175,7 @@ pub fn orders(lesson: &str, rows: &[Row]) -> Vec<Order> {
 }
 
 /// "for energy error ≤ 1e-3 over 20 s, Verlet needs 0.8 ms, Euler-Cromer 2.9 ms, Euler: not
-/// reached before it diverged" — computed from the rows, fastest first.
+/// reached before it overflowed" — computed from the rows, fastest first.
 pub fn verdict(duration: f64, rows: &[Row]) -> String {
     let mut reached = Vec::new();
     let mut missed = Vec::new();
@@ -152,26 +184,26 @@ pub fn verdict(duration: f64, rows: &[Row]) -> String {
         let own: Vec<&Row> = rows.iter().filter(|r| r.integrator == integrator).collect();
         let best = own
             .iter()
-            .filter(|r| !r.diverged && r.energy_error.is_some_and(|e| e <= VERDICT_ENERGY_ERROR))
+            .filter(|r| !r.overflowed && r.energy_error.is_some_and(|e| e <= VERDICT_ENERGY_ERROR))
             .map(|r| r.seconds)
             .reduce(f64::min);
         let finest = own.iter().map(|r| r.dt).fold(f64::INFINITY, f64::min);
-        let first_diverged = own
+        let first_overflowed = own
             .iter()
-            .filter(|r| r.diverged)
+            .filter(|r| r.overflowed)
             .map(|r| r.dt)
             .reduce(f64::min);
-        match (best, first_diverged) {
+        match (best, first_overflowed) {
             (Some(seconds), _) => reached.push((
                 seconds,
                 format!("{label} needs {}", units::duration(seconds)),
             )),
             (None, Some(dt)) if dt == finest => missed.push(format!(
-                "{label}: diverged at every dt down to {} s",
+                "{label}: overflowed at every dt down to {} s",
                 units::number(finest)
             )),
             (None, Some(dt)) => missed.push(format!(
-                "{label}: not reached down to dt = {} s, diverged from dt = {} s",
+                "{label}: not reached down to dt = {} s, overflowed from dt = {} s",
                 units::number(finest),
                 units::number(dt)
             )),
@@ -204,12 +236,19 @@ mod tests {
         assert_eq!(observed_order(&points[..1]), None);
     }
 
+    #[test]
+    fn orders_are_fitted_over_the_asymptotic_pairs_only() {
+        assert_eq!(asymptotic_pairs(&[0.3, 1.5, 1.95, 2.0, 2.02]), Some(2));
+        assert_eq!(asymptotic_pairs(&[0.1, 0.6, 1.2]), None);
+        assert_eq!(asymptotic_pairs(&[1.0]), None);
+    }
+
     fn row(
         integrator: Integrator,
         dt: f64,
         seconds: f64,
         energy_error: f64,
-        diverged: bool,
+        overflowed: bool,
     ) -> Row {
         Row {
             lesson: "l".into(),
@@ -217,10 +256,12 @@ mod tests {
             dt,
             steps: 1,
             seconds,
+            median_seconds: seconds,
+            timed_runs: 3,
             ns_per_step: 1.0,
             position_error: Some(dt),
             energy_error: Some(energy_error),
-            diverged,
+            overflowed,
         }
     }
 
@@ -236,10 +277,10 @@ mod tests {
         assert_eq!(
             verdict(20.0, &rows),
             "for energy error ≤ 1e-3 over 20 s, Verlet needs 800 µs, Euler-Cromer needs 2.9 ms, \
-             Euler: not reached down to dt = 0.05 s, diverged from dt = 0.1 s"
+             Euler: not reached down to dt = 0.05 s, overflowed from dt = 0.1 s"
         );
-        let orders = orders("l", &rows);
-        assert_eq!(orders[2].max_stable_dt, Some(0.2));
-        assert_eq!(orders[0].max_stable_dt, Some(0.05));
+        let orders = orders("l", &rows, |i| (i == Integrator::Euler).then_some(0.0));
+        assert_eq!(orders[2].max_stable_dt, None);
+        assert_eq!(orders[0].max_stable_dt, Some(0.0));
     }
 }

@@ -217,9 +217,9 @@ fn a_diverged_run_says_so_and_exits_3() {
     ]);
     assert_eq!(o.status.code(), Some(3));
     let err = stderr(&o);
-    assert!(err.contains("euler diverged at t = "), "{err}");
+    assert!(err.contains("euler overflowed at t = "), "{err}");
     assert!(
-        !err.contains("verlet diverged") && !err.contains("euler-cromer diverged"),
+        !err.contains("verlet overflowed") && !err.contains("euler-cromer overflowed"),
         "{err}"
     );
     let out = stdout(&o);

@@ -48,13 +48,21 @@ fn oscillator_orders_and_energy_bound() {
     let bound = (2.0 * top.dt).powi(2) / 4.0;
     let e = top.energy_error.unwrap();
     assert!(e <= bound && e > 0.99 * bound, "{e} vs {bound}");
-    // Euler's energy doubles at the lesson's dt: the sweep stops there.
+    // Euler's energy grows at every dt but stays representable: a large error, no overflow, and
+    // the stability column (linear theory) says never stable.
     let euler: Vec<_> = r
         .rows
         .iter()
         .filter(|row| row.integrator.name() == "euler")
         .collect();
-    assert!(euler[0].diverged && euler[1..].iter().all(|row| !row.diverged));
+    assert!(euler.iter().all(|row| !row.overflowed));
+    let orders = |name: &str| {
+        r.orders
+            .iter()
+            .find(|o| o.integrator.name() == name)
+            .unwrap()
+    };
+    assert_eq!(orders("euler").max_stable_dt, Some(0.0));
     assert!(
         r.verdict
             .starts_with("for energy error ≤ 1e-3 over 20 s, Verlet needs"),
@@ -85,7 +93,7 @@ fn the_chain_is_measured_against_a_fine_verlet_run() {
         .map(|row| row.dt)
         .fold(f64::INFINITY, f64::min);
     assert_eq!(r.reference, Reference::Verlet { dt: finest / 64.0 });
-    // Damped explicit Euler is stable only for dt ≤ c/k = 0.5 ms on the chain's fast modes.
+    // The rope's least damped mode (ζ ≈ 1e-6) leaves explicit Euler stable only below 6e-8 s.
     let euler = r
         .orders
         .iter()
@@ -101,7 +109,8 @@ fn the_chain_is_measured_against_a_fine_verlet_run() {
         .iter()
         .find(|o| o.integrator.name() == "verlet")
         .unwrap();
-    assert_eq!(verlet.max_stable_dt, Some(0.005));
+    // Linear theory about the hanging rope: 15.4 ms.
+    assert!((verlet.max_stable_dt.unwrap() / 0.015372 - 1.0).abs() < 1e-4);
     assert!(
         (verlet.order.unwrap() - 2.0).abs() < 0.15,
         "{:?}",
@@ -118,7 +127,9 @@ fn csv_and_json_carry_the_rows_exactly() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next(),
-        Some("lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,diverged")
+        Some(
+            "lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,overflowed,median_seconds,timed_runs"
+        )
     );
     assert_eq!(lines.count(), reports[0].rows.len());
     let mut json = Vec::new();
@@ -135,7 +146,7 @@ fn csv_and_json_carry_the_rows_exactly() {
     assert_eq!(keys(row), expected);
     assert_eq!(
         keys(&doc["orders"][0]),
-        ["integrator", "lesson", "max_stable_dt", "order"]
+        ["integrator", "lesson", "max_stable_dt", "order", "pairwise"]
     );
     assert_eq!(doc["verdicts"].as_array().unwrap().len(), 1);
     assert_eq!(doc["references"][0]["against"], "exact");

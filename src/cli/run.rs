@@ -53,7 +53,7 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
             .iter()
             .filter_map(|lane| {
                 lane.diverged_at.map(|step| {
-                    format!("{} diverged at t = {} (step {step})", lane.integrator.name(), run.time(step))
+                    format!("{} overflowed at t = {} (step {step})", lane.integrator.name(), run.time(step))
                 })
             })
             .collect::<Vec<_>>()

@@ -8,8 +8,7 @@ use super::{LessonReport, Row};
 use crate::units::{duration, number};
 
 /// The exact CSV header of the report's rows.
-pub const CSV_HEADER: &str =
-    "lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,diverged";
+pub const CSV_HEADER: &str = "lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,overflowed,median_seconds,timed_runs";
 
 fn optional(x: Option<f64>) -> String {
     x.map_or_else(|| "—".into(), number)
@@ -22,48 +21,57 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
         writeln!(
             out,
             "{} s simulated; position error at the end against {}; energy error = max |E − E₀|/|E₀| of \
-             total + dissipated; time = fastest of several runs without energy bookkeeping.\n",
+             total + dissipated; time = minimum and median of the timed runs (after one warm-up, at least \
+             three, at least 0.2 s in all) without energy bookkeeping.\n",
             number(report.duration),
             report.reference
         )?;
         writeln!(
             out,
-            "| integrator | dt (s) | steps | time | ns/step | position error | energy error | |"
+            "| integrator | dt (s) | steps | time (min) | median | runs | ns/step | position error | energy error | |"
         )?;
         writeln!(
             out,
-            "| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- |"
+            "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |"
         )?;
         for row in &report.rows {
             writeln!(
                 out,
-                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 row.integrator.name(),
                 number(row.dt),
                 row.steps,
                 duration(row.seconds),
+                duration(row.median_seconds),
+                row.timed_runs,
                 number(row.ns_per_step),
                 optional(row.position_error),
                 optional(row.energy_error),
-                if row.diverged { "diverged" } else { "" }
+                if row.overflowed { "overflowed" } else { "" }
             )?;
         }
         writeln!(
             out,
-            "\n| integrator | observed order | largest stable dt (s) |"
+            "\n| integrator | observed order | pairwise orders, coarse to fine | largest stable dt (s), linear theory |"
         )?;
-        writeln!(out, "| --- | ---: | ---: |")?;
+        writeln!(out, "| --- | ---: | --- | ---: |")?;
         for order in &report.orders {
             let fitted = match order.order {
                 Some(p) => format!("{p:.2}"),
                 None if order.exact_to_roundoff => "exact to roundoff".into(),
-                None => "—".into(),
+                None if order.pairwise.is_empty() => "—".into(),
+                None => "not yet asymptotic".into(),
             };
+            let pairwise: Vec<String> = order.pairwise.iter().map(|p| format!("{p:.2}")).collect();
             writeln!(
                 out,
-                "| {} | {fitted} | {} |",
+                "| {} | {fitted} | {} | {} |",
                 order.integrator.name(),
-                optional(order.max_stable_dt)
+                pairwise.join(" "),
+                match order.max_stable_dt {
+                    Some(0.0) => "never stable".into(),
+                    dt => optional(dt),
+                }
             )?;
         }
         writeln!(out, "\n**Verdict:** {}.\n", report.verdict)?;
@@ -110,7 +118,7 @@ pub fn csv(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
     {
         writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{}",
             row.lesson,
             row.integrator.name(),
             row.dt,
@@ -119,7 +127,9 @@ pub fn csv(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
             row.ns_per_step,
             csv_number(row.position_error),
             csv_number(row.energy_error),
-            row.diverged
+            row.overflowed,
+            row.median_seconds,
+            row.timed_runs
         )?;
     }
     Ok(())

@@ -42,7 +42,7 @@ enum Axes {
 fn point(axes: Axes, row: &Row) -> Option<(f64, f64)> {
     let error = row
         .position_error
-        .filter(|e| *e > ROUNDOFF && !row.diverged)?;
+        .filter(|e| *e > ROUNDOFF && !row.overflowed)?;
     Some(match axes {
         Axes::WorkPrecision => (error, row.seconds),
         Axes::Convergence => (row.dt, error),

@@ -163,15 +163,15 @@ fn sweep_in<const D: usize>(
 
     let mut rows = Vec::new();
     for integrator in integrators {
-        // Finest first; coarser steps only until the method diverges.
+        // Finest first; coarser steps only until the method overflows.
         for k in (0..SWEEP_ROWS).rev() {
             let dt = top / f64::powi(2.0, k as i32);
             let steps = base_steps << k;
             let row = measure(&scene, integrator, dt, steps, &target, &lesson.id, timing);
-            let diverged = row.diverged;
+            let overflowed = row.overflowed;
             rows.push(row);
             tick(progress)?;
-            if diverged {
+            if overflowed {
                 for _ in 0..k {
                     tick(progress)?;
                 }
@@ -180,13 +180,19 @@ fn sweep_in<const D: usize>(
         }
     }
     let rank = |r: &Row| integrators.iter().position(|&i| i == r.integrator);
+    // The stability column is linear theory, the same numbers `ruch stability` prints.
+    let equilibrium = crate::linear::Equilibrium::of(&scene);
     rows.sort_by(|a, b| rank(a).cmp(&rank(b)).then(b.dt.total_cmp(&a.dt)));
     Ok(LessonReport {
         lesson: lesson.id.clone(),
         title: lesson.title.clone(),
         duration: base_steps as f64 * top,
         reference,
-        orders: orders(&lesson.id, &rows),
+        orders: orders(&lesson.id, &rows, |integrator| {
+            equilibrium
+                .as_ref()
+                .and_then(|e| e.theory(&scene, integrator, lesson.dt).dt())
+        }),
         verdict: verdict(base_steps as f64 * top, &rows),
         rows,
         roundoff: Vec::new(),
@@ -214,20 +220,15 @@ fn measure<const D: usize>(
     let mut run = new_run(true);
     let energy = |run: &Run<D>| -> EnergySample { run.energy(&run.lanes[0]) };
     let mut trace = EnergyTrace::new(energy(&run), scene.energy_scale(), 2);
-    let mut diverged = false;
     for _ in 0..steps {
         run.step();
         if !run.lanes[0].is_running() {
-            diverged = true;
             break;
         }
         trace.push(energy(&run));
-        if trace.worst_error() > 1.0 {
-            diverged = true;
-            break;
-        }
     }
-    let position_error = (!diverged).then(|| {
+    let overflowed = !run.lanes[0].is_running();
+    let position_error = (!overflowed).then(|| {
         run.lanes[0]
             .state
             .position
@@ -236,22 +237,32 @@ fn measure<const D: usize>(
             .map(|(r, t)| (r - t).norm())
             .fold(0.0, f64::max)
     });
-    let seconds = fastest_run(|| new_run(false), steps, timing);
+    let times = timed_runs(|| new_run(false), steps, timing);
     Row {
         lesson: lesson.to_owned(),
         integrator,
         dt,
         steps,
-        seconds,
-        ns_per_step: seconds * 1e9 / steps as f64,
+        seconds: times.minimum,
+        median_seconds: times.median,
+        timed_runs: times.runs,
+        ns_per_step: times.minimum * 1e9 / steps as f64,
         position_error,
-        energy_error: (!diverged).then(|| trace.worst_error()),
-        diverged,
+        energy_error: (!overflowed).then(|| trace.worst_error()),
+        overflowed,
     }
 }
 
-/// One warm-up, then the minimum over runs totalling at least `timing.min_seconds`.
-fn fastest_run<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing: Timing) -> f64 {
+/// How a row's time was obtained.
+struct Times {
+    minimum: f64,
+    median: f64,
+    runs: u32,
+}
+
+/// One warm-up, then runs totalling at least `timing.min_seconds` (three at least): their minimum
+/// and median.
+fn timed_runs<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing: Timing) -> Times {
     let time_one = || {
         let mut run = new_run();
         let start = Instant::now();
@@ -262,14 +273,24 @@ fn fastest_run<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing:
         start.elapsed().as_secs_f64()
     };
     time_one();
-    let (mut best, mut spent, mut runs) = (f64::INFINITY, 0.0, 0);
-    while spent < timing.min_seconds || runs < MIN_TIMED_RUNS {
+    let (mut times, mut spent) = (Vec::new(), 0.0);
+    while spent < timing.min_seconds || times.len() < MIN_TIMED_RUNS as usize {
         let t = time_one();
-        best = best.min(t);
+        times.push(t);
         spent += t;
-        runs += 1;
     }
-    best
+    times.sort_by(f64::total_cmp);
+    let middle = times.len() / 2;
+    let median = if times.len() % 2 == 1 {
+        times[middle]
+    } else {
+        (times[middle - 1] + times[middle]) / 2.0
+    };
+    Times {
+        minimum: times[0],
+        median,
+        runs: times.len() as u32,
+    }
 }
 
 /// Verlet at dt = 1e-3 … 1e-7 s over 1 s, with and without compensated sums, against the exact

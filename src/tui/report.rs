@@ -84,7 +84,7 @@ fn series(report: &LessonReport) -> Vec<(Integrator, Vec<(f64, f64)>)> {
             let points = report
                 .rows
                 .iter()
-                .filter(|r| r.integrator == order.integrator && !r.diverged)
+                .filter(|r| r.integrator == order.integrator && !r.overflowed)
                 .filter_map(|r| {
                     Some((
                         r.position_error.filter(|e| *e > report::ROUNDOFF)?.log10(),

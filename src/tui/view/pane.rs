@@ -52,7 +52,7 @@ impl Widget for &Pane<'_> {
         match self.app.sim.diverged_at(self.lane) {
             Some(step) => {
                 let text = format!(
-                    "diverged at t = {} s",
+                    "overflowed at t = {} s",
                     short(self.app.sim.dt() * step as f64)
                 );
                 let [_, middle, _] = Layout::vertical([
@@ -265,7 +265,7 @@ impl Pane<'_> {
         let lines = match diverged {
             Some(step) => vec![
                 Line::from(format!(
-                    "diverged at t = {} s",
+                    "overflowed at t = {} s",
                     short(self.app.sim.dt() * step as f64)
                 ))
                 .red()
