@@ -56,11 +56,15 @@ pub enum Command {
     Record(RecordArgs),
     /// List the built-in lessons: id, title and summary.
     Lessons,
-    /// Validate lesson files, one line per file; exit 1 if any is invalid.
+    /// Validate lesson files and check their `[[expect]]` claims, one line per file; exit 1 if
+    /// any is invalid or any claim fails.
     Check {
         /// Lesson files (or built-in ids) to check.
         #[arg(required = true, value_name = "FILE")]
         files: Vec<String>,
+        /// Validate only: skip the `[[expect]]` claims.
+        #[arg(long)]
+        no_expect: bool,
     },
     /// Run a lesson without a screen and print its trajectory and energy to stdout.
     #[command(allow_negative_numbers = true)]
@@ -403,10 +407,10 @@ impl Error {
     }
 }
 
-/// "euler diverged at t = 52.26 (step 1045)": t to 10 digits for people, exact in the output.
+/// "euler overflowed at t = 52.26 (step 1045)": t to 10 digits for people, exact in the output.
 fn divergence(integrator: Integrator, step: u64, t: f64) -> String {
     format!(
-        "{} diverged at t = {} (step {step})",
+        "{} overflowed at t = {} (step {step})",
         integrator.name(),
         crate::units::precise(t)
     )
@@ -479,7 +483,7 @@ pub fn warn(message: &str) {
 pub fn execute(command: Command, out: &mut impl io::Write) -> Result<(), Error> {
     match command {
         Command::Lessons => check::list(out),
-        Command::Check { files } => check::check(&files, out),
+        Command::Check { files, no_expect } => check::check(&files, !no_expect, out),
         Command::Tui(args) => screen::tui(&args),
         Command::Snapshot(args) => screen::snapshot(&args, out),
         Command::Record(args) => record::record(&args, out),

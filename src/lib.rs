@@ -8,9 +8,11 @@
 pub mod bench;
 pub mod cli;
 pub mod core;
+pub mod expect;
 pub mod export;
 pub mod extent;
 pub mod lesson;
+pub mod linear;
 pub mod report;
 pub mod run;
 pub mod scene;

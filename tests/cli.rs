@@ -217,9 +217,9 @@ fn a_diverged_run_says_so_and_exits_3() {
     ]);
     assert_eq!(o.status.code(), Some(3));
     let err = stderr(&o);
-    assert!(err.contains("euler diverged at t = "), "{err}");
+    assert!(err.contains("euler overflowed at t = "), "{err}");
     assert!(
-        !err.contains("verlet diverged") && !err.contains("euler-cromer diverged"),
+        !err.contains("verlet overflowed") && !err.contains("euler-cromer overflowed"),
         "{err}"
     );
     let out = stdout(&o);
@@ -469,7 +469,7 @@ fn stability_finds_the_limits_beside_theory() {
         doc["criterion"]
             .as_str()
             .unwrap()
-            .contains("kinetic energy")
+            .contains("energy of the deviation")
     );
     let results = doc["results"].as_array().unwrap();
     assert_eq!(
@@ -481,12 +481,14 @@ fn stability_finds_the_limits_beside_theory() {
             r["max_stable_dt"].as_f64().unwrap(),
             r["theory_dt"].as_f64().unwrap(),
         );
-        assert!((found / theory - 1.0).abs() < 1e-4, "{r}");
+        // An orbit at 0.9999 of the limit swings its energy by 1/(1 − (ω·dt/2)²) ≈ 5000, near
+        // the criterion's bound of 10⁴.
+        assert!((found / theory - 1.0).abs() < 2e-4, "{r}");
     }
     let text = ruch(&["stability", "free-fall", "--integrator", "verlet"]);
     assert!(
-        stdout(&text).contains("every dt tried"),
-        "a falling body is never unstable"
+        stdout(&text).contains("no static equilibrium"),
+        "a falling body has no equilibrium to be stable about"
     );
     assert_eq!(ruch(&["stability", "nope"]).status.code(), Some(1));
 }
@@ -530,4 +532,39 @@ fn run_compensated_changes_only_verlet() {
         compensated.split_once(',').unwrap().1,
         "the compensated sums round differently"
     );
+}
+
+#[test]
+fn check_evaluates_expectations_and_no_expect_skips_them() {
+    let dir = std::env::temp_dir().join(format!("ruch-expect-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("false-claim.toml");
+    let text = ruch::lesson::BUILTIN
+        .iter()
+        .find(|(id, _)| *id == "oscillator")
+        .unwrap()
+        .1
+        .to_owned()
+        + "\n[[expect]]\nintegrator = \"euler\"\nat = 20.0\nquantity = \"energy_ratio\"\nvalue = 5.0\ntolerance = 0.01\n";
+    std::fs::write(&file, &text).unwrap();
+    let path = file.to_str().unwrap();
+    let o = ruch(&["check", path]);
+    assert_eq!(o.status.code(), Some(1), "{}", stdout(&o));
+    // The false claim's `quantity`, 1-based.
+    let lines: Vec<&str> = text.lines().collect();
+    let quantity = lines
+        .iter()
+        .rposition(|l| l.starts_with("quantity"))
+        .unwrap()
+        + 1;
+    let message = stdout(&o);
+    assert!(
+        message.contains(&format!(
+            "{path}:{quantity}:12: expectation failed: euler energy_ratio"
+        )) && message.contains("measured 5.35")
+            && message.contains("expected 5e0 within 1e-2 relative"),
+        "{message}"
+    );
+    assert!(ruch(&["check", "--no-expect", path]).status.success());
+    std::fs::remove_dir_all(&dir).unwrap();
 }

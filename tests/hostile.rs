@@ -434,7 +434,7 @@ fn an_energy_that_overflows_during_a_run_is_a_divergence() {
         let o = ruch(&["run", &path, "--steps", "10", "--format", format]);
         assert_eq!(o.status.code(), Some(3), "{format}: {}", o.stderr);
         assert!(
-            o.stderr.contains("euler diverged at t = 0.01 (step 1)"),
+            o.stderr.contains("euler overflowed at t = 0.01 (step 1)"),
             "{}",
             o.stderr
         );
@@ -463,7 +463,7 @@ fn divergence_times_are_printed_for_people() {
     assert_eq!(o.status.code(), Some(3));
     let said = o.stderr.trim_end();
     let (t, step) = said
-        .strip_prefix("ruch: euler diverged at t = ")
+        .strip_prefix("ruch: euler overflowed at t = ")
         .and_then(|rest| rest.strip_suffix(')')?.split_once(" (step "))
         .unwrap_or_else(|| panic!("{said}"));
     let step: u64 = step.parse().unwrap();
@@ -581,7 +581,7 @@ fn bench_reports_a_divergence_and_times_nothing_that_did_not_run() {
         assert_eq!(doc["results"], serde_json::json!([]), "{args:?}");
         let diverged = doc["diverged"].as_array().unwrap();
         assert!(!diverged.is_empty() && diverged.iter().all(|d| d["step"].as_u64() < Some(10_000)));
-        assert!(o.stderr.contains("diverged at t = "), "{}", o.stderr);
+        assert!(o.stderr.contains("overflowed at t = "), "{}", o.stderr);
     }
     let o = ruch(&[
         "bench",

@@ -27,14 +27,38 @@ pub(super) fn list(out: &mut impl Write) -> Result<(), Error> {
     Ok(())
 }
 
-pub(super) fn check(files: &[String], out: &mut impl Write) -> Result<(), Error> {
+pub(super) fn check(
+    files: &[String],
+    expectations: bool,
+    out: &mut impl Write,
+) -> Result<(), Error> {
     let mut invalid = 0;
     for file in files {
         match super::find_lesson(file) {
             Ok(l) => {
+                let failures = if expectations {
+                    crate::expect::check(&l)
+                } else {
+                    Vec::new()
+                };
+                for failure in &failures {
+                    writeln!(out, "{failure}")?;
+                }
+                let claims = if expectations {
+                    format!(
+                        ", {}",
+                        count(l.expectations.len(), "expectation", "expectations")
+                    )
+                } else {
+                    String::new()
+                };
+                if !failures.is_empty() {
+                    invalid += 1;
+                    continue;
+                }
                 writeln!(
                     out,
-                    "{}: ok: lesson {:?}, {}-D, {}, {}",
+                    "{}: ok: lesson {:?}, {}-D, {}, {}{claims}",
                     escape_controls(file),
                     l.id,
                     l.dimensions,
@@ -51,7 +75,7 @@ pub(super) fn check(files: &[String], out: &mut impl Write) -> Result<(), Error>
     match invalid {
         0 => Ok(()),
         n => Err(Error::Invalid(format!(
-            "{n} of {} lesson files are invalid",
+            "{n} of {} lesson files are invalid or make claims that do not hold",
             files.len()
         ))),
     }
