@@ -699,6 +699,21 @@ fn a_jumpy_drag_between_steps_is_still_the_mouses_work() {
 }
 
 #[test]
+fn a_builtin_lesson_says_its_live_dt_after_plus() {
+    let mut app = app("oscillator");
+    assert!(app.lesson_text().contains("(now: dt = 0.05 s, ω·dt = 0.1)"));
+    press(&mut app, "+");
+    assert!(app.lesson_text().contains("(now: dt = 0.1 s, ω·dt = 0.2)"));
+    let mut damped = app_for("damped-oscillator", Options::default(), (120, 40));
+    press(&mut damped, "c");
+    assert!(
+        damped.lesson_text().contains("ζ = 1)"),
+        "{}",
+        damped.lesson_text()
+    );
+}
+
+#[test]
 fn lesson_text_says_live_values() {
     let text = common::oscillator_text(1.0, 4.0, 0.2, 1.0, 0.0).replace(
         "summary = \"test\"",
