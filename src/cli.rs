@@ -392,9 +392,9 @@ pub enum Error {
     Diverged(Vec<String>),
     /// Writing the output failed.
     Io(io::Error),
-    /// A signal ended the command (exit 128 + the signal, as a shell reports it): a headless
-    /// run after `step`, its output closed on a whole row, or the app.
-    Interrupted { signal: i32, step: Option<u64> },
+    /// SIGINT or SIGTERM stopped a run after `step` (exit 128 + the signal); its output was
+    /// closed on a whole row.
+    Interrupted { signal: i32, step: u64 },
 }
 
 impl Error {
@@ -422,17 +422,11 @@ impl fmt::Display for Error {
             Self::Invalid(message) => f.write_str(message),
             Self::Diverged(lines) => f.write_str(&lines.join("; ")),
             Self::Io(e) => write!(f, "cannot write the output: {e}"),
-            Self::Interrupted {
-                signal,
-                step: Some(step),
-            } => write!(
+            Self::Interrupted { signal, step } => write!(
                 f,
                 "stopped by {} after step {step}; the output ends on a whole row",
                 interrupt::name(*signal)
             ),
-            Self::Interrupted { signal, step: None } => {
-                write!(f, "stopped by {}", interrupt::name(*signal))
-            }
         }
     }
 }

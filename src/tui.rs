@@ -16,7 +16,7 @@ pub mod view;
 
 use std::io::{self, Stdout};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use ratatui::Terminal;
@@ -99,13 +99,19 @@ fn unicode_width(symbol: &str) -> usize {
 
 /// Puts the terminal back: raw mode off, main screen, no mouse capture, cursor shown.
 fn restore_terminal() {
+    use std::os::fd::AsFd;
     let _ = disable_raw_mode();
-    let _ = execute!(
-        io::stdout(),
-        DisableMouseCapture,
-        LeaveAlternateScreen,
-        ratatui::crossterm::cursor::Show
-    );
+    // Straight to the descriptor, not through std's stdout: the signal thread restores while the
+    // main thread may hold stdout's lock for good.
+    if let Ok(fd) = io::stdout().as_fd().try_clone_to_owned() {
+        let mut tty = std::fs::File::from(fd);
+        let _ = execute!(
+            tty,
+            DisableMouseCapture,
+            LeaveAlternateScreen,
+            ratatui::crossterm::cursor::Show
+        );
+    }
 }
 
 /// Raw mode, the alternate screen and mouse capture.
@@ -114,44 +120,37 @@ fn enter_terminal() -> io::Result<()> {
     execute!(io::stdout(), EnterAlternateScreen, EnableMouseCapture)
 }
 
-/// The signals that end the app (the terminal is restored first, then the process exits with
-/// 128 + the signal, as the shell expects), and the one that suspends it.
+/// The signals that end the app: the terminal is restored first, then the process exits with
+/// 128 + the signal, as the shell expects.
 const ENDING: [i32; 4] = [SIGTERM, SIGINT, SIGHUP, SIGQUIT];
 
-/// Signals that arrived, noted by handlers and taken by the frame loop, which looks at least every
-/// [`SIGNAL_POLL`].
-struct Signals {
-    /// The number of an ending signal, 0 while none came.
-    ending: Arc<AtomicUsize>,
-    suspend: Arc<AtomicBool>,
+/// Takes the ending signals on a thread of their own, which restores the terminal and ends the
+/// process: the frame loop may be stuck inside crossterm, whose poll spins on a terminal that has
+/// gone (a closed tab), and the app must end all the same.
+fn end_on_signals() -> io::Result<()> {
+    let mut signals = signal_hook::iterator::Signals::new(ENDING)?;
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            restore_terminal();
+            std::process::exit(128 + signal);
+        }
+    });
+    Ok(())
 }
 
-impl Signals {
+/// SIGTSTP, noted by a handler and taken by the frame loop, which looks at least every
+/// [`SIGNAL_POLL`].
+struct Suspend(Arc<AtomicBool>);
+
+impl Suspend {
     fn register() -> io::Result<Self> {
-        let signals = Self {
-            ending: Arc::new(AtomicUsize::new(0)),
-            suspend: Arc::new(AtomicBool::new(false)),
-        };
-        for signal in ENDING {
-            signal_hook::flag::register_usize(
-                signal,
-                Arc::clone(&signals.ending),
-                signal as usize,
-            )?;
-        }
-        signal_hook::flag::register(SIGTSTP, Arc::clone(&signals.suspend))?;
-        Ok(signals)
+        let flag = Arc::new(AtomicBool::new(false));
+        signal_hook::flag::register(SIGTSTP, Arc::clone(&flag))?;
+        Ok(Self(flag))
     }
 
-    fn ending(&self) -> Option<i32> {
-        match self.ending.load(Ordering::Relaxed) {
-            0 => None,
-            signal => Some(signal as i32),
-        }
-    }
-
-    fn take_suspend(&self) -> bool {
-        self.suspend.swap(false, Ordering::Relaxed)
+    fn take(&self) -> bool {
+        self.0.swap(false, Ordering::Relaxed)
     }
 }
 
@@ -162,12 +161,13 @@ const SIGNAL_POLL: Duration = Duration::from_millis(100);
 /// on panic, on an ending signal and while suspended.
 struct Session {
     terminal: Terminal<CrosstermBackend<Stdout>>,
-    signals: Signals,
+    suspend: Suspend,
 }
 
 impl Session {
     fn start() -> io::Result<Self> {
-        let signals = Signals::register()?;
+        end_on_signals()?;
+        let suspend = Suspend::register()?;
         let previous = std::panic::take_hook();
         std::panic::set_hook(Box::new(move |info| {
             restore_terminal();
@@ -176,7 +176,7 @@ impl Session {
         let started =
             enter_terminal().and_then(|()| Terminal::new(CrosstermBackend::new(io::stdout())));
         match started {
-            Ok(terminal) => Ok(Self { terminal, signals }),
+            Ok(terminal) => Ok(Self { terminal, suspend }),
             Err(e) => {
                 restore_terminal();
                 Err(e)
@@ -193,12 +193,9 @@ impl Session {
         self.terminal.clear()
     }
 
-    /// Waits up to `timeout` for an event, minding the signals.
+    /// Waits up to `timeout` for an event, minding a suspension.
     fn wait(&mut self, timeout: Duration) -> io::Result<Wake> {
-        if self.signals.ending().is_some() {
-            return Ok(Wake::Signal);
-        }
-        if self.signals.take_suspend() {
+        if self.suspend.take() {
             self.suspend()?;
             return Ok(Wake::Resumed);
         }
@@ -215,7 +212,6 @@ enum Wake {
     Event(Event),
     /// Back from a suspension: the screen must be drawn again.
     Resumed,
-    Signal,
     Nothing,
 }
 
@@ -223,15 +219,6 @@ impl Drop for Session {
     fn drop(&mut self) {
         restore_terminal();
     }
-}
-
-/// How the app ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Ending {
-    /// The user quit.
-    Quit,
-    /// A signal ended it (SIGTERM, SIGINT, SIGHUP or SIGQUIT).
-    Signal(i32),
 }
 
 /// What the screen shows while a lesson's scene is prepared (a big lesson takes seconds).
@@ -257,8 +244,9 @@ fn loading(lesson: &Lesson, frame: &mut ratatui::Frame) {
     );
 }
 
-/// Runs the app until the user quits or a signal ends it.
-pub fn run(lessons: Vec<Lesson>, current: usize, options: Options) -> io::Result<Ending> {
+/// Runs the app until the user quits (an ending signal ends the process, see
+/// [`end_on_signals`]).
+pub fn run(lessons: Vec<Lesson>, current: usize, options: Options) -> io::Result<()> {
     let mut session = Session::start()?;
     let size = session.terminal.size()?;
     let first = lessons[current].clone();
@@ -273,9 +261,6 @@ pub fn run(lessons: Vec<Lesson>, current: usize, options: Options) -> io::Result
         ));
     });
     let mut app = loop {
-        if let Some(signal) = session.signals.ending() {
-            return Ok(Ending::Signal(signal));
-        }
         session.terminal.draw(|frame| loading(&first, frame))?;
         match prepared.try_recv() {
             Ok(app) => break app,
@@ -290,16 +275,13 @@ pub fn run(lessons: Vec<Lesson>, current: usize, options: Options) -> io::Result
                 Some(Action::Quit | Action::Escape)
             )
         {
-            return Ok(Ending::Quit);
+            return Ok(());
         }
     };
     let mut last = Instant::now();
     loop {
-        if let Some(signal) = session.signals.ending() {
-            return Ok(Ending::Signal(signal));
-        }
         if app.quit() {
-            return Ok(Ending::Quit);
+            return Ok(());
         }
         session
             .terminal
@@ -322,7 +304,7 @@ pub fn run(lessons: Vec<Lesson>, current: usize, options: Options) -> io::Result
                     Some(action) => app.apply(action),
                     None => {}
                 },
-                Wake::Resumed | Wake::Signal => break,
+                Wake::Resumed => break,
                 Wake::Nothing if app.is_idle() => continue,
                 Wake::Nothing => break,
             }

@@ -5,7 +5,7 @@ use std::io;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM};
+use signal_hook::consts::{SIGINT, SIGTERM};
 
 /// Whether, and by which signal, the run was asked to stop.
 pub(super) struct Interrupt {
@@ -42,8 +42,6 @@ pub(super) fn name(signal: i32) -> &'static str {
     match signal {
         SIGINT => "SIGINT",
         SIGTERM => "SIGTERM",
-        SIGHUP => "SIGHUP",
-        SIGQUIT => "SIGQUIT",
         _ => "a signal",
     }
 }

@@ -85,10 +85,7 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         (diverged, interrupted)
     });
     if let Some((signal, step)) = interrupted {
-        Err(Error::Interrupted {
-            signal,
-            step: Some(step),
-        })
+        Err(Error::Interrupted { signal, step })
     } else if diverged.is_empty() {
         Ok(())
     } else {

@@ -32,10 +32,8 @@ pub(super) fn tui(args: &TuiArgs) -> Result<(), Error> {
         ascii: args.ascii,
         ..Options::default()
     };
-    match tui::run(lessons, current, options)? {
-        tui::Ending::Quit => Ok(()),
-        tui::Ending::Signal(signal) => Err(Error::Interrupted { signal, step: None }),
-    }
+    tui::run(lessons, current, options)?;
+    Ok(())
 }
 
 pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), Error> {
