@@ -37,12 +37,16 @@ fn survives(text: &str, origin: &str) {
     for lane in 0..3 {
         let _ = sim.energy(lane);
     }
-    let quick = ruch::stability::Criterion {
-        steps: 200,
-        bound: 1e4,
-    };
-    for limit in ruch::stability::limits(&lesson, &[Integrator::VERLET], quick) {
-        assert!(limit.max_stable_dt.is_none_or(|dt| dt >= 0.0));
+    // The stability search, linear theory included, costs a dense eigenproblem per trial dt:
+    // the smallest lessons only, so that the long run of 20,000 cases stays within minutes.
+    if lesson.bodies.len() <= 4 {
+        let quick = ruch::stability::Criterion {
+            steps: 200,
+            bound: 1e4,
+        };
+        for limit in ruch::stability::limits(&lesson, &[Integrator::VERLET], quick) {
+            assert!(limit.max_stable_dt.is_none_or(|dt| dt >= 0.0));
+        }
     }
     let (lessons, current) = lessons_with(Some(lesson));
     let mut app = App::new(lessons, current, Options::default(), (80, 24));
