@@ -657,18 +657,7 @@ fn the_mouse_work_is_not_counted_as_error() {
     }
     app.update(&mouse(MouseEventKind::Up(MouseButton::Left), column, row));
     advance(&mut app, 2.0);
-    // Once the mouse lets go, the symplectic pair's energy error is their own again, within the
-    // bands they keep without a mouse (Euler-Cromer ω·dt/2 = 5 %, Verlet (ω·dt)²/4 = 0.25 %, up to
-    // the tether's own part), though the mouse put a tenth of E₀ or more in or out.
-    for (lane, band) in [(1, 0.055), (2, 0.01)] {
-        let energy = &app.histories()[lane].energy;
-        let error = energy.error(energy.latest());
-        assert!(
-            energy.latest().external.abs() > 0.1,
-            "lane {lane}: the mouse did work"
-        );
-        assert!(error < band, "lane {lane}: ΔE/E₀ = {error} after the drag");
-    }
+    back_in_their_bands(&app);
     assert!(frame(&app).contains("work by mouse"));
 }
 
@@ -691,9 +680,20 @@ fn a_jumpy_drag_between_steps_is_still_the_mouses_work() {
     }
     app.update(&mouse(MouseEventKind::Up(MouseButton::Left), column, row));
     advance(&mut app, 2.0);
+    back_in_their_bands(&app);
+}
+
+/// Once the mouse has let go, the symplectic pair's energy error is their own again, within the
+/// bands they keep without a mouse (Euler-Cromer ω·dt/2 = 5 %, Verlet (ω·dt)²/4 = 0.25 %, up to
+/// the tether's own part), though the mouse put a tenth of E₀ or more in or out.
+fn back_in_their_bands(app: &App) {
     for (lane, band) in [(1, 0.055), (2, 0.01)] {
         let energy = &app.histories()[lane].energy;
         let error = energy.error(energy.latest());
+        assert!(
+            energy.latest().external.abs() > 0.1,
+            "lane {lane}: the mouse did work"
+        );
         assert!(error < band, "lane {lane}: ΔE/E₀ = {error} after the drag");
     }
 }
