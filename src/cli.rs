@@ -87,9 +87,9 @@ pub enum Command {
 pub struct RunArgs {
     /// A built-in lesson id or a path to a lesson file.
     pub lesson: String,
-    /// Which integrator to run; `all` runs the three in lockstep.
-    #[arg(long, default_value = "all", value_parser = method_choice())]
-    pub integrator: MethodChoice,
+    /// Which integrators to run, comma-separated; `all` runs the three in lockstep.
+    #[arg(long, value_delimiter = ',', default_value = "all", value_parser = method_choice())]
+    pub integrator: Vec<MethodChoice>,
     /// Time step in seconds (default: the lesson's).
     #[arg(long, value_name = "S", value_parser = positive_seconds)]
     pub dt: Option<f64>,
@@ -183,6 +183,14 @@ pub struct ReportArgs {
     /// Simulated seconds per run (default: each lesson's duration).
     #[arg(long, value_name = "S", value_parser = positive_seconds)]
     pub duration: Option<f64>,
+    /// Which integrators to sweep, comma-separated; `all` is the three.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "euler,euler-cromer,verlet,rk4,yoshida4",
+        value_parser = method_choice()
+    )]
+    pub integrator: Vec<MethodChoice>,
     /// Add a tiny-dt sweep (1e-3 … 1e-7 s over 1 s) of Verlet with and without compensated
     /// summation, for lessons with an exact solution: where roundoff takes over.
     #[arg(long)]
@@ -200,9 +208,9 @@ pub enum ReportFormat {
 pub struct StabilityArgs {
     /// A built-in lesson id or a path to a lesson file.
     pub lesson: String,
-    /// Which integrator; `all` measures the three.
-    #[arg(long, default_value = "all", value_parser = method_choice())]
-    pub integrator: MethodChoice,
+    /// Which integrators, comma-separated; `all` measures the three.
+    #[arg(long, value_delimiter = ',', default_value = "all", value_parser = method_choice())]
+    pub integrator: Vec<MethodChoice>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]
     pub format: TableFormat,
@@ -216,9 +224,9 @@ pub struct BenchArgs {
     /// Steps to run.
     #[arg(long, value_name = "S", default_value_t = 10_000, value_parser = bench_steps)]
     pub steps: u64,
-    /// Which integrator to run; `all` runs the three one after another.
-    #[arg(long, default_value = "all", value_parser = method_choice())]
-    pub integrator: MethodChoice,
+    /// Which integrators to run, comma-separated; `all` runs the three one after another.
+    #[arg(long, value_delimiter = ',', default_value = "all", value_parser = method_choice())]
+    pub integrator: Vec<MethodChoice>,
     /// Damping of each spring, along the spring.
     #[arg(long, value_name = "C", default_value_t = 0.5, allow_negative_numbers = true, value_parser = non_negative)]
     pub damping: f64,
@@ -238,7 +246,7 @@ pub use crate::run::MAX_STEPS;
 /// The most steps before a snapshot: the app records every step, so this bounds its time.
 pub const MAX_SNAPSHOT_STEPS: u64 = 100_000_000;
 
-/// One method named on the command line, or `all` of them.
+/// One method named on the command line, or `all` (the three).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MethodChoice {
     One(Integrator),
@@ -246,18 +254,28 @@ pub enum MethodChoice {
 }
 
 impl MethodChoice {
-    /// The chosen methods, Verlet started by `start`.
-    pub fn integrators(self, start: VerletStart) -> Vec<Integrator> {
-        match self {
-            Self::One(integrator) => vec![integrator.starting(start)],
-            Self::All => Integrator::all(start).to_vec(),
+    /// The methods a comma-separated list names, each once, in the order first named; Verlet
+    /// started by `start`.
+    pub fn integrators(choices: &[Self], start: VerletStart) -> Vec<Integrator> {
+        let mut methods: Vec<Integrator> = Vec::new();
+        for choice in choices {
+            let named = match *choice {
+                Self::One(integrator) => vec![integrator.starting(start)],
+                Self::All => Integrator::all(start).to_vec(),
+            };
+            for method in named {
+                if !methods.contains(&method) {
+                    methods.push(method);
+                }
+            }
         }
+        methods
     }
 }
 
 /// The methods by their contract names: the list of methods is the list of names.
 fn method() -> impl TypedValueParser<Value = Integrator> {
-    let methods = Integrator::all(VerletStart::Taylor);
+    let methods = Integrator::with_references(VerletStart::Taylor);
     PossibleValuesParser::new(methods.map(Integrator::name)).map(move |name| {
         *methods
             .iter()
@@ -266,9 +284,9 @@ fn method() -> impl TypedValueParser<Value = Integrator> {
     })
 }
 
-/// A method by name, or `all`.
+/// A method by name, or `all` (the three).
 fn method_choice() -> impl TypedValueParser<Value = MethodChoice> {
-    let methods = Integrator::all(VerletStart::Taylor);
+    let methods = Integrator::with_references(VerletStart::Taylor);
     let names = methods.map(Integrator::name).into_iter().chain(["all"]);
     PossibleValuesParser::new(names).map(move |name| {
         methods

@@ -201,8 +201,8 @@ impl<const D: usize> Equilibrium<D> {
             let mut state = base.clone();
             let (field, b, k, scale) = carried[shift];
             field.of_mut(&mut state)[b][k] += by * scale;
-            if !matches!(integrator, Integrator::Verlet(_)) {
-                // A one-step method's forces are F(r, v) of its own state.
+            if Field::carried_by(integrator) == [Field::Position, Field::Velocity] {
+                // The forces of a method that carries only r and v are F(r, v) of its state.
                 let State {
                     position,
                     velocity,
@@ -359,12 +359,17 @@ enum Field {
 }
 
 impl Field {
-    /// What one step of `integrator` reads and is not recomputed from the rest: r and v for the
-    /// one-step methods (their forces are F(r, v)); r, u_{n−1/2} and F_n for Verlet (F_n saw the
-    /// predicted velocity, not v_n), and F_{n−1} for its two-point prediction.
+    /// What one step of `integrator` reads and is not recomputed from the rest: r and v for
+    /// Euler, Euler-Cromer and RK4 (their forces are F(r, v)); r, v and F for Yoshida's method and
+    /// r, u_{n−1/2} and F_n for Verlet (F saw a predicted velocity, not v), and F_{n−1} for
+    /// Verlet's two-point prediction.
     fn carried_by(integrator: Integrator) -> &'static [Field] {
         match integrator {
-            Integrator::Euler | Integrator::EulerCromer => &[Self::Position, Self::Velocity],
+            Integrator::Euler | Integrator::EulerCromer | Integrator::RungeKutta4 => {
+                &[Self::Position, Self::Velocity]
+            }
+            // The forces of the last substep saw a predicted velocity, as Verlet's do.
+            Integrator::Yoshida4 => &[Self::Position, Self::Velocity, Self::Force],
             Integrator::Verlet(Verlet {
                 prediction: VelocityPrediction::TwoPoint,
                 ..
@@ -461,7 +466,7 @@ mod tests {
                     assert_eq!(found, Theory::Never);
                     continue;
                 }
-                let closed = oscillator_limit(integrator, omega, zeta);
+                let closed = oscillator_limit(integrator, omega, zeta).unwrap();
                 let dt = found.dt().unwrap();
                 assert!(
                     (dt / closed - 1.0).abs() < 1e-6,

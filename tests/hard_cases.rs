@@ -99,7 +99,7 @@ fn damped_limits_are_found_within_one_percent() {
         VERLET.predicting(VelocityPrediction::OnePoint),
     ] {
         let theory = assert_limit_holds(&lesson, integrator);
-        let closed = oscillator_limit(integrator, omega, zeta);
+        let closed = oscillator_limit(integrator, omega, zeta).unwrap();
         assert!(
             (theory / closed - 1.0).abs() < 1e-6,
             "{integrator:?}: {theory} vs {closed}"
@@ -115,14 +115,14 @@ fn critically_and_over_damped_limits_are_measured_too() {
     for zeta in [1.0, 3.0] {
         let lesson = oscillator(1.0, omega * omega, 2.0 * zeta * omega, 1.0, 0.0);
         let euler = 2.0 / (omega * (zeta + (zeta * zeta - 1.0).sqrt()));
-        assert!((oscillator_limit(EULER, omega, zeta) / euler - 1.0).abs() < 1e-12);
+        assert!((oscillator_limit(EULER, omega, zeta).unwrap() / euler - 1.0).abs() < 1e-12);
         for limit in limits(
             &lesson,
             &[EULER, CROMER, VERLET],
             Criterion::for_lesson(&lesson),
         ) {
             let (found, theory) = (limit.max_stable_dt.unwrap(), limit.theory_dt().unwrap());
-            let closed = oscillator_limit(limit.integrator, omega, zeta);
+            let closed = oscillator_limit(limit.integrator, omega, zeta).unwrap();
             assert!(
                 (theory / closed - 1.0).abs() < 1e-6,
                 "ζ = {zeta}, {:?}: {theory} vs {closed}",

@@ -83,12 +83,17 @@ fn first_order_methods_miss_free_fall_by_half_g_dt_t() {
     }
 }
 
-/// Position error at t = 5 against the exact solution, for dt halving six times.
+/// Position error at t = 5 against the exact solution, for dt halving six times from 0.004 s.
 fn order(integrator: Integrator, damping: f64) -> f64 {
+    order_from(integrator, damping, 0.004, 6)
+}
+
+/// Position error at t = 5 against the exact solution, for `rows` dts halving from `coarsest`.
+fn order_from(integrator: Integrator, damping: f64, coarsest: f64, rows: i32) -> f64 {
     let lesson = oscillator(1.0, 4.0, damping, 1.0, 0.5);
-    let points: Vec<(f64, f64)> = (0..6)
+    let points: Vec<(f64, f64)> = (0..rows)
         .map(|k| {
-            let dt = 0.004 / f64::powi(2.0, k);
+            let dt = coarsest / f64::powi(2.0, k);
             let steps = (5.0 / dt).round() as u64;
             let run = run_1d(&lesson, &[integrator], dt, steps);
             let exact = run
@@ -124,6 +129,86 @@ fn damped_oscillator_keeps_the_orders() {
         let p = order(integrator, 0.8);
         assert!((p - expected).abs() <= 0.1, "{integrator:?}: order {p}");
     }
+}
+
+/// The reference methods from ω·dt = 0.05 (dt = 0.025 s) down to ω·dt = 0.05/16, where their
+/// errors (10⁻⁶ … 10⁻¹¹) are still far above roundoff; at ω·dt = 0.1 RK4 is not yet asymptotic
+/// (pairwise order 3.8).
+#[test]
+fn fourth_order_methods_are_fourth_order() {
+    for integrator in [Integrator::RungeKutta4, Integrator::Yoshida4] {
+        let p = order_from(integrator, 0.0, 0.025, 5);
+        assert!((p - 4.0).abs() <= 0.1, "{integrator:?}: order {p}");
+    }
+}
+
+/// With damping RK4 stays fourth order: every stage has its own velocity. Yoshida's substeps see
+/// a predicted velocity, which breaks the time symmetry its composition relies on: second order.
+#[test]
+fn damping_keeps_rk4_fourth_order_and_makes_yoshida_second_order() {
+    for (integrator, expected) in [(Integrator::RungeKutta4, 4.0), (Integrator::Yoshida4, 2.0)] {
+        let p = order_from(integrator, 0.8, 0.025, 5);
+        assert!((p - expected).abs() <= 0.1, "{integrator:?}: order {p}");
+    }
+}
+
+/// On the undamped oscillator RK4's step is a normal matrix whose eigenvalues R(±iω·dt) have
+/// |R|² = 1 − y⁶/72 + y⁸/576 (y = ω·dt): the energy falls by exactly that factor at every step.
+#[test]
+fn rk4_energy_falls_by_its_amplification_factor_every_step() {
+    let (omega, dt): (f64, f64) = (2.0, 0.05);
+    let y = omega * dt;
+    let factor = 1.0 - y.powi(6) / 72.0 + y.powi(8) / 576.0;
+    let mut run = run_1d(
+        &oscillator(1.0, omega * omega, 0.0, 1.0, 0.5),
+        &[Integrator::RungeKutta4],
+        dt,
+        0,
+    );
+    let e0 = run.energy(&run.lanes[0]).total();
+    let mut previous = e0;
+    for n in 1..=1_000_000 {
+        run.step();
+        let e = run.energy(&run.lanes[0]).total();
+        assert!(e < previous, "step {n}: the energy rose, {previous} → {e}");
+        previous = e;
+        if n % 100_000 == 0 {
+            let expected = factor.powi(n);
+            assert!(
+                (e / e0 / expected - 1.0).abs() < 1e-9,
+                "step {n}: E/E0 = {} against (1 − y⁶/72 + y⁸/576)^n = {expected}",
+                e / e0
+            );
+        }
+    }
+}
+
+/// Yoshida's method is symplectic: over 10⁶ steps its energy error stays in the band it reaches
+/// in the first thousand.
+#[test]
+fn yoshida_energy_error_stays_bounded() {
+    let (omega, dt) = (2.0, 0.05);
+    let mut run = run_1d(
+        &oscillator(1.0, omega * omega, 0.0, 1.0, 0.5),
+        &[Integrator::Yoshida4],
+        dt,
+        0,
+    );
+    let e0 = run.energy(&run.lanes[0]).total();
+    let (mut early, mut worst): (f64, f64) = (0.0, 0.0);
+    for n in 1..=1_000_000 {
+        run.step();
+        let error = (run.energy(&run.lanes[0]).total() / e0 - 1.0).abs();
+        worst = worst.max(error);
+        if n == 1000 {
+            early = worst;
+        }
+    }
+    assert!(early > 1e-7, "the band is visible: {early}");
+    assert!(
+        worst < early * 1.001 + 1e-12,
+        "the error grew from {early} to {worst}"
+    );
 }
 
 #[test]

@@ -4,7 +4,7 @@ use std::io::Write;
 
 use serde::Serialize;
 
-use super::{BenchArgs, Error, TableFormat};
+use super::{BenchArgs, Error, MethodChoice, TableFormat};
 use crate::bench::{Measurement, measure};
 use crate::core::{Integrator, VerletStart};
 use crate::units::round_trip;
@@ -34,7 +34,7 @@ struct Divergence {
 pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error> {
     let mut results = Vec::new();
     let mut diverged = Vec::new();
-    for integrator in args.integrator.integrators(VerletStart::Taylor) {
+    for integrator in MethodChoice::integrators(&args.integrator, VerletStart::Taylor) {
         match measure(args.bodies, args.steps, args.damping, integrator) {
             Measurement::Timed {
                 ns_per_body_step,

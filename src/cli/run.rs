@@ -4,7 +4,7 @@ use std::io::Write;
 use std::time::{Duration, Instant};
 
 use super::interrupt::Interrupt;
-use super::{Error, RunArgs};
+use super::{Error, MethodChoice, RunArgs};
 use crate::core::{Integrator, VerletStart};
 use crate::export::{Exporter, Header};
 use crate::run::Run;
@@ -32,9 +32,7 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         }
     };
     let start = VerletStart::from(args.verlet_start);
-    let integrators: Vec<Integrator> = args
-        .integrator
-        .integrators(start)
+    let integrators: Vec<Integrator> = MethodChoice::integrators(&args.integrator, start)
         .into_iter()
         .map(|i| if args.compensated { i.compensated() } else { i })
         .collect();

@@ -4,7 +4,7 @@ use std::io::Write;
 
 use serde::Serialize;
 
-use super::{Error, StabilityArgs, TableFormat};
+use super::{Error, MethodChoice, StabilityArgs, TableFormat};
 use crate::core::{Integrator, VerletStart};
 use crate::linear::Theory;
 use crate::stability::{Criterion, limits};
@@ -38,7 +38,7 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
     let criterion = Criterion::for_lesson(&lesson);
     let found = limits(
         &lesson,
-        &args.integrator.integrators(VerletStart::Taylor),
+        &MethodChoice::integrators(&args.integrator, VerletStart::Taylor),
         criterion,
     );
     match args.format {

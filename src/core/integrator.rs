@@ -1,9 +1,15 @@
-//! The three integrators, side by side.
+//! The methods, side by side: the three every lesson is written for, here, and two reference
+//! methods of fourth order in files of their own.
 //!
 //! Every step starts from a state whose forces F_n = F(r_n, v_n) are already known (they were
-//! evaluated at the end of the previous step), so each method costs one force evaluation per step.
+//! evaluated at the end of the previous step), so the three cost one force evaluation per step.
+
+mod runge_kutta;
+mod yoshida;
 
 use std::fmt;
+
+pub use runge_kutta::Stages;
 
 use super::{Bodies, Forces, State, Vector};
 
@@ -29,6 +35,15 @@ pub enum Integrator {
     /// (see [`VelocityPrediction`]), which differs from v_{n+1} by O(dt²): the method stays
     /// second order, and stays explicit.
     Verlet(Verlet),
+    /// Classical Runge-Kutta of fourth order on (r, v)' = (v, a): k1 = f(y_n), k2 = f(y_n + h/2·k1),
+    /// k3 = f(y_n + h/2·k2), k4 = f(y_n + h·k3), y_{n+1} = y_n + h/6·(k1 + 2k2 + 2k3 + k4).
+    /// Four force evaluations per step; not symplectic: on an oscillator its energy falls by
+    /// (ω·dt)⁶/72 every step. Stays fourth order with damping (see `runge_kutta`).
+    RungeKutta4,
+    /// Yoshida's symplectic fourth-order composition: three Verlet substeps of w1·dt, w0·dt, w1·dt,
+    /// w1 = 1/(2 − 2^{1/3}), w0 = 1 − 2·w1. Three force evaluations per step; its energy error
+    /// stays bounded. Second order with damping (see `yoshida`).
+    Yoshida4,
 }
 
 /// Verlet's options.
@@ -99,6 +114,22 @@ impl Integrator {
         ]
     }
 
+    /// Every method ruch has: the three, then the two fourth-order references the app shows on
+    /// request (`4`, `5`) and the report measures beside them.
+    pub fn with_references(start: VerletStart) -> [Integrator; 5] {
+        let [euler, cromer, verlet] = Self::all(start);
+        [euler, cromer, verlet, Self::RungeKutta4, Self::Yoshida4]
+    }
+
+    /// Force evaluations per step: the machine-independent cost of a step.
+    pub fn force_evaluations(self) -> u32 {
+        match self {
+            Self::Euler | Self::EulerCromer | Self::Verlet(_) => 1,
+            Self::RungeKutta4 => 4,
+            Self::Yoshida4 => 3,
+        }
+    }
+
     /// The same method with Verlet started by `start`; the one-step methods need no start.
     pub fn starting(self, start: VerletStart) -> Self {
         match self {
@@ -143,6 +174,8 @@ impl Integrator {
                 ..
             }) => "verlet-one-point",
             Self::Verlet(_) => "verlet",
+            Self::RungeKutta4 => "rk4",
+            Self::Yoshida4 => "yoshida4",
         }
     }
 
@@ -159,6 +192,8 @@ impl Integrator {
                 ..
             }) => "Verlet (one-point prediction)",
             Self::Verlet(_) => "Verlet",
+            Self::RungeKutta4 => "RK4",
+            Self::Yoshida4 => "Yoshida 4",
         }
     }
 
@@ -183,11 +218,24 @@ impl Integrator {
                 dim: [25, 100, 40],
                 symbol: 'v',
             },
+            Self::RungeKutta4 => Swatch {
+                ansi: 4,
+                print: [30, 90, 200],
+                dim: [40, 60, 120],
+                symbol: 'r',
+            },
+            Self::Yoshida4 => Swatch {
+                ansi: 5,
+                print: [160, 40, 170],
+                dim: [100, 40, 105],
+                symbol: 'y',
+            },
         }
     }
 
     /// The state at step 0: r_0, v_0, the forces there and, for Verlet, u_{−1/2} chosen so that
-    /// the first step produces the configured r_1.
+    /// the first step produces the configured r_1; the fourth-order methods get room for their
+    /// stages.
     pub fn start<const D: usize>(
         self,
         bodies: &Bodies,
@@ -199,6 +247,11 @@ impl Integrator {
         let mut state = State::new(position, velocity);
         state.dissipated_power =
             forces.accumulate::<true>(bodies, &state.position, &state.velocity, &mut state.force);
+        match self {
+            Self::RungeKutta4 => state.stages = vec![Stages::default(); state.position.len()],
+            Self::Yoshida4 => state.half_step_velocity = state.velocity.clone(),
+            _ => {}
+        }
         if let Self::Verlet(Verlet {
             start,
             compensated,
@@ -275,6 +328,14 @@ impl Integrator {
         // Checked in the same loops, as an AND that vectorises, instead of in a pass of its own.
         let mut finite = true;
         match self {
+            Self::RungeKutta4 => {
+                let (tame, work) = runge_kutta::step::<D, DISSIPATION>(bodies, forces, state, dt);
+                return finish::<D, DISSIPATION>(state, tame, work);
+            }
+            Self::Yoshida4 => {
+                let (tame, work) = yoshida::step::<D, DISSIPATION>(bodies, forces, state, dt);
+                return finish::<D, DISSIPATION>(state, tame, work);
+            }
             Self::Euler => {
                 for (r, v, f, w) in zipped(r, v, f, w) {
                     *r += *v * dt;
@@ -356,13 +417,27 @@ impl Integrator {
                 finite &= is_tame(r) & is_tame(v);
             }
         }
+        // The trapezoidal rule on the dissipated power, second order like the methods themselves.
+        let work = (state.dissipated_power + power) * (dt / 2.0);
         if DISSIPATION {
-            state.dissipated += (state.dissipated_power + power) * (dt / 2.0);
             state.dissipated_power = power;
         }
-        state.step += 1;
-        finite
+        finish::<D, DISSIPATION>(state, finite, work)
     }
+}
+
+/// Ends a step: the dissipated work over it is booked and the step counted; returns `tame`.
+#[inline]
+fn finish<const D: usize, const DISSIPATION: bool>(
+    state: &mut State<D>,
+    tame: bool,
+    work: f64,
+) -> bool {
+    if DISSIPATION {
+        state.dissipated += work;
+    }
+    state.step += 1;
+    tame
 }
 
 /// Each body's position, velocity, force and inverse mass: zipped iterators rather than indices,

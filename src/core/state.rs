@@ -1,6 +1,7 @@
 //! Bodies (what a scene fixes) and the state one integrator advances, stored as structures of arrays.
 
 use super::Vector;
+use super::integrator::Stages;
 
 /// The bodies' constant properties: masses, and the inverse masses the step loop multiplies by.
 ///
@@ -41,8 +42,11 @@ pub struct State<const D: usize> {
     pub position: Vec<Vector<D>>,
     /// v_n, at the same instant as the position (for Verlet, the central difference).
     pub velocity: Vec<Vector<D>>,
-    /// Verlet's u_{n−1/2} = (r_n − r_{n−1})/dt; empty for the other integrators.
+    /// Verlet's u_{n−1/2} = (r_n − r_{n−1})/dt, Yoshida's velocity between a substep's kicks;
+    /// empty for the other integrators.
     pub(crate) half_step_velocity: Vec<Vector<D>>,
+    /// RK4's start of the step and sums of slopes, per body; empty for the other integrators.
+    pub(crate) stages: Vec<Stages<D>>,
     /// Kahan's compensation terms of Verlet's two sums (u and r), when it runs compensated
     /// (see [`Verlet::compensated`](super::integrator::Verlet)); empty otherwise.
     pub(crate) carry: Vec<(Vector<D>, Vector<D>)>,
@@ -68,6 +72,7 @@ impl<const D: usize> State<D> {
             position,
             velocity,
             half_step_velocity: Vec::new(),
+            stages: Vec::new(),
             carry: Vec::new(),
             force,
             previous_force: Vec::new(),

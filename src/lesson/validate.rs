@@ -489,9 +489,9 @@ fn exact(
         })
 }
 
-/// A method by its contract name: `euler`, `euler-cromer` or `verlet`.
+/// A method by its contract name: `euler`, `euler-cromer`, `verlet`, `rk4` or `yoshida4`.
 pub fn method_named(name: &str) -> Option<Integrator> {
-    Integrator::all(VerletStart::Taylor)
+    Integrator::with_references(VerletStart::Taylor)
         .into_iter()
         .find(|i| i.name() == name)
 }
@@ -512,8 +512,9 @@ fn expectation(
             src.at(
                 name,
                 format!(
-                    "expectation: integrator {:?} must be euler, euler-cromer, verlet or all",
-                    name.get_ref()
+                    "expectation: integrator {:?} must be {} or all",
+                    name.get_ref(),
+                    Integrator::with_references(VerletStart::Taylor).map(Integrator::name).join(", ")
                 ),
             )
         })
@@ -800,9 +801,9 @@ position = [1, 0]
         assert_eq!(l.expectations[0].location, (19, 12));
         assert_eq!(
             error(&claim(
-                "integrator = \"rk4\"\nquantity = \"energy_error\"\nbelow = 0.1\n"
+                "integrator = \"rk5\"\nquantity = \"energy_error\"\nbelow = 0.1\n"
             )),
-            "t.toml:18:14: expectation: integrator \"rk4\" must be euler, euler-cromer, verlet or all"
+            "t.toml:18:14: expectation: integrator \"rk5\" must be euler, euler-cromer, verlet, rk4, yoshida4 or all"
         );
         assert!(
             error(&claim(

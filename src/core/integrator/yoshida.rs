@@ -1,0 +1,54 @@
+//! Yoshida's fourth-order symplectic method: Forest–Ruth's "triple jump", three velocity-Verlet
+//! substeps of lengths w1·dt, w0·dt, w1·dt with w1 = 1/(2 − 2^{1/3}), w0 = 1 − 2·w1 (negative: the
+//! middle substep runs backwards). Each substep of length h is a kick-drift-kick,
+//! u = v + a·h/2; r' = r + u·h; v' = u + a'·h/2 with a' = F(r', v̂)/m: three force evaluations a
+//! step. Velocity-dependent forces see the prediction v̂ = u + a·h/2, which breaks the substep's
+//! time symmetry that the composition needs: with damping the method is second order.
+
+use super::{is_tame, zipped};
+use crate::core::{Bodies, Forces, State};
+
+/// w1 = 1/(2 − 2^{1/3}), correctly rounded (a `const` cannot take a cube root).
+pub(super) const OUTER: f64 = 1.351_207_191_959_657_8;
+/// w0 = 1 − 2·w1.
+pub(super) const INNER: f64 = 1.0 - 2.0 * OUTER;
+
+/// Advances `state` by one step and leaves the forces of its last substep in it; returns whether
+/// the new state is tame and the work of the dissipative forces over the step, by the
+/// trapezoidal rule on each substep (0 without `DISSIPATION`).
+pub(super) fn step<const D: usize, const DISSIPATION: bool>(
+    bodies: &Bodies,
+    forces: &Forces<D>,
+    state: &mut State<D>,
+    dt: f64,
+) -> (bool, f64) {
+    let State {
+        position: r,
+        velocity: v,
+        half_step_velocity: u,
+        force: f,
+        ..
+    } = state;
+    let w = &bodies.inverse_mass;
+    let (mut work, mut power) = (0.0, state.dissipated_power);
+    let mut tame = true;
+    for h in [OUTER * dt, INNER * dt, OUTER * dt] {
+        for ((r, v, f, w), u) in zipped(r, v, f, w).zip(u.iter_mut()) {
+            let a = f * w;
+            *u = *v + a * (h / 2.0);
+            *r += *u * h;
+            *v = *u + a * (h / 2.0); // v̂, the velocity the forces see
+        }
+        let end = forces.accumulate::<DISSIPATION>(bodies, r, v, f);
+        for ((r, v, f, w), u) in zipped(r, v, f, w).zip(u.iter()) {
+            *v = u + f * (w * h / 2.0);
+            tame &= is_tame(r) & is_tame(v);
+        }
+        work += (power + end) * (h / 2.0);
+        power = end;
+    }
+    if DISSIPATION {
+        state.dissipated_power = power;
+    }
+    (tame, work)
+}
