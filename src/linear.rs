@@ -460,17 +460,52 @@ mod tests {
                 Integrator::EulerCromer,
                 Integrator::VERLET,
                 one_point(),
+                Integrator::RungeKutta4,
+                Integrator::Yoshida4,
             ] {
                 let found = theory(&scene, integrator);
                 if zeta == 0.0 && integrator == Integrator::Euler {
                     assert_eq!(found, Theory::Never);
                     continue;
                 }
-                let closed = oscillator_limit(integrator, omega, zeta).unwrap();
+                let Some(closed) = oscillator_limit(integrator, omega, zeta) else {
+                    continue; // the fourth-order methods with damping: see the next test
+                };
                 let dt = found.dt().unwrap();
                 assert!(
                     (dt / closed - 1.0).abs() < 1e-6,
                     "ζ = {zeta}, {integrator:?}: {dt} vs {closed}"
+                );
+            }
+        }
+    }
+
+    /// The damped limits of the fourth-order methods have no closed form; these ω·dt come from
+    /// an independent Python computation (its own integrators, the spectral radius of their
+    /// one-step matrices on (x, v) for RK4 and (x, v, a) for Yoshida, bisected to 10⁻¹⁰).
+    #[test]
+    fn the_damped_fourth_order_limits_agree_with_an_independent_computation() {
+        let omega: f64 = 2.0;
+        for (zeta, rk4, yoshida) in [
+            (0.05, 2.9097996855, 1.6365943783),
+            (0.2, 2.9400876652, 1.4673897902),
+            (1.0, 2.7852935634, 0.4869836730),
+        ] {
+            let mut scene = chain(1, omega * omega, 1.0, 2.0 * zeta * omega, 0.0, -1.0);
+            let spring = scene.forces.springs()[0];
+            scene.forces = Forces::new([
+                ForceTerm::Gravity(Vector::<1>::new(-1.0)),
+                ForceTerm::Springs(vec![spring]),
+            ]);
+            for (integrator, expected) in [
+                (Integrator::RungeKutta4, rk4),
+                (Integrator::Yoshida4, yoshida),
+            ] {
+                let dt = theory(&scene, integrator).dt().unwrap();
+                assert!(
+                    (dt * omega / expected - 1.0).abs() < 1e-6,
+                    "ζ = {zeta}, {integrator:?}: ω·dt = {} vs {expected}",
+                    dt * omega
                 );
             }
         }

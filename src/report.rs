@@ -15,8 +15,12 @@ pub use sweep::{Progress, SweepError, Timing, roundoff, sweep};
 /// Position errors below this are roundoff: a method that exact has no order to fit.
 pub const ROUNDOFF: f64 = 1e-11;
 
-/// Energy error at or below which a run counts as accurate in the verdicts.
-pub const VERDICT_ENERGY_ERROR: f64 = 1e-3;
+/// The energy errors the verdicts name the cheapest method for, loose to tight.
+pub const VERDICT_TARGETS: [f64; 3] = [1e-3, 1e-6, 1e-9];
+
+/// A method that has not reached the tightest target by the end of the sweep gets further
+/// halvings of dt while a run takes at most this many body-steps (steps × bodies).
+pub const VERDICT_BUDGET: u64 = 10_000_000;
 
 /// One integrator at one dt.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -25,6 +29,9 @@ pub struct Row {
     pub integrator: Integrator,
     pub dt: f64,
     pub steps: u64,
+    /// Evaluations of the scene's forces the run took: steps × the method's evaluations per
+    /// step, the cost of a run on any machine.
+    pub force_evaluations: u64,
     /// The fastest of several timed runs, without energy bookkeeping.
     pub seconds: f64,
     /// The median of the same runs.
@@ -46,16 +53,24 @@ pub struct Row {
 #[serde(rename_all = "snake_case", tag = "against")]
 pub enum Reference {
     Exact,
-    Verlet { dt: f64 },
+    /// A run of RK4, fourth order with or without damping, at [`REFERENCE_REFINEMENT`]⁻¹ of the
+    /// sweep's finest step: its error is 8⁴ = 4096 times below RK4's own finest row.
+    #[serde(rename = "rk4")]
+    RungeKutta4 {
+        dt: f64,
+    },
 }
+
+/// How much finer than the sweep's finest step the reference run is.
+pub const REFERENCE_REFINEMENT: u32 = 8;
 
 impl std::fmt::Display for Reference {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Self::Exact => f.write_str("the exact solution"),
-            Self::Verlet { dt } => write!(
+            Self::RungeKutta4 { dt } => write!(
                 f,
-                "a Verlet run at dt = {} s (1/64 of the finest step)",
+                "an RK4 run at dt = {} s (1/{REFERENCE_REFINEMENT} of the finest step)",
                 units::number(*dt)
             ),
         }
@@ -90,7 +105,8 @@ pub struct LessonReport {
     pub reference: Reference,
     pub rows: Vec<Row>,
     pub orders: Vec<Order>,
-    pub verdict: String,
+    /// One sentence per energy-error target of [`VERDICT_TARGETS`].
+    pub verdicts: Vec<String>,
     /// The tiny-dt sweep of Verlet with and without compensated sums, when asked for.
     pub roundoff: Vec<Row>,
 }
@@ -174,51 +190,82 @@ pub fn orders(
         .collect()
 }
 
-/// "for energy error ≤ 1e-3 over 20 s, Verlet needs 0.8 ms, Euler-Cromer 2.9 ms, Euler: not
-/// reached before it overflowed" — computed from the rows, fastest first.
-pub fn verdict(duration: f64, rows: &[Row]) -> String {
-    let mut reached = Vec::new();
+/// Per target of [`VERDICT_TARGETS`], e.g. "energy error ≤ 1e-3 over 20 s: cheapest Verlet, 800
+/// force evaluations (dt = 0.025 s, 9 µs); RK4 880 (…); Euler: not reached within 10⁷ body-steps
+/// (down to dt = …)": for each method its coarsest row within the target, cheapest first by
+/// force evaluations — the cost on any machine — then the methods that did not get there.
+pub fn verdicts(duration: f64, bodies: usize, rows: &[Row]) -> Vec<String> {
+    VERDICT_TARGETS
+        .iter()
+        .map(|&target| verdict(duration, bodies, rows, target))
+        .collect()
+}
+
+fn verdict(duration: f64, bodies: usize, rows: &[Row], target: f64) -> String {
+    let mut reached: Vec<&Row> = Vec::new();
     let mut missed = Vec::new();
     for integrator in methods(rows) {
-        let label = integrator.label();
         let own: Vec<&Row> = rows.iter().filter(|r| r.integrator == integrator).collect();
-        let best = own
+        let cheapest = own
             .iter()
-            .filter(|r| !r.overflowed && r.energy_error.is_some_and(|e| e <= VERDICT_ENERGY_ERROR))
-            .map(|r| r.seconds)
-            .reduce(f64::min);
-        let finest = own.iter().map(|r| r.dt).fold(f64::INFINITY, f64::min);
-        let first_overflowed = own
-            .iter()
-            .filter(|r| r.overflowed)
-            .map(|r| r.dt)
-            .reduce(f64::min);
-        match (best, first_overflowed) {
-            (Some(seconds), _) => reached.push((
-                seconds,
-                format!("{label} needs {}", units::duration(seconds)),
-            )),
-            (None, Some(dt)) if dt == finest => missed.push(format!(
-                "{label}: overflowed at every dt down to {} s",
-                units::number(finest)
-            )),
-            (None, Some(dt)) => missed.push(format!(
-                "{label}: not reached down to dt = {} s, overflowed from dt = {} s",
-                units::number(finest),
-                units::number(dt)
-            )),
-            (None, None) => missed.push(format!(
-                "{label}: not reached down to dt = {} s",
-                units::number(finest)
-            )),
+            .filter(|r| !r.overflowed && r.energy_error.is_some_and(|e| e <= target))
+            .min_by_key(|r| r.force_evaluations);
+        if let Some(row) = cheapest {
+            reached.push(row);
+            continue;
         }
+        let finest = own.iter().map(|r| r.dt).fold(f64::INFINITY, f64::min);
+        let most_steps = own.iter().map(|r| r.steps).max().unwrap_or(0);
+        // The sweep halves dt on while the next run fits the budget.
+        let budget = if most_steps.saturating_mul(2 * bodies as u64) > VERDICT_BUDGET {
+            format!(
+                ", the finest the budget of {} body-steps allows",
+                units::count(VERDICT_BUDGET)
+            )
+        } else {
+            String::new()
+        };
+        let why = if own.iter().all(|r| r.overflowed) {
+            format!(
+                "overflowed at every dt down to {} s{budget}",
+                units::number(finest)
+            )
+        } else {
+            format!(
+                "not reached down to dt = {} s{budget}",
+                units::number(finest)
+            )
+        };
+        missed.push(format!("{}: {why}", integrator.label()));
     }
-    reached.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let parts: Vec<String> = reached.into_iter().map(|(_, s)| s).chain(missed).collect();
+    reached.sort_by(|a, b| {
+        (a.force_evaluations.cmp(&b.force_evaluations)).then(a.seconds.total_cmp(&b.seconds))
+    });
+    let cost = |r: &Row| {
+        format!(
+            "{} force evaluations (dt = {} s, {})",
+            units::count(r.force_evaluations),
+            units::number(r.dt),
+            units::duration(r.seconds)
+        )
+    };
+    let mut parts: Vec<String> = Vec::new();
+    if let Some((first, rest)) = reached.split_first() {
+        parts.push(format!(
+            "cheapest {}, {}",
+            first.integrator.label(),
+            cost(first)
+        ));
+        parts.extend(
+            rest.iter()
+                .map(|r| format!("{} {}", r.integrator.label(), cost(r))),
+        );
+    }
+    parts.extend(missed);
     format!(
-        "for energy error ≤ {VERDICT_ENERGY_ERROR:e} over {} s, {}",
+        "energy error ≤ {target:e} over {} s: {}",
         units::number(duration),
-        parts.join(", ")
+        parts.join("; ")
     )
 }
 
@@ -255,6 +302,7 @@ mod tests {
             integrator,
             dt,
             steps: 1,
+            force_evaluations: (0.1 / dt) as u64 * u64::from(integrator.force_evaluations()),
             seconds,
             median_seconds: seconds,
             timed_runs: 3,
@@ -273,11 +321,25 @@ mod tests {
             row(Integrator::EulerCromer, 0.05, 0.0029, 9e-4, false),
             row(Integrator::VERLET, 0.1, 0.0008, 1e-4, false),
             row(Integrator::VERLET, 0.2, 0.0004, 5e-3, false),
+            row(Integrator::RungeKutta4, 0.1, 0.0009, 1e-7, false),
+            row(Integrator::Yoshida4, 0.1, 0.0009, 1e-7, true),
         ];
         assert_eq!(
-            verdict(20.0, &rows),
-            "for energy error ≤ 1e-3 over 20 s, Verlet needs 800 µs, Euler-Cromer needs 2.9 ms, \
-             Euler: not reached down to dt = 0.05 s, overflowed from dt = 0.1 s"
+            verdicts(20.0, 2, &rows),
+            [
+                "energy error ≤ 1e-3 over 20 s: cheapest Verlet, 1 force evaluations (dt = 0.1 s, \
+                 800 µs); Euler-Cromer 2 force evaluations (dt = 0.05 s, 2.9 ms); RK4 4 force \
+                 evaluations (dt = 0.1 s, 900 µs); Euler: not reached down to dt = 0.05 s; \
+                 Yoshida 4: overflowed at every dt down to 0.1 s",
+                "energy error ≤ 1e-6 over 20 s: cheapest RK4, 4 force evaluations (dt = 0.1 s, \
+                 900 µs); Euler: not reached down to dt = 0.05 s; Euler-Cromer: not reached down \
+                 to dt = 0.05 s; Verlet: not reached down to dt = 0.1 s; Yoshida 4: overflowed at \
+                 every dt down to 0.1 s",
+                "energy error ≤ 1e-9 over 20 s: Euler: not reached down to dt = 0.05 s; \
+                 Euler-Cromer: not reached down to dt = 0.05 s; Verlet: not reached down to dt = \
+                 0.1 s; RK4: not reached down to dt = 0.1 s; Yoshida 4: overflowed at every dt \
+                 down to 0.1 s",
+            ]
         );
         let orders = orders("l", &rows, |i| (i == Integrator::Euler).then_some(0.0));
         assert_eq!(orders[2].max_stable_dt, None);

@@ -221,7 +221,12 @@ pub fn oscillator_limit(integrator: Integrator, omega: f64, zeta: f64) -> Option
 fn yoshida_undamped_limit() -> f64 {
     // Kick-drift-kick over h on (x, v), ω = 1.
     let substep = |h: f64| {
-        nalgebra::Matrix2::new(1.0 - h * h / 2.0, h, -h * (1.0 - h * h / 4.0), 1.0 - h * h / 2.0)
+        nalgebra::Matrix2::new(
+            1.0 - h * h / 2.0,
+            h,
+            -h * (1.0 - h * h / 4.0),
+            1.0 - h * h / 2.0,
+        )
     };
     let w1 = 1.0 / (2.0 - 2f64.cbrt());
     let stable = |y: f64| {

@@ -31,6 +31,19 @@ pub fn significant(x: f64, digits: usize) -> String {
     }
 }
 
+/// A count with thousands separated: "25,600".
+pub fn count(n: u64) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, d) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(d);
+    }
+    out
+}
+
 /// Seconds in the unit that reads best: "0.8 ms", "12.5 µs", "1.2 s".
 pub fn duration(seconds: f64) -> String {
     match seconds {
@@ -68,6 +81,14 @@ pub fn round_trip(x: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn counts_are_grouped_by_thousands() {
+        assert_eq!(count(0), "0");
+        assert_eq!(count(999), "999");
+        assert_eq!(count(25_600), "25,600");
+        assert_eq!(count(10_000_000), "10,000,000");
+    }
 
     #[test]
     fn precise_drops_roundoff_and_zeros() {

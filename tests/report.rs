@@ -1,13 +1,15 @@
 //! The report's numbers: orders, stable limits and formats, from sweeps measured without the
 //! timing repeats (time is measured in reports, never asserted in tests).
 
+use ruch::core::{Integrator, VerletStart};
 use ruch::lesson::{SceneOverride, builtin};
-use ruch::report::{self, LessonReport, ROUNDOFF, Reference, Timing, format};
+use ruch::report::{self, LessonReport, ROUNDOFF, Reference, Timing, VERDICT_TARGETS, format};
 
 fn sweep(id: &str, duration: Option<f64>) -> LessonReport {
     report::sweep(
         &builtin(id).unwrap(),
         SceneOverride::default(),
+        &Integrator::with_references(VerletStart::Taylor),
         duration,
         Timing { min_seconds: 0.0 },
         &mut |_| true,
@@ -28,14 +30,22 @@ fn order(report: &LessonReport, integrator: &str) -> Option<f64> {
 fn oscillator_orders_and_energy_bound() {
     let r = sweep("oscillator", None);
     assert_eq!(r.reference, Reference::Exact);
-    assert_eq!(
-        r.rows
-            .iter()
-            .filter(|row| row.integrator.name() == "verlet")
-            .count(),
-        8
-    );
-    for (integrator, expected) in [("euler", 1.0), ("euler-cromer", 1.0), ("verlet", 2.0)] {
+    // Eight rows from dt = 0.1 s, then halvings for the verdict while the energy error is above
+    // the tightest target: Verlet's is (ω·dt)²/4 = dt², below 1e-9 from dt = 2.44e-5 s (13 rows).
+    let verlet: Vec<_> = r
+        .rows
+        .iter()
+        .filter(|row| row.integrator.name() == "verlet")
+        .collect();
+    assert_eq!(verlet.len(), 13);
+    assert!(verlet[11].energy_error.unwrap() > 1e-9 && verlet[12].energy_error.unwrap() <= 1e-9);
+    for (integrator, expected) in [
+        ("euler", 1.0),
+        ("euler-cromer", 1.0),
+        ("verlet", 2.0),
+        ("rk4", 4.0),
+        ("yoshida4", 4.0),
+    ] {
         let p = order(&r, integrator).unwrap();
         assert!((p - expected).abs() < 0.15, "{integrator}: {p}");
     }
@@ -63,11 +73,26 @@ fn oscillator_orders_and_energy_bound() {
             .unwrap()
     };
     assert_eq!(orders("euler").max_stable_dt, Some(0.0));
+    // Every method reaches 1e-3, Euler by halvings beyond the sweep (its error is about 80·dt);
+    // at 1e-9 RK4 is cheapest, and the first-order methods run out of budget.
+    let [loose, _, tight] = &r.verdicts[..] else {
+        panic!("{:?}", r.verdicts)
+    };
+    assert_eq!(r.verdicts.len(), VERDICT_TARGETS.len());
     assert!(
-        r.verdict
-            .starts_with("for energy error ≤ 1e-3 over 20 s, Verlet needs"),
-        "{}",
-        r.verdict
+        loose.contains("Euler 1,638,400 force evaluations (dt = 1.22e-5 s"),
+        "{loose}"
+    );
+    assert!(
+        tight.starts_with("energy error ≤ 1e-9 over 20 s: cheapest RK4, 12,800 force evaluations"),
+        "{tight}"
+    );
+    assert!(
+        tight.contains(
+            "Euler: not reached down to dt = 6.10e-6 s, the finest the budget of \
+                        10,000,000 body-steps allows"
+        ),
+        "{tight}"
     );
 }
 
@@ -85,14 +110,15 @@ fn verlet_is_exact_on_free_fall() {
 }
 
 #[test]
-fn the_chain_is_measured_against_a_fine_verlet_run() {
+fn the_chain_is_measured_against_a_fine_rk4_run() {
     let r = sweep("spring-chain", None);
-    let finest = r
-        .rows
-        .iter()
-        .map(|row| row.dt)
-        .fold(f64::INFINITY, f64::min);
-    assert_eq!(r.reference, Reference::Verlet { dt: finest / 64.0 });
+    let coarsest = r.rows.iter().map(|row| row.dt).fold(0.0, f64::max);
+    assert_eq!(
+        r.reference,
+        Reference::RungeKutta4 {
+            dt: coarsest / 128.0 / 8.0
+        }
+    );
     // The rope's least damped mode (ζ ≈ 1e-6) leaves explicit Euler stable only below 6e-8 s.
     let euler = r
         .orders
@@ -128,7 +154,7 @@ fn csv_and_json_carry_the_rows_exactly() {
     assert_eq!(
         lines.next(),
         Some(
-            "lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,overflowed,median_seconds,timed_runs"
+            "lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,overflowed,median_seconds,timed_runs,force_evaluations"
         )
     );
     assert_eq!(lines.count(), reports[0].rows.len());
@@ -148,7 +174,10 @@ fn csv_and_json_carry_the_rows_exactly() {
         keys(&doc["orders"][0]),
         ["integrator", "lesson", "max_stable_dt", "order", "pairwise"]
     );
-    assert_eq!(doc["verdicts"].as_array().unwrap().len(), 1);
+    assert_eq!(
+        doc["verdicts"].as_array().unwrap().len(),
+        VERDICT_TARGETS.len()
+    );
     assert_eq!(doc["references"][0]["against"], "exact");
 }
 
@@ -156,7 +185,13 @@ fn csv_and_json_carry_the_rows_exactly() {
 fn the_plot_is_an_svg_with_a_line_per_integrator() {
     let svg = report::plot::svg(&[sweep("oscillator", Some(2.0))]).unwrap();
     assert!(svg.starts_with("<svg"));
-    for label in ["Euler (order", "Euler-Cromer (order", "Verlet (order"] {
+    for label in [
+        "Euler (order",
+        "Euler-Cromer (order",
+        "Verlet (order",
+        "RK4 (order",
+        "Yoshida 4 (order",
+    ] {
         assert!(svg.contains(label), "{label}");
     }
 }

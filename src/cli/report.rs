@@ -6,7 +6,8 @@ use std::path::Path;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::{Error, ReportArgs, ReportFormat};
+use super::{Error, MethodChoice, ReportArgs, ReportFormat};
+use crate::core::VerletStart;
 use crate::lesson::{BUILTIN, SceneOverride};
 use crate::report::{self, format};
 
@@ -52,6 +53,7 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
             .expect("the template is valid")
             .progress_chars("=> "),
     );
+    let methods = MethodChoice::integrators(&args.integrator, VerletStart::Taylor);
     let reports = lessons
         .iter()
         .map(|lesson| {
@@ -59,6 +61,7 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
             let mut report = report::sweep(
                 lesson,
                 SceneOverride::default(),
+                &methods,
                 args.duration,
                 report::Timing::default(),
                 &mut |p| {

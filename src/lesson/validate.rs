@@ -514,7 +514,9 @@ fn expectation(
                 format!(
                     "expectation: integrator {:?} must be {} or all",
                     name.get_ref(),
-                    Integrator::with_references(VerletStart::Taylor).map(Integrator::name).join(", ")
+                    Integrator::with_references(VerletStart::Taylor)
+                        .map(Integrator::name)
+                        .join(", ")
                 ),
             )
         })

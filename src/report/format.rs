@@ -8,7 +8,7 @@ use super::{LessonReport, Row};
 use crate::units::{duration, number};
 
 /// The exact CSV header of the report's rows.
-pub const CSV_HEADER: &str = "lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,overflowed,median_seconds,timed_runs";
+pub const CSV_HEADER: &str = "lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,overflowed,median_seconds,timed_runs,force_evaluations";
 
 fn optional(x: Option<f64>) -> String {
     x.map_or_else(|| "—".into(), number)
@@ -30,19 +30,20 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
         )?;
         writeln!(
             out,
-            "| integrator | dt (s) | steps | time (min) | median | runs | ns/step | position error | energy error | |"
+            "| integrator | dt (s) | steps | force evaluations | time (min) | median | runs | ns/step | position error | energy error | |"
         )?;
         writeln!(
             out,
-            "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |"
+            "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |"
         )?;
         for row in &report.rows {
             writeln!(
                 out,
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 row.integrator.name(),
                 number(row.dt),
                 row.steps,
+                row.force_evaluations,
                 duration(row.seconds),
                 duration(row.median_seconds),
                 row.timed_runs,
@@ -76,7 +77,14 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
                 }
             )?;
         }
-        writeln!(out, "\n**Verdict:** {}.\n", report.verdict)?;
+        writeln!(
+            out,
+            "\n**Verdicts** (the cheapest method first, by force evaluations):\n"
+        )?;
+        for verdict in &report.verdicts {
+            writeln!(out, "- {verdict}.")?;
+        }
+        writeln!(out)?;
         if !report.roundoff.is_empty() {
             writeln!(
                 out,
@@ -120,7 +128,7 @@ pub fn csv(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
     {
         writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
             row.lesson,
             row.integrator.name(),
             row.dt,
@@ -131,7 +139,8 @@ pub fn csv(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
             csv_number(row.energy_error),
             row.overflowed,
             row.median_seconds,
-            row.timed_runs
+            row.timed_runs,
+            row.force_evaluations
         )?;
     }
     Ok(())
@@ -159,7 +168,10 @@ pub fn json(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
             .flat_map(|r| r.rows.iter().chain(&r.roundoff))
             .collect(),
         orders: reports.iter().flat_map(|r| &r.orders).collect(),
-        verdicts: reports.iter().map(|r| r.verdict.as_str()).collect(),
+        verdicts: reports
+            .iter()
+            .flat_map(|r| r.verdicts.iter().map(String::as_str))
+            .collect(),
         references: reports
             .iter()
             .map(|r| ReferenceOf {

@@ -3,14 +3,18 @@
 
 use std::time::Instant;
 
-use super::{LessonReport, Reference, Row, orders, verdict};
-use crate::core::{EnergySample, EnergyTrace, Integrator, Vector, VerletStart};
+use super::{
+    LessonReport, REFERENCE_REFINEMENT, Reference, Row, VERDICT_BUDGET, VERDICT_TARGETS, orders,
+    verdicts,
+};
+use crate::core::{EnergySample, EnergyTrace, Integrator, Vector};
 use crate::lesson::{Lesson, SceneOverride};
 use crate::run::{MAX_STEPS, Run, TooManySteps, steps_for};
 use crate::scene::Scene;
 use crate::with_dimension;
 
-/// Rows of the sweep per integrator: dt, dt/2, … dt/128.
+/// Rows of the sweep per integrator: dt, dt/2, … dt/128 (and finer ones for the verdict, see
+/// [`VERDICT_BUDGET`]).
 pub const SWEEP_ROWS: u32 = 8;
 /// Timed runs per row, at least (after one warm-up).
 const MIN_TIMED_RUNS: u32 = 3;
@@ -35,7 +39,8 @@ pub enum SweepError {
     Cancelled,
     /// The rows themselves would take too many steps.
     TooManySteps(TooManySteps),
-    /// The reference run, 2^(rows + 5) times finer than the coarsest row, would.
+    /// The reference run, 2^(rows − 1) · [`REFERENCE_REFINEMENT`] times finer than the coarsest
+    /// row, would.
     ReferenceTooLong {
         lesson: String,
         duration: f64,
@@ -68,31 +73,51 @@ impl From<TooManySteps> for SweepError {
     }
 }
 
-/// Where a sweep is: rows measured out of all.
+/// Where a sweep is: rows measured out of all known so far (the verdict's further halvings add
+/// to the total as they are decided on).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Progress {
     pub done: usize,
     pub total: usize,
 }
 
-/// The full report of one lesson's scene with `changes`; `duration` overrides the lesson's,
-/// `progress` hears of every row and stops the sweep by returning false.
+impl Progress {
+    /// Tells `progress` where the sweep is; an error if it asks to stop.
+    fn report(&self, progress: &mut dyn FnMut(Progress) -> bool) -> Result<(), SweepError> {
+        if progress(*self) {
+            Ok(())
+        } else {
+            Err(SweepError::Cancelled)
+        }
+    }
+
+    /// Counts a row as done and tells `progress`.
+    fn row_done(&mut self, progress: &mut dyn FnMut(Progress) -> bool) -> Result<(), SweepError> {
+        self.done += 1;
+        self.report(progress)
+    }
+}
+
+/// The full report of one lesson's scene with `changes` under `methods`; `duration` overrides
+/// the lesson's, `progress` hears of every row and stops the sweep by returning false.
 pub fn sweep(
     lesson: &Lesson,
     changes: SceneOverride,
+    methods: &[Integrator],
     duration: Option<f64>,
     timing: Timing,
     progress: &mut dyn FnMut(Progress) -> bool,
 ) -> Result<LessonReport, SweepError> {
     let duration = duration.unwrap_or(lesson.duration);
     with_dimension!(lesson.dimensions, D => {
-        sweep_in(lesson, lesson.scene_with::<D>(changes), duration, timing, progress)
+        sweep_in(lesson, lesson.scene_with::<D>(changes), methods, duration, timing, progress)
     })
 }
 
 fn sweep_in<const D: usize>(
     lesson: &Lesson,
     scene: Scene<D>,
+    integrators: &[Integrator],
     duration: f64,
     timing: Timing,
     progress: &mut dyn FnMut(Progress) -> bool,
@@ -105,33 +130,26 @@ fn sweep_in<const D: usize>(
     // Every row ends at the same time T = N·top: halving dt is exact in binary, so 2^k·N steps of
     // top/2^k land exactly on T.
     let base_steps = steps_for(duration, top)?.max(1);
-    // The reference takes 2^(rows − 1 + 6) times as many steps as the coarsest row.
+    // The reference takes 2^(rows − 1) · REFERENCE_REFINEMENT times as many steps as the
+    // coarsest row.
+    let refinement = (1u64 << (SWEEP_ROWS - 1)) * u64::from(REFERENCE_REFINEMENT);
+    let finest = top / f64::powi(2.0, SWEEP_ROWS as i32 - 1);
     let reference_steps = base_steps
-        .checked_mul(1 << (SWEEP_ROWS - 1 + 6))
+        .checked_mul(refinement)
         .filter(|&n| n <= MAX_STEPS);
     if reference_steps.is_none() {
         return Err(SweepError::ReferenceTooLong {
             lesson: lesson.id.clone(),
             duration,
-            finest_dt: top / f64::powi(2.0, SWEEP_ROWS as i32 + 5),
+            finest_dt: finest / f64::from(REFERENCE_REFINEMENT),
         });
     }
-    let integrators = Integrator::all(VerletStart::Taylor);
-    let total = integrators.len() * SWEEP_ROWS as usize + usize::from(scene.exact.is_none());
-    let mut done = 0;
-    let mut tick = |progress: &mut dyn FnMut(Progress) -> bool| {
-        done += 1;
-        if progress(Progress { done, total }) {
-            Ok(())
-        } else {
-            Err(SweepError::Cancelled)
-        }
+    let mut tally = Progress {
+        done: 0,
+        total: integrators.len() * SWEEP_ROWS as usize + usize::from(scene.exact.is_none()),
     };
-    if !progress(Progress { done: 0, total }) {
-        return Err(SweepError::Cancelled);
-    }
+    tally.report(progress)?;
 
-    let finest = top / f64::powi(2.0, SWEEP_ROWS as i32 - 1);
     let (reference, target) = match &scene.exact {
         Some(exact) => {
             let t = base_steps as f64 * top;
@@ -143,40 +161,72 @@ fn sweep_in<const D: usize>(
             )
         }
         None => {
-            let dt = finest / 64.0;
+            let dt = finest / f64::from(REFERENCE_REFINEMENT);
             let steps = reference_steps.unwrap_or(MAX_STEPS);
-            let mut run = Run::new(scene.clone(), &[Integrator::VERLET], dt).without_bookkeeping();
+            let mut run =
+                Run::new(scene.clone(), &[Integrator::RungeKutta4], dt).without_bookkeeping();
             for n in 0..steps {
                 run.step();
                 // The reference can be long: hear a request to stop every 2¹⁶ steps.
-                if n % 65_536 == 65_535 && !progress(Progress { done: 0, total }) {
-                    return Err(SweepError::Cancelled);
+                if n % 65_536 == 65_535 {
+                    tally.report(progress)?;
                 }
             }
-            tick(progress)?;
+            tally.row_done(progress)?;
             (
-                Reference::Verlet { dt },
+                Reference::RungeKutta4 { dt },
                 run.lanes[0].state.position.clone(),
             )
         }
     };
 
     let mut rows = Vec::new();
-    for integrator in integrators {
-        // Finest first; coarser steps only until the method overflows.
-        for k in (0..SWEEP_ROWS).rev() {
+    let tightest = VERDICT_TARGETS
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    for &integrator in integrators {
+        let row_at = |k: u32| {
             let dt = top / f64::powi(2.0, k as i32);
-            let steps = base_steps << k;
-            let row = measure(&scene, integrator, dt, steps, &target, &lesson.id, timing);
+            measure(
+                &scene,
+                integrator,
+                dt,
+                base_steps << k,
+                &target,
+                &lesson.id,
+                timing,
+            )
+        };
+        // Finest first; coarser steps only until the method overflows.
+        let mut finest_row = None;
+        for k in (0..SWEEP_ROWS).rev() {
+            let row = row_at(k);
             let overflowed = row.overflowed;
+            finest_row.get_or_insert(row.clone());
             rows.push(row);
-            tick(progress)?;
+            tally.row_done(progress)?;
             if overflowed {
                 for _ in 0..k {
-                    tick(progress)?;
+                    tally.row_done(progress)?;
                 }
                 break;
             }
+        }
+        // Finer steps, for the verdict, until the tightest target is met or the budget spent.
+        let mut k = SWEEP_ROWS;
+        while let Some(row) = finest_row.take() {
+            let met = !row.overflowed && row.energy_error.is_some_and(|e| e <= tightest);
+            let steps = base_steps.checked_shl(k).unwrap_or(u64::MAX);
+            if met || steps.saturating_mul(scene.len() as u64) > VERDICT_BUDGET {
+                break;
+            }
+            let finer = row_at(k);
+            rows.push(finer.clone());
+            tally.total += 1;
+            tally.row_done(progress)?;
+            finest_row = Some(finer);
+            k += 1;
         }
     }
     let rank = |r: &Row| integrators.iter().position(|&i| i == r.integrator);
@@ -193,7 +243,7 @@ fn sweep_in<const D: usize>(
                 .as_ref()
                 .and_then(|e| e.theory(&scene, integrator, lesson.dt).dt())
         }),
-        verdict: verdict(base_steps as f64 * top, &rows),
+        verdicts: verdicts(base_steps as f64 * top, scene.len(), &rows),
         rows,
         roundoff: Vec::new(),
     })
@@ -243,6 +293,7 @@ fn measure<const D: usize>(
         integrator,
         dt,
         steps,
+        force_evaluations: steps * u64::from(integrator.force_evaluations()),
         seconds: times.minimum,
         median_seconds: times.median,
         timed_runs: times.runs,

@@ -67,13 +67,15 @@ pub struct Grab {
 #[derive(Clone, Debug, Default)]
 pub struct Options {
     pub ascii: bool,
-    /// The methods that show a pane; none named means all.
+    /// The methods that show a pane; none named means the three the lessons are written for.
     pub panes: Vec<Integrator>,
 }
 
-/// The methods every lesson runs under, one lane each, in pane order.
-pub fn methods() -> [Integrator; 3] {
-    Integrator::all(VerletStart::Taylor)
+/// The methods every lesson runs under, one lane each, in pane order: the three, then the two
+/// fourth-order references, whose panes open hidden (they run all the same, so that showing one
+/// shows it at the same step as the others).
+pub fn methods() -> [Integrator; 5] {
+    Integrator::with_references(VerletStart::Taylor)
 }
 
 pub struct App {
@@ -132,10 +134,12 @@ impl App {
         let lesson = &lessons[current];
         let changes = SceneOverride::default();
         let (sim, histories, steps_per_run) = fresh_run(lesson, changes, lesson.dt);
-        let shown: Vec<bool> = methods()
-            .iter()
-            .map(|m| options.panes.contains(m))
-            .collect();
+        let named = if options.panes.is_empty() {
+            Integrator::all(VerletStart::Taylor).to_vec()
+        } else {
+            options.panes
+        };
+        let shown: Vec<bool> = methods().iter().map(|m| named.contains(m)).collect();
         let mut app = Self {
             extents: vec![None; lessons.len()],
             camera: Camera::new(lesson.view, lesson.dimensions, Extent::default()),
@@ -150,11 +154,7 @@ impl App {
             speed_doublings: 0,
             accumulator: 0.0,
             throttled: false,
-            panes: if shown.contains(&true) {
-                shown
-            } else {
-                vec![true; methods().len()]
-            },
+            panes: shown,
             paused: false,
             trails: true,
             exact: true,
@@ -239,6 +239,14 @@ impl App {
     /// The lanes whose panes are shown.
     pub fn shown_lanes(&self) -> Vec<usize> {
         (0..self.panes.len()).filter(|&l| self.panes[l]).collect()
+    }
+
+    /// The methods of the shown panes, in pane order.
+    pub fn shown_methods(&self) -> Vec<Integrator> {
+        self.shown_lanes()
+            .into_iter()
+            .map(|lane| self.sim.method(lane))
+            .collect()
     }
 
     pub fn paused(&self) -> bool {

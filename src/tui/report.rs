@@ -17,6 +17,8 @@ enum Message {
 pub struct ReportJob {
     /// Index of the lesson in the app's list.
     pub lesson: usize,
+    /// The methods measured.
+    pub methods: Vec<Integrator>,
     pub progress: Progress,
     pub result: Option<Result<LessonReport, SweepError>>,
     /// Per integrator, log₁₀ of (position error, seconds) of the rows that did not diverge.
@@ -26,14 +28,20 @@ pub struct ReportJob {
 }
 
 impl ReportJob {
-    /// Starts measuring the lesson's scene with `changes`; `index` is the lesson's place in the app.
-    pub fn start(lesson: &Lesson, changes: SceneOverride, index: usize) -> Self {
+    /// Starts measuring the lesson's scene with `changes` under `methods` (those whose panes are
+    /// shown); `index` is the lesson's place in the app.
+    pub fn start(
+        lesson: &Lesson,
+        changes: SceneOverride,
+        index: usize,
+        methods: Vec<Integrator>,
+    ) -> Self {
         let (sender, messages) = channel();
         let cancelled = Arc::new(AtomicBool::new(false));
-        let (lesson, stop) = (lesson.clone(), Arc::clone(&cancelled));
+        let (lesson, stop, measured) = (lesson.clone(), Arc::clone(&cancelled), methods.clone());
         std::thread::spawn(move || {
             let timing = report::Timing::default();
-            let report = report::sweep(&lesson, changes, None, timing, &mut |p| {
+            let report = report::sweep(&lesson, changes, &measured, None, timing, &mut |p| {
                 let _ = sender.send(Message::Progress(p));
                 !stop.load(Ordering::Relaxed)
             });
@@ -42,6 +50,7 @@ impl ReportJob {
         });
         Self {
             lesson: index,
+            methods,
             progress: Progress { done: 0, total: 0 },
             result: None,
             series: Vec::new(),

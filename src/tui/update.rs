@@ -17,8 +17,9 @@ use super::report::ReportJob;
 /// The longest wall-clock interval one tick may simulate: after a stall the simulation resumes
 /// instead of racing to catch up.
 pub const MAX_TICK: Duration = Duration::from_millis(100);
-/// The most body-steps one tick may take, so that a tiny dt slows the simulation, not the screen.
-const MAX_BODY_STEPS_PER_TICK: u64 = 3_000_000;
+/// The most force evaluations of one body one tick may take (a step of RK4 takes four), so that
+/// a tiny dt slows the simulation, not the screen.
+const MAX_BODY_EVALUATIONS_PER_TICK: u64 = 3_000_000;
 /// dt may be doubled or halved this many times from the lesson's.
 const MAX_DT_DOUBLINGS: i32 = 10;
 /// Speeds from 1/64 to 1024 simulated seconds per second: at ×1024 the oscillator (period π s)
@@ -53,12 +54,16 @@ impl App {
                 self.switch_lesson((self.current + self.lessons.len() - 1) % self.lessons.len())
             }
             Action::OpenReport => {
-                if self
-                    .report
-                    .as_ref()
-                    .is_none_or(|job| job.lesson != self.current)
-                {
-                    self.report = Some(ReportJob::start(self.lesson(), self.changes, self.current));
+                if self.report.as_ref().is_none_or(|job| {
+                    job.lesson != self.current || job.methods != self.shown_methods()
+                }) {
+                    let methods = self.shown_methods();
+                    self.report = Some(ReportJob::start(
+                        self.lesson(),
+                        self.changes,
+                        self.current,
+                        methods,
+                    ));
                 }
                 self.overlay = Some(Overlay::Report);
             }
@@ -163,9 +168,11 @@ impl App {
         let dt = self.dt();
         self.accumulator += elapsed.min(MAX_TICK).as_secs_f64() * self.speed();
         let owed = (self.accumulator / dt).floor() as u64;
-        let lanes = self.sim.lane_count() as u64;
-        let budget =
-            (MAX_BODY_STEPS_PER_TICK / (lanes * self.sim.body_count() as u64).max(1)).max(1);
+        let evaluations: u64 = (0..self.sim.lane_count())
+            .map(|lane| u64::from(self.sim.method(lane).force_evaluations()))
+            .sum();
+        let per_step = evaluations * self.sim.body_count() as u64;
+        let budget = (MAX_BODY_EVALUATIONS_PER_TICK / per_step.max(1)).max(1);
         self.throttled = owed > budget;
         let steps = owed.min(budget);
         self.accumulator = if self.throttled {

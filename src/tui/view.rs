@@ -184,8 +184,7 @@ fn footer(app: &App) -> Line<'_> {
     if let Some(message) = &app.message {
         return Line::from(format!(" {message}")).cyan();
     }
-    let digits: Vec<String> = (1..=app.panes.len()).map(|d| d.to_string()).collect();
-    let panes = format!("{} panes", digits.join(" "));
+    let panes = format!("1-{} panes", app.panes.len());
     let turn = (app.camera.dimensions == 3 && app.camera.is_spatial()).then_some("←→↑↓ turn");
     let keys = turn.into_iter().chain([
         "space pause",

@@ -135,7 +135,7 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
             let (done, total) = (job.progress.done, job.progress.total.max(1));
             Paragraph::new(format!(
             "measuring {} integrators × {} time steps, each timed for ≥ {} s: {done}/{total} rows",
-            app.sim.lane_count(),
+            job.methods.len(),
             crate::report::sweep::SWEEP_ROWS,
             crate::report::Timing::default().min_seconds
         ))
@@ -149,7 +149,7 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
         }
     };
     let [chart_area, text_area] =
-        Layout::vertical([Constraint::Min(3), Constraint::Length(4)]).areas(inner);
+        Layout::vertical([Constraint::Min(3), Constraint::Length(7)]).areas(inner);
     work_precision(app, job, report, chart_area, buf);
     let stable: Vec<String> = report
         .orders
@@ -163,16 +163,18 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
             )
         })
         .collect();
-    Paragraph::new(vec![
-        Line::from(format!(
-            "largest stable dt: {} · errors against {}",
-            stable.join(", "),
-            report.reference
-        )),
-        Line::from(format!("{}.", report.verdict)).bold(),
-    ])
-    .wrap(ratatui::widgets::Wrap { trim: true })
-    .render(text_area, buf);
+    let head = Line::from(format!(
+        "largest stable dt: {} · errors against {}",
+        stable.join(", "),
+        report.reference
+    ));
+    let verdicts = report
+        .verdicts
+        .iter()
+        .map(|v| Line::from(format!("{v}.")).bold());
+    Paragraph::new(std::iter::once(head).chain(verdicts).collect::<Vec<_>>())
+        .wrap(ratatui::widgets::Wrap { trim: true })
+        .render(text_area, buf);
 }
 
 /// Time against position error, both in decades, one line per method named with its order.
