@@ -245,7 +245,7 @@ fn a_key_sequence_pause_step_toggle_and_dt() {
     press(&mut app, "...");
     assert_eq!(app.steps(), 23);
     press(&mut app, "1");
-    assert_eq!(app.panes(), [false, true, true]);
+    assert_eq!(app.panes(), [false, true, true, false, false]);
     press(&mut app, "+");
     assert_eq!(
         (app.dt(), app.steps()),
@@ -256,11 +256,30 @@ fn a_key_sequence_pause_step_toggle_and_dt() {
     insta::assert_snapshot!(frame(&app));
 }
 
+/// `4` and `5` show the fourth-order references beside the three, at the same step: their
+/// lanes ran all along.
+#[test]
+fn five_panes_at_200x60() {
+    for (id, seconds) in [("oscillator", 3.0), ("spring-chain", 2.0)] {
+        let mut app = app_for(id, Options::default(), (200, 60));
+        assert_eq!(app.panes(), [true, true, true, false, false]);
+        advance(&mut app, seconds);
+        press(&mut app, "45");
+        assert_eq!(app.shown_lanes(), [0, 1, 2, 3, 4]);
+        let text = frame(&app);
+        assert_eq!(text.matches("E [J]").count(), 5, "{text}");
+        for label in ["RK4", "Yoshida 4"] {
+            assert!(text.contains(label), "{label}: {text}");
+        }
+        insta::assert_snapshot!(format!("{id}_five_panes_200x60"), text);
+    }
+}
+
 #[test]
 fn at_least_one_pane_stays_on() {
     let mut app = app("oscillator");
     press(&mut app, "123");
-    assert_eq!(app.panes(), [false, false, true]);
+    assert_eq!(app.panes(), [false, false, true, false, false]);
     assert_eq!(app.message(), Some("at least one pane stays on"));
 }
 
