@@ -191,6 +191,14 @@ pub struct ReportArgs {
         value_parser = method_choice()
     )]
     pub integrator: Vec<MethodChoice>,
+    /// Instead of the sweep: each method at the lesson's dt over 10²…10⁶ periods of its fastest
+    /// mode (default lessons: oscillator, elastic-pendulum), the energy and phase error against
+    /// t and the numerical frequency.
+    #[arg(long, conflicts_with_all = ["compensated", "duration"])]
+    pub long: bool,
+    /// How many periods `--long` runs (at least 100).
+    #[arg(long, value_name = "N", default_value_t = 1e6, requires = "long", value_parser = long_periods)]
+    pub periods: f64,
     /// Add a tiny-dt sweep (1e-3 … 1e-7 s over 1 s) of Verlet with and without compensated
     /// summation, for lessons with an exact solution: where roundoff takes over.
     #[arg(long)]
@@ -391,6 +399,14 @@ fn recording_seconds(text: &str) -> Result<f64, String> {
 
 /// dt or a duration: the rule of a lesson file's (finite, at least
 /// [`SMALLEST_POSITIVE`](crate::lesson::SMALLEST_POSITIVE)).
+/// A long run of at least 10² periods and at most 10⁹.
+fn long_periods(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if (100.0..=1e9).contains(&x) => Ok(x),
+        _ => Err("expected a number of periods from 100 to 1e9".into()),
+    }
+}
+
 fn positive_seconds(text: &str) -> Result<f64, String> {
     use crate::lesson::SMALLEST_POSITIVE;
     match text.parse::<f64>() {

@@ -2,6 +2,7 @@
 //! observed orders, the largest stable dt and a verdict; as tables, CSV, JSON or an SVG plot.
 
 pub mod format;
+pub mod long;
 pub mod plot;
 pub mod sweep;
 
@@ -10,6 +11,7 @@ use serde::Serialize;
 use crate::core::Integrator;
 use crate::units;
 
+pub use long::{LongError, LongReport, long_run};
 pub use sweep::{Progress, SweepError, Timing, roundoff, sweep};
 
 /// Position errors below this are roundoff: a method that exact has no order to fit.

@@ -219,3 +219,64 @@ fn the_tiny_dt_sweep_shows_what_compensation_buys() {
         .is_empty()
     );
 }
+
+/// The long run at ω·dt = 0.1 over 10³ periods against an independent Python computation (own
+/// integrators, own one-step matrices): the numerical frequencies, RK4's phase lag and energy
+/// loss, Yoshida's bounded energy band.
+#[test]
+fn the_long_run_measures_what_theory_says() {
+    let lesson = builtin("oscillator").unwrap();
+    let methods = Integrator::with_references(VerletStart::Taylor);
+    let long = report::long_run(&lesson, &methods, 1e3).unwrap();
+    let (omega, dt) = (long.omega, long.dt);
+    let y = omega * dt;
+    assert_eq!(y, 0.1);
+    let frequency = |name: &str| {
+        long.frequencies
+            .iter()
+            .find(|f| f.integrator.name() == name)
+            .unwrap()
+    };
+    let symplectic = (2.0 / dt) * (y / 2.0).asin();
+    let rk4 = (y - y.powi(3) / 6.0).atan2(1.0 - y * y / 2.0 + y.powi(4) / 24.0) / dt;
+    for (name, expected) in [
+        ("euler", y.atan() / dt),
+        ("euler-cromer", symplectic),
+        ("verlet", symplectic),
+        ("rk4", rk4),
+        ("yoshida4", omega * (1.0 - 6.6253425963e-6)),
+    ] {
+        let f = frequency(name);
+        let theory = f.theory.unwrap();
+        assert!(
+            (theory / expected - 1.0).abs() < 1e-9,
+            "{name}: {theory} vs {expected}"
+        );
+        let measured = f.measured.unwrap();
+        assert!(
+            (measured / theory - 1.0).abs() < 2e-6,
+            "{name}: measured {measured}"
+        );
+    }
+    let at = |name: &str, periods: f64| {
+        long.samples
+            .iter()
+            .find(|s| s.integrator.name() == name && (s.periods / periods - 1.0).abs() < 1e-3)
+            .unwrap()
+    };
+    // RK4 lags by 5.2173e-6 rad a period and loses 1 − (1 − y⁶/72 + y⁸/576)^n of its energy.
+    let rk4 = at("rk4", 1e3);
+    assert!((rk4.phase_error.unwrap() / -5.21729995e-3 - 1.0).abs() < 1e-3);
+    let steps = (rk4.t / dt).round() as i32;
+    let loss = 1.0 - (1.0 - y.powi(6) / 72.0 + y.powi(8) / 576.0).powi(steps);
+    assert!((rk4.energy_error.unwrap() / loss - 1.0).abs() < 1e-6);
+    // Yoshida's band is reached within the first hundred periods and never left: 7.6639e-6.
+    for periods in [1e2, 1e3] {
+        let band = at("yoshida4", periods).energy_error.unwrap();
+        assert!((band / 7.663932e-6 - 1.0).abs() < 1e-4, "{periods}: {band}");
+    }
+    // Euler's energy grows by 1 + y² every step: 1.42·10²⁷-fold in a hundred periods.
+    let euler = at("euler", 1e2);
+    let growth = (1.0 + y * y).powi((euler.t / dt).round() as i32) - 1.0;
+    assert!((euler.energy_error.unwrap() / growth - 1.0).abs() < 1e-9);
+}

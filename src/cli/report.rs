@@ -11,11 +11,14 @@ use crate::core::VerletStart;
 use crate::lesson::{BUILTIN, SceneOverride};
 use crate::report::{self, format};
 
+/// The lessons `--long` runs when none are named: the linear oscillator, and a nonlinear one.
+const LONG_LESSONS: [&str; 2] = ["oscillator", "elastic-pendulum"];
+
 pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Error> {
-    let names: Vec<String> = if args.lessons.is_empty() {
-        BUILTIN.iter().map(|(id, _)| id.to_string()).collect()
-    } else {
-        args.lessons.clone()
+    let names: Vec<String> = match (args.lessons.is_empty(), args.long) {
+        (false, _) => args.lessons.clone(),
+        (true, true) => LONG_LESSONS.map(String::from).to_vec(),
+        (true, false) => BUILTIN.iter().map(|(id, _)| id.to_string()).collect(),
     };
     let lessons = names
         .iter()
@@ -42,6 +45,30 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
         .as_ref()
         .map(|path| Plot::open(path))
         .transpose()?;
+    let methods = MethodChoice::integrators(&args.integrator, VerletStart::Taylor);
+    if args.long {
+        let reports = lessons
+            .iter()
+            .map(|lesson| report::long_run(lesson, &methods, args.periods))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| {
+                if let Some(plot) = &plot {
+                    plot.abandon();
+                }
+                Error::Invalid(e.to_string())
+            })?;
+        match args.format {
+            ReportFormat::Md => format::long_markdown(&reports, out)?,
+            ReportFormat::Csv => format::long_csv(&reports, out)?,
+            ReportFormat::Json => format::long_json(&reports, out)?,
+        }
+        if let Some(plot) = plot {
+            let svg = report::plot::long_svg(&reports)
+                .map_err(|e| Error::Invalid(format!("cannot draw the plot: {e}")))?;
+            plot.write(svg.as_bytes())?;
+        }
+        return Ok(());
+    }
     // A progress bar only for a person watching; pipes and CI get silence.
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::new(0)
@@ -53,7 +80,6 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
             .expect("the template is valid")
             .progress_chars("=> "),
     );
-    let methods = MethodChoice::integrators(&args.integrator, VerletStart::Taylor);
     let reports = lessons
         .iter()
         .map(|lesson| {

@@ -4,7 +4,8 @@ use std::io::{self, Write};
 
 use serde::Serialize;
 
-use super::{LessonReport, Row};
+use super::{LessonReport, LongReport, Row};
+use crate::core::Integrator;
 use crate::units::{duration, number};
 
 /// The exact CSV header of the report's rows.
@@ -179,6 +180,132 @@ pub fn json(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
                 reference: r.reference,
             })
             .collect(),
+    };
+    serde_json::to_writer_pretty(&mut *out, &document)?;
+    writeln!(out)
+}
+
+/// The exact CSV header of the long runs' samples.
+pub const LONG_CSV_HEADER: &str =
+    "lesson,integrator,dt,periods,t,energy_error,phase_error,overflowed";
+
+/// The long runs as tables: energy error and phase error against periods, one column per
+/// method, then the numerical frequencies.
+pub fn long_markdown(reports: &[LongReport], out: &mut impl Write) -> io::Result<()> {
+    writeln!(out, "# Long-time behaviour\n")?;
+    for report in reports {
+        let methods: Vec<Integrator> = report.frequencies.iter().map(|f| f.integrator).collect();
+        writeln!(
+            out,
+            "## {} — dt = {} s, ω_max·dt = {}\n",
+            report.lesson,
+            number(report.dt),
+            number(report.omega * report.dt)
+        )?;
+        let names: Vec<&str> = methods.iter().map(|m| m.name()).collect();
+        let columns = format!("| periods | t (s) | {} |", names.join(" | "));
+        let rule = format!("| ---: | ---: |{}", " ---: |".repeat(methods.len()));
+        for (what, value) in [
+            (
+                "Energy error, max |E − E₀|/|E₀| so far:",
+                (|s: &super::long::LongSample| s.energy_error) as fn(&_) -> Option<f64>,
+            ),
+            (
+                "Phase error θ − θ_exact (rad; positive: ahead of the exact motion):",
+                |s: &super::long::LongSample| s.phase_error,
+            ),
+        ] {
+            if report.samples.iter().all(|s| value(s).is_none()) {
+                continue;
+            }
+            writeln!(out, "{what}\n\n{columns}\n{rule}")?;
+            let first = methods.first().copied();
+            for sample in report
+                .samples
+                .iter()
+                .filter(|s| Some(s.integrator) == first)
+            {
+                let cells: Vec<String> = methods
+                    .iter()
+                    .map(|&m| {
+                        report
+                            .samples
+                            .iter()
+                            .find(|s| s.integrator == m && s.periods == sample.periods)
+                            .map_or_else(String::new, |s| {
+                                if s.overflowed {
+                                    "overflowed".into()
+                                } else {
+                                    optional(value(s))
+                                }
+                            })
+                    })
+                    .collect();
+                writeln!(
+                    out,
+                    "| {} | {} | {} |",
+                    number(sample.periods),
+                    number(sample.t),
+                    cells.join(" | ")
+                )?;
+            }
+            writeln!(out)?;
+        }
+        writeln!(
+            out,
+            "Numerical frequency ω̃ (rad/s) against ω = {}: measured from the run's turns, and \
+             arg λ/dt of the step's linearised map.\n",
+            number(report.omega)
+        )?;
+        writeln!(
+            out,
+            "| integrator | measured ω̃ | theory ω̃ | ω̃/ω − 1 (theory) |"
+        )?;
+        writeln!(out, "| --- | ---: | ---: | ---: |")?;
+        for f in &report.frequencies {
+            let precise = |x: Option<f64>| x.map_or_else(|| "—".into(), crate::units::precise);
+            writeln!(
+                out,
+                "| {} | {} | {} | {} |",
+                f.integrator.name(),
+                precise(f.measured),
+                precise(f.theory),
+                optional(f.theory.map(|w| w / report.omega - 1.0))
+            )?;
+        }
+        writeln!(out)?;
+    }
+    Ok(())
+}
+
+pub fn long_csv(reports: &[LongReport], out: &mut impl Write) -> io::Result<()> {
+    writeln!(out, "{LONG_CSV_HEADER}")?;
+    for s in reports.iter().flat_map(|r| &r.samples) {
+        writeln!(
+            out,
+            "{},{},{},{},{},{},{},{}",
+            s.lesson,
+            s.integrator.name(),
+            s.dt,
+            s.periods,
+            s.t,
+            csv_number(s.energy_error),
+            csv_number(s.phase_error),
+            s.overflowed
+        )?;
+    }
+    Ok(())
+}
+
+pub fn long_json(reports: &[LongReport], out: &mut impl Write) -> io::Result<()> {
+    #[derive(Serialize)]
+    struct Long<'a> {
+        samples: Vec<&'a super::long::LongSample>,
+        frequencies: Vec<&'a super::long::Frequency>,
+    }
+    let document = Long {
+        samples: reports.iter().flat_map(|r| &r.samples).collect(),
+        frequencies: reports.iter().flat_map(|r| &r.frequencies).collect(),
     };
     serde_json::to_writer_pretty(&mut *out, &document)?;
     writeln!(out)

@@ -1,9 +1,9 @@
-//! The work-precision diagram as SVG: per lesson, error against time and error against dt, one
-//! line per integrator in the app's colours, the fitted orders in the legend.
+//! The work-precision diagram as SVG: per lesson, time and force evaluations against error, and
+//! error against dt, one line per integrator in the app's colours, the fitted orders in the legend.
 
 use plotters::prelude::*;
 
-use super::{LessonReport, ROUNDOFF, Row};
+use super::{LessonReport, LongReport, ROUNDOFF, Row};
 use crate::core::Integrator;
 
 /// The method's print colour: the app's hue, dark enough for white paper.
@@ -19,12 +19,17 @@ pub fn svg(reports: &[LessonReport]) -> Result<String, Failure> {
     let mut svg = String::new();
     {
         let height = 380 * reports.len().max(1) as u32;
-        let root = SVGBackend::with_string(&mut svg, (1100, height)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (1650, height)).into_drawing_area();
         root.fill(&WHITE)?;
         for (report, row) in reports.iter().zip(root.split_evenly((reports.len(), 1))) {
-            let (left, right) = row.split_horizontally(550);
-            panel(&left, report, Axes::WorkPrecision)?;
-            panel(&right, report, Axes::Convergence)?;
+            let panels = row.split_evenly((1, 3));
+            for (area, axes) in
+                panels
+                    .iter()
+                    .zip([Axes::WorkPrecision, Axes::Evaluations, Axes::Convergence])
+            {
+                panel(area, report, axes)?;
+            }
         }
         root.present()?;
     }
@@ -35,6 +40,8 @@ pub fn svg(reports: &[LessonReport]) -> Result<String, Failure> {
 enum Axes {
     /// x: position error, y: time.
     WorkPrecision,
+    /// x: position error, y: force evaluations, the cost on any machine.
+    Evaluations,
     /// x: dt, y: position error.
     Convergence,
 }
@@ -45,6 +52,7 @@ fn point(axes: Axes, row: &Row) -> Option<(f64, f64)> {
         .filter(|e| *e > ROUNDOFF && !row.overflowed)?;
     Some(match axes {
         Axes::WorkPrecision => (error, row.seconds),
+        Axes::Evaluations => (error, row.force_evaluations as f64),
         Axes::Convergence => (row.dt, error),
     })
 }
@@ -93,6 +101,7 @@ where
     };
     let caption = match axes {
         Axes::WorkPrecision => format!("{}: time against position error{exact}", report.lesson),
+        Axes::Evaluations => format!("{}: force evaluations against error", report.lesson),
         Axes::Convergence => format!("{}: position error against dt{exact}", report.lesson),
     };
     let mut chart = ChartBuilder::on(area)
@@ -103,6 +112,7 @@ where
         .build_cartesian_2d(x.log_scale(), y.log_scale())?;
     let (x_desc, y_desc) = match axes {
         Axes::WorkPrecision => ("position error at the end", "time of the run (s)"),
+        Axes::Evaluations => ("position error at the end", "force evaluations"),
         Axes::Convergence => ("dt (s)", "position error at the end"),
     };
     chart
@@ -136,12 +146,91 @@ where
     // The empty corner of each kind of plot: fast and inaccurate cannot both be small, and
     // neither can coarse and accurate.
     let corner = match axes {
-        Axes::WorkPrecision => SeriesLabelPosition::LowerLeft,
+        Axes::WorkPrecision | Axes::Evaluations => SeriesLabelPosition::LowerLeft,
         Axes::Convergence => SeriesLabelPosition::LowerRight,
     };
     chart
         .configure_series_labels()
         .position(corner)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
+/// The long runs as SVG: per lesson, the energy error and the size of the phase error against t,
+/// log-log, one line per method.
+pub fn long_svg(reports: &[LongReport]) -> Result<String, Failure> {
+    let mut svg = String::new();
+    {
+        let height = 380 * reports.len().max(1) as u32;
+        let root = SVGBackend::with_string(&mut svg, (1100, height)).into_drawing_area();
+        root.fill(&WHITE)?;
+        for (report, row) in reports.iter().zip(root.split_evenly((reports.len(), 1))) {
+            let (left, right) = row.split_horizontally(550);
+            let energy = |s: &super::long::LongSample| s.energy_error;
+            let phase = |s: &super::long::LongSample| s.phase_error.map(f64::abs);
+            long_panel(&left, report, "energy error, max |ΔE|/E₀ so far", &energy)?;
+            long_panel(&right, report, "|phase error| (rad)", &phase)?;
+        }
+        root.present()?;
+    }
+    Ok(svg)
+}
+
+fn long_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    report: &LongReport,
+    what: &str,
+    value: &dyn Fn(&super::long::LongSample) -> Option<f64>,
+) -> Result<(), Failure>
+where
+    DB::ErrorType: 'static,
+{
+    let points = |integrator: Integrator| -> Vec<(f64, f64)> {
+        report
+            .samples
+            .iter()
+            .filter(|s| s.integrator == integrator && !s.overflowed)
+            .filter_map(|s| Some((s.t, value(s).filter(|v| *v > 0.0)?)))
+            .collect()
+    };
+    let all: Vec<(f64, f64)> = report
+        .frequencies
+        .iter()
+        .flat_map(|f| points(f.integrator))
+        .collect();
+    let mut chart = ChartBuilder::on(area)
+        .caption(format!("{}: {what}", report.lesson), ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(
+            range(all.iter().map(|p| p.0)).log_scale(),
+            range(all.iter().map(|p| p.1)).log_scale(),
+        )?;
+    chart
+        .configure_mesh()
+        .x_desc("t (s)")
+        .y_desc(what)
+        .x_label_formatter(&|v| format!("{v:.0e}"))
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .draw()?;
+    for f in &report.frequencies {
+        let line = points(f.integrator);
+        if line.is_empty() {
+            continue;
+        }
+        let c = colour(f.integrator);
+        chart
+            .draw_series(LineSeries::new(line.clone(), c.stroke_width(2)))?
+            .label(f.integrator.label())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        chart.draw_series(line.into_iter().map(|p| Circle::new(p, 3, c.filled())))?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()?;
