@@ -260,7 +260,7 @@ fn bad_values_name_the_flag_and_exit_1() {
         (&["run", "oscillator", "--every", "0"], "--every"),
         (&["run", "oscillator", "--steps", "-3"], "--steps"),
         (
-            &["run", "oscillator", "--integrator", "rk4"],
+            &["run", "oscillator", "--integrator", "rk5"],
             "--integrator",
         ),
         (&["run", "oscillator", "--format", "xml"], "--format"),
@@ -370,7 +370,7 @@ fn snapshot_rejects_bad_sizes_and_times() {
         (&["snapshot", "oscillator", "--size", "big"], "--size"),
         (&["snapshot", "oscillator", "--time", "-1"], "--time"),
         (
-            &["snapshot", "oscillator", "--integrators", "rk4"],
+            &["snapshot", "oscillator", "--integrators", "rk5"],
             "--integrators",
         ),
     ] {
