@@ -259,19 +259,27 @@ fn a_key_sequence_pause_step_toggle_and_dt() {
 /// `4` and `5` show the fourth-order references beside the three, at the same step: their
 /// lanes ran all along.
 #[test]
-fn five_panes_at_200x60() {
-    for (id, seconds) in [("oscillator", 3.0), ("spring-chain", 2.0)] {
-        let mut app = app_for(id, Options::default(), (200, 60));
+fn five_panes_at_200x60_and_80x24() {
+    for (id, seconds, size) in [
+        ("oscillator", 3.0, (200, 60)),
+        ("spring-chain", 2.0, (200, 60)),
+        ("oscillator", 3.0, (80, 24)),
+    ] {
+        let mut app = app_for(id, Options::default(), size);
         assert_eq!(app.panes(), [true, true, true, false, false]);
         advance(&mut app, seconds);
         press(&mut app, "45");
         assert_eq!(app.shown_lanes(), [0, 1, 2, 3, 4]);
         let text = frame(&app);
-        assert_eq!(text.matches("E [J]").count(), 5, "{text}");
+        // Every pane keeps its readout; at 80×24 (three above two) there is no room for the
+        // energy plots.
+        assert_eq!(text.matches("ΔE/E₀").count(), 5, "{text}");
+        let plots = if size == (200, 60) { 5 } else { 0 };
+        assert_eq!(text.matches("E [J]").count(), plots, "{text}");
         for label in ["RK4", "Yoshida 4"] {
             assert!(text.contains(label), "{label}: {text}");
         }
-        insta::assert_snapshot!(format!("{id}_five_panes_200x60"), text);
+        insta::assert_snapshot!(format!("{id}_five_panes_{}x{}", size.0, size.1), text);
     }
 }
 
@@ -284,7 +292,7 @@ fn at_least_one_pane_stays_on() {
 }
 
 #[test]
-fn narrow_terminals_stack_the_panes() {
+fn narrow_terminals_lay_the_panes_out_in_a_grid() {
     let mut app = app_for("spring-chain", Options::default(), (60, 45));
     advance(&mut app, 1.0);
     insta::assert_snapshot!(frame(&app));

@@ -64,19 +64,7 @@ impl Screen {
                 panes.sort_by_key(|(lane, _)| *lane);
                 panes
             }
-            None => {
-                let count = lanes.len().max(1);
-                let direction = if main.width / count as u16 >= PANE_MIN_WIDTH {
-                    Direction::Horizontal
-                } else {
-                    Direction::Vertical
-                };
-                lanes
-                    .iter()
-                    .copied()
-                    .zip(split(main, count, direction).iter().copied())
-                    .collect()
-            }
+            None => lanes.iter().copied().zip(grid(main, lanes.len())).collect(),
         };
         Self {
             header,
@@ -127,6 +115,23 @@ fn text_width(width: u16) -> u16 {
 }
 
 /// `count` equal parts of `area` along `direction`.
+/// `count` panes in rows of as many as keep [`PANE_MIN_WIDTH`] columns each (at least one), the
+/// rows of equal height: side by side when they fit, stacked on the narrowest terminals, a grid
+/// between (five panes at 80 columns: three above two).
+fn grid(area: Rect, count: usize) -> Vec<Rect> {
+    let count = count.max(1);
+    let across = usize::from(area.width / PANE_MIN_WIDTH).clamp(1, count);
+    let rows = count.div_ceil(across);
+    split(area, rows, Direction::Vertical)
+        .iter()
+        .enumerate()
+        .flat_map(|(row, &strip)| {
+            let here = across.min(count - row * across);
+            split(strip, here, Direction::Horizontal).to_vec()
+        })
+        .collect()
+}
+
 fn split(area: Rect, count: usize, direction: Direction) -> std::rc::Rc<[Rect]> {
     Layout::default()
         .direction(direction)
