@@ -205,7 +205,8 @@ pub fn verdicts(duration: f64, bodies: usize, rows: &[Row]) -> Vec<String> {
 
 fn verdict(duration: f64, bodies: usize, rows: &[Row], target: f64) -> String {
     let mut reached: Vec<&Row> = Vec::new();
-    let mut missed = Vec::new();
+    // Why the others did not get there, each reason once with the methods it holds for.
+    let mut missed: Vec<(String, Vec<&str>)> = Vec::new();
     for integrator in methods(rows) {
         let own: Vec<&Row> = rows.iter().filter(|r| r.integrator == integrator).collect();
         let cheapest = own
@@ -216,36 +217,32 @@ fn verdict(duration: f64, bodies: usize, rows: &[Row], target: f64) -> String {
             reached.push(row);
             continue;
         }
-        let finest = own.iter().map(|r| r.dt).fold(f64::INFINITY, f64::min);
+        let finest = units::number(own.iter().map(|r| r.dt).fold(f64::INFINITY, f64::min));
         let most_steps = own.iter().map(|r| r.steps).max().unwrap_or(0);
         // The sweep halves dt on while the next run fits the budget.
         let budget = if most_steps.saturating_mul(2 * bodies as u64) > VERDICT_BUDGET {
-            format!(
-                ", the finest the budget of {} body-steps allows",
-                units::count(VERDICT_BUDGET)
-            )
+            format!(" (the budget: {} body-steps)", units::count(VERDICT_BUDGET))
         } else {
             String::new()
         };
         let why = if own.iter().all(|r| r.overflowed) {
-            format!(
-                "overflowed at every dt down to {} s{budget}",
-                units::number(finest)
-            )
+            format!("overflowed at every dt down to {finest} s{budget}")
         } else {
-            format!(
-                "not reached down to dt = {} s{budget}",
-                units::number(finest)
-            )
+            format!("not reached down to dt = {finest} s{budget}")
         };
-        missed.push(format!("{}: {why}", integrator.label()));
+        match missed.iter_mut().find(|(reason, _)| *reason == why) {
+            Some((_, labels)) => labels.push(integrator.label()),
+            None => missed.push((why, vec![integrator.label()])),
+        }
     }
     reached.sort_by(|a, b| {
         (a.force_evaluations.cmp(&b.force_evaluations)).then(a.seconds.total_cmp(&b.seconds))
     });
-    let cost = |r: &Row| {
+    // "RK4 3,200 (dt = 0.025 s, 52.7 µs)"; the first says what is counted.
+    let cost = |r: &Row, unit: &str| {
         format!(
-            "{} force evaluations (dt = {} s, {})",
+            "{} {}{unit} (dt = {} s, {})",
+            r.integrator.label(),
             units::count(r.force_evaluations),
             units::number(r.dt),
             units::duration(r.seconds)
@@ -253,17 +250,14 @@ fn verdict(duration: f64, bodies: usize, rows: &[Row], target: f64) -> String {
     };
     let mut parts: Vec<String> = Vec::new();
     if let Some((first, rest)) = reached.split_first() {
-        parts.push(format!(
-            "cheapest {}, {}",
-            first.integrator.label(),
-            cost(first)
-        ));
-        parts.extend(
-            rest.iter()
-                .map(|r| format!("{} {}", r.integrator.label(), cost(r))),
-        );
+        parts.push(format!("cheapest {}", cost(first, " force evaluations")));
+        parts.extend(rest.iter().map(|r| cost(r, "")));
     }
-    parts.extend(missed);
+    parts.extend(
+        missed
+            .into_iter()
+            .map(|(why, labels)| format!("{}: {why}", labels.join(", "))),
+    );
     format!(
         "energy error ≤ {target:e} over {} s: {}",
         units::number(duration),
@@ -329,18 +323,16 @@ mod tests {
         assert_eq!(
             verdicts(20.0, 2, &rows),
             [
-                "energy error ≤ 1e-3 over 20 s: cheapest Verlet, 1 force evaluations (dt = 0.1 s, \
-                 800 µs); Euler-Cromer 2 force evaluations (dt = 0.05 s, 2.9 ms); RK4 4 force \
-                 evaluations (dt = 0.1 s, 900 µs); Euler: not reached down to dt = 0.05 s; \
-                 Yoshida 4: overflowed at every dt down to 0.1 s",
-                "energy error ≤ 1e-6 over 20 s: cheapest RK4, 4 force evaluations (dt = 0.1 s, \
-                 900 µs); Euler: not reached down to dt = 0.05 s; Euler-Cromer: not reached down \
-                 to dt = 0.05 s; Verlet: not reached down to dt = 0.1 s; Yoshida 4: overflowed at \
+                "energy error ≤ 1e-3 over 20 s: cheapest Verlet 1 force evaluations (dt = 0.1 s, \
+                 800 µs); Euler-Cromer 2 (dt = 0.05 s, 2.9 ms); RK4 4 (dt = 0.1 s, 900 µs); \
+                 Euler: not reached down to dt = 0.05 s; Yoshida 4: overflowed at every dt down \
+                 to 0.1 s",
+                "energy error ≤ 1e-6 over 20 s: cheapest RK4 4 force evaluations (dt = 0.1 s, \
+                 900 µs); Euler, Euler-Cromer: not reached down to dt = 0.05 s; Verlet: not \
+                 reached down to dt = 0.1 s; Yoshida 4: overflowed at every dt down to 0.1 s",
+                "energy error ≤ 1e-9 over 20 s: Euler, Euler-Cromer: not reached down to dt = \
+                 0.05 s; Verlet, RK4: not reached down to dt = 0.1 s; Yoshida 4: overflowed at \
                  every dt down to 0.1 s",
-                "energy error ≤ 1e-9 over 20 s: Euler: not reached down to dt = 0.05 s; \
-                 Euler-Cromer: not reached down to dt = 0.05 s; Verlet: not reached down to dt = \
-                 0.1 s; RK4: not reached down to dt = 0.1 s; Yoshida 4: overflowed at every dt \
-                 down to 0.1 s",
             ]
         );
         let orders = orders("l", &rows, |i| (i == Integrator::Euler).then_some(0.0));

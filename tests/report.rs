@@ -79,18 +79,15 @@ fn oscillator_orders_and_energy_bound() {
         panic!("{:?}", r.verdicts)
     };
     assert_eq!(r.verdicts.len(), VERDICT_TARGETS.len());
+    assert!(loose.contains("Euler 1,638,400 (dt = 1.22e-5 s"), "{loose}");
     assert!(
-        loose.contains("Euler 1,638,400 force evaluations (dt = 1.22e-5 s"),
-        "{loose}"
-    );
-    assert!(
-        tight.starts_with("energy error ≤ 1e-9 over 20 s: cheapest RK4, 12,800 force evaluations"),
+        tight.starts_with("energy error ≤ 1e-9 over 20 s: cheapest RK4 12,800 force evaluations"),
         "{tight}"
     );
     assert!(
         tight.contains(
-            "Euler: not reached down to dt = 6.10e-6 s, the finest the budget of \
-                        10,000,000 body-steps allows"
+            "Euler, Euler-Cromer: not reached down to dt = 6.10e-6 s (the budget: 10,000,000 \
+             body-steps)"
         ),
         "{tight}"
     );

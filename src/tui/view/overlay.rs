@@ -148,9 +148,6 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
             return;
         }
     };
-    let [chart_area, text_area] =
-        Layout::vertical([Constraint::Min(3), Constraint::Length(7)]).areas(inner);
-    work_precision(app, job, report, chart_area, buf);
     let stable: Vec<String> = report
         .orders
         .iter()
@@ -172,9 +169,14 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
         .verdicts
         .iter()
         .map(|v| Line::from(format!("{v}.")).bold());
-    Paragraph::new(std::iter::once(head).chain(verdicts).collect::<Vec<_>>())
-        .wrap(ratatui::widgets::Wrap { trim: true })
-        .render(text_area, buf);
+    let text = Paragraph::new(std::iter::once(head).chain(verdicts).collect::<Vec<_>>())
+        .wrap(ratatui::widgets::Wrap { trim: true });
+    // The text takes the rows it wraps to, up to half the window; the chart the rest.
+    let rows = (text.line_count(inner.width) as u16).min(inner.height / 2);
+    let [chart_area, text_area] =
+        Layout::vertical([Constraint::Min(3), Constraint::Length(rows)]).areas(inner);
+    work_precision(app, job, report, chart_area, buf);
+    text.render(text_area, buf);
 }
 
 /// Time against position error, both in decades, one line per method named with its order.
