@@ -55,7 +55,7 @@ fn stepping_allocates_nothing() {
     let probe = allocations();
     drop(std::hint::black_box(vec![0u8; 64]));
     assert!(allocations() > probe, "the counter sees allocations");
-    let integrators = Integrator::all(VerletStart::Taylor);
+    let integrators = Integrator::with_references(VerletStart::Taylor);
     for id in ["free-fall", "oscillator", "spring-chain"] {
         let lesson = ruch::lesson::builtin(id).unwrap();
         let count = ruch::with_dimension!(lesson.dimensions, D => {
