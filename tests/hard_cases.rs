@@ -107,6 +107,26 @@ fn damped_limits_are_found_within_one_percent() {
     }
 }
 
+/// The fourth-order methods' limits on the damped oscillator (ζ = 0.05), measured, agree with
+/// linear theory, and theory with an independent Python computation: ω·dt = 2.9097996855 (RK4)
+/// and 1.6365943783 (Yoshida). The undamped ones are `linear`'s unit tests.
+#[test]
+fn fourth_order_limits_are_found_within_one_percent() {
+    let omega = 2.0;
+    let lesson = ruch::lesson::builtin("damped-oscillator").unwrap();
+    for (integrator, expected) in [
+        (Integrator::RungeKutta4, 2.9097996855),
+        (Integrator::Yoshida4, 1.6365943783),
+    ] {
+        let theory = assert_limit_holds(&lesson, integrator);
+        assert!(
+            (theory * omega / expected - 1.0).abs() < 1e-6,
+            "{integrator:?}: ω·dt = {}",
+            theory * omega
+        );
+    }
+}
+
 /// Critical and heavy damping: Euler's limit leaves 2ζ/ω for 2/(ω(ζ + √(ζ² − 1))), and the
 /// measured limits follow every branch.
 #[test]
