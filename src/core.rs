@@ -9,6 +9,7 @@ pub mod forces;
 pub mod integrator;
 pub mod modes;
 pub mod random;
+pub mod simd;
 pub mod state;
 
 pub use energy::{EnergySample, EnergyTrace};
@@ -17,6 +18,7 @@ pub use forces::{Chain, ForceTerm, Forces, Spring, SpringLaw, Tether};
 pub use integrator::{
     DIVERGED_BEYOND, Integrator, Swatch, VelocityPrediction, Verlet, VerletStart,
 };
+pub use simd::Simd;
 pub use state::{Bodies, State};
 
 /// A position, velocity or force in `D` dimensions.

@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use crate::core::{EnergySample, Integrator, State, Tether};
+use crate::core::{EnergySample, Integrator, Simd, State, Tether};
 use crate::scene::Scene;
 
 /// The most steps one run may take.
@@ -64,6 +64,8 @@ pub struct Run<const D: usize> {
     pub lanes: Vec<Lane<D>>,
     /// Whether the work of the dissipative forces is tracked (on unless a timing run turns it off).
     bookkeeping: bool,
+    /// The instructions the steps run on: the widest the CPU has, unless a comparison says otherwise.
+    simd: Simd,
 }
 
 impl<const D: usize> Run<D> {
@@ -87,6 +89,7 @@ impl<const D: usize> Run<D> {
             dt,
             lanes,
             bookkeeping: true,
+            simd: Simd::best(),
         }
     }
 
@@ -97,21 +100,45 @@ impl<const D: usize> Run<D> {
         self
     }
 
+    /// The same run on the instruction set `simd` (the same bits, at another speed).
+    pub fn on(mut self, simd: Simd) -> Self {
+        self.simd = simd;
+        self
+    }
+
+    pub fn simd(&self) -> Simd {
+        self.simd
+    }
+
     /// Advances every running lane by one step.
     pub fn step(&mut self) {
-        let (scene, dt) = (&self.scene, self.dt);
-        for lane in self.lanes.iter_mut().filter(|lane| lane.is_running()) {
-            let finite = if self.bookkeeping {
-                lane.integrator
-                    .step::<D, true>(&scene.bodies, &scene.forces, &mut lane.state, dt)
-            } else {
-                lane.integrator
-                    .step::<D, false>(&scene.bodies, &scene.forces, &mut lane.state, dt)
-            };
-            if !finite {
-                lane.diverged_at = Some(lane.state.step);
-            }
-        }
+        let (scene, dt, bookkeeping) = (&self.scene, self.dt, self.bookkeeping);
+        let lanes = &mut self.lanes;
+        self.simd.run(
+            #[inline(always)]
+            || {
+                for lane in lanes.iter_mut().filter(|lane| lane.is_running()) {
+                    let finite = if bookkeeping {
+                        lane.integrator.step::<D, true>(
+                            &scene.bodies,
+                            &scene.forces,
+                            &mut lane.state,
+                            dt,
+                        )
+                    } else {
+                        lane.integrator.step::<D, false>(
+                            &scene.bodies,
+                            &scene.forces,
+                            &mut lane.state,
+                            dt,
+                        )
+                    };
+                    if !finite {
+                        lane.diverged_at = Some(lane.state.step);
+                    }
+                }
+            },
+        )
     }
 
     /// Ties a body to a point in every lane, or lets go (`None`); the next step starts from the

@@ -85,24 +85,70 @@ impl Chain {
     }
 }
 
+/// Links computed together as one block. Each link's force is the scalar formula, applied lane by
+/// lane to arrays of the block's components, which the compiler turns into vector instructions
+/// (4 links per instruction with AVX2, 2 with SSE2; see [`Simd`](super::Simd)); the operations
+/// and their order per link are the scalar ones, so every force has the same bits either way.
+const LANES: usize = 8;
+
 /// Adds the forces of the links of a chain (bodies `r[i]` and `r[i + 1]`) into `f`; returns the
 /// power their dampers dissipate.
 ///
-/// Body i feels link i minus link i − 1, so each force is read and written once, and zipped
-/// iterators leave no bounds checks in the loop.
-#[inline]
+/// Body i feels link i minus link i − 1, so each force is read and written once. A block of
+/// [`LANES`] links is computed first (stretches and forces transposed to one array per
+/// component, on the stack), then added into its bodies; the links after the last whole block
+/// one by one. The power is summed in one running sum per lane, added up at the end: a single sum
+/// would chain every link's addition to the one before and stall the loop. Its rounding differs
+/// from the link-by-link sum, in the last bits only.
+#[inline(always)]
 fn links<const D: usize, const DISSIPATION: bool>(
     r: &[Vector<D>],
     v: &[Vector<D>],
     f: &mut [Vector<D>],
     force: impl Fn(Vector<D>, Vector<D>) -> (Vector<D>, f64),
 ) -> f64 {
-    let (mut power, mut previous) = (0.0, Vector::zeros());
-    let pairs = r.iter().zip(&r[1..]).zip(v.iter().zip(&v[1..]));
-    for (f, ((ra, rb), (va, vb))) in f.iter_mut().zip(pairs) {
-        let (on_a, dissipated) = force(rb - ra, vb - va);
-        *f += on_a - previous;
-        previous = on_a;
+    let (mut lane_power, mut previous) = ([0.0; LANES], Vector::zeros());
+    let mut start = 0;
+    while let (Some(r), Some(v), Some(f)) = (
+        r[start..].first_chunk::<{ LANES + 1 }>(),
+        v[start..].first_chunk::<{ LANES + 1 }>(),
+        f[start..].first_chunk_mut::<LANES>(),
+    ) {
+        let mut d = [[0.0; LANES]; D];
+        let mut dv = [[0.0; LANES]; D];
+        for j in 0..LANES {
+            for k in 0..D {
+                d[k][j] = r[j + 1][k] - r[j][k];
+                dv[k][j] = v[j + 1][k] - v[j][k];
+            }
+        }
+        let mut on_a = [[0.0; LANES]; D];
+        for j in 0..LANES {
+            let (link, dissipated) = force(
+                Vector::from_fn(|k, _| d[k][j]),
+                Vector::from_fn(|k, _| dv[k][j]),
+            );
+            for k in 0..D {
+                on_a[k][j] = link[k];
+            }
+            if DISSIPATION {
+                lane_power[j] += dissipated;
+            }
+        }
+        for (j, f) in f.iter_mut().enumerate() {
+            let link = Vector::from_fn(|k, _| on_a[k][j]);
+            *f += link - previous;
+            previous = link;
+        }
+        start += LANES;
+    }
+    let mut power = 0.0;
+    let pairs = r[start..].iter().zip(&r[start + 1..]);
+    let pairs = pairs.zip(v[start..].iter().zip(&v[start + 1..]));
+    for (f, ((ra, rb), (va, vb))) in f[start..].iter_mut().zip(pairs) {
+        let (link, dissipated) = force(rb - ra, vb - va);
+        *f += link - previous;
+        previous = link;
         if DISSIPATION {
             power += dissipated;
         }
@@ -110,7 +156,7 @@ fn links<const D: usize, const DISSIPATION: bool>(
     if let Some(last) = f.last_mut() {
         *last -= previous;
     }
-    power
+    lane_power.iter().sum::<f64>() + power
 }
 
 /// Splits springs into chains (runs of at least two consecutive links of one law) and the rest.
@@ -258,6 +304,10 @@ impl<const D: usize> Forces<D> {
     ///
     /// With `DISSIPATION = false` the power is not summed (0 is returned): timing runs measure
     /// the method alone, as a game would run it, without the bookkeeping that checks it.
+    ///
+    /// Always inlined, so that it is compiled for the instruction set of the step that calls it
+    /// (see [`Simd::run`](super::Simd::run)).
+    #[inline(always)]
     pub fn accumulate<const DISSIPATION: bool>(
         &self,
         bodies: &Bodies,

@@ -254,7 +254,9 @@ impl Integrator {
 
     /// Advances `state` from step n to n+1 and evaluates the forces there; returns whether the
     /// new positions and velocities are all tame (finite and below [`DIVERGED_BEYOND`]). With `DISSIPATION = false` the work of the
-    /// dissipative forces is not tracked (see [`Forces::accumulate`]).
+    /// dissipative forces is not tracked (see [`Forces::accumulate`]). Always inlined, so that
+    /// [`Simd::run`](super::Simd::run) compiles it for each instruction set.
+    #[inline(always)]
     pub fn step<const D: usize, const DISSIPATION: bool>(
         self,
         bodies: &Bodies,
