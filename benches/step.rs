@@ -19,10 +19,28 @@ const INTEGRATORS: [Integrator; 3] = [
 /// 100·N for the time per body-step (`ruch bench` prints that directly).
 #[divan::bench(args = INTEGRATORS, consts = [1_000, 100_000])]
 fn chain_100_steps<const N: usize>(bencher: Bencher, integrator: Integrator) {
-    let mut run =
-        Run::new(ruch::bench::chain(N, 0.5), &[integrator], ruch::bench::DT).without_bookkeeping();
+    chain(bencher, N, integrator, false);
+}
+
+/// The same with the dampers' work summed, as the app and `ruch run` step.
+#[divan::bench(args = INTEGRATORS, consts = [1_000, 100_000])]
+fn chain_100_steps_with_bookkeeping<const N: usize>(bencher: Bencher, integrator: Integrator) {
+    chain(bencher, N, integrator, true);
+}
+
+fn chain(bencher: Bencher, bodies: usize, integrator: Integrator, bookkeeping: bool) {
+    let run = Run::new(
+        ruch::bench::chain(bodies, 0.5),
+        &[integrator],
+        ruch::bench::DT,
+    );
+    let mut run = if bookkeeping {
+        run
+    } else {
+        run.without_bookkeeping()
+    };
     bencher
-        .counter(divan::counter::ItemsCount::new(100 * N))
+        .counter(divan::counter::ItemsCount::new(100 * bodies))
         .bench_local(|| {
             for _ in 0..100 {
                 run.step();
@@ -35,12 +53,14 @@ fn chain_100_steps<const N: usize>(bencher: Bencher, integrator: Integrator) {
 fn oscillator_1000_periods(bencher: Bencher) {
     let lesson = ruch::lesson::builtin("oscillator").unwrap();
     let steps = (1000.0 * std::f64::consts::TAU / 2.0 / 0.01).round() as u64;
-    bencher.bench_local(|| {
-        let mut run =
-            Run::new(lesson.scene::<1>(), &[Integrator::VERLET], 0.01).without_bookkeeping();
-        for _ in 0..steps {
-            run.step();
-        }
-        run.lanes[0].state.position[1].x
-    });
+    bencher
+        .counter(divan::counter::ItemsCount::new(steps))
+        .bench_local(|| {
+            let mut run =
+                Run::new(lesson.scene::<1>(), &[Integrator::VERLET], 0.01).without_bookkeeping();
+            for _ in 0..steps {
+                run.step();
+            }
+            run.lanes[0].state.position[1].x
+        });
 }

@@ -1,17 +1,24 @@
 //! The benchmark scene: a long chain of equal masses between two fixed ends, run through the same
-//! core as everything else.
+//! core as everything else, on one thread or cut into segments over several.
 
+use std::ops::Range;
 use std::time::Instant;
 
-use crate::core::{Bodies, ForceTerm, Forces, Integrator, Spring, SpringLaw, Vector};
+use crate::core::{Bodies, ForceTerm, Forces, Integrator, Simd, Spring, SpringLaw, Vector};
 use crate::run::Run;
 use crate::scene::Scene;
 
 /// N bodies at (i, 0), mass 1, bodies 0 and N−1 fixed, neighbours joined by springs k = 100,
 /// rest length 1 and damping `damping` along the spring, under gravity (0, −9.81).
 pub fn chain(bodies: usize, damping: f64) -> Scene<2> {
+    chain_part(bodies, 0..bodies, damping)
+}
+
+/// Bodies `part` of the chain of `bodies` bodies, with the springs between them: the whole chain
+/// for `0..bodies`.
+fn chain_part(bodies: usize, part: Range<usize>, damping: f64) -> Scene<2> {
     let fixed = |i: usize| i == 0 || i + 1 == bodies;
-    let springs = (1..bodies)
+    let springs = (1..part.len())
         .map(|i| Spring {
             a: i - 1,
             b: i,
@@ -23,12 +30,13 @@ pub fn chain(bodies: usize, damping: f64) -> Scene<2> {
         })
         .collect();
     Scene {
-        names: vec![String::new(); bodies],
-        bodies: Bodies::new((0..bodies).map(|i| (!fixed(i)).then_some(1.0))),
-        position: (0..bodies)
+        names: vec![String::new(); part.len()],
+        bodies: Bodies::new(part.clone().map(|i| (!fixed(i)).then_some(1.0))),
+        position: part
+            .clone()
             .map(|i| Vector::<2>::new(i as f64, 0.0))
             .collect(),
-        velocity: vec![Vector::zeros(); bodies],
+        velocity: vec![Vector::zeros(); part.len()],
         forces: Forces::new([
             ForceTerm::Gravity(Vector::<2>::new(0.0, -9.81)),
             ForceTerm::Springs(springs),
@@ -40,13 +48,37 @@ pub fn chain(bodies: usize, damping: f64) -> Scene<2> {
 /// The time step of the benchmark.
 pub const DT: f64 = 0.001;
 
+/// How the benchmark runs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    pub bodies: usize,
+    pub steps: u64,
+    pub damping: f64,
+    /// Timed runs of each method, each from the start; their fastest and median are reported.
+    pub runs: u32,
+    /// Threads the chain is cut over (see [`Segments`]).
+    pub threads: usize,
+    pub simd: Simd,
+}
+
+impl Settings {
+    /// The segments the chain is cut into: `threads`, unless that would leave segments much
+    /// shorter than their copies of their neighbours (see [`GHOSTS`]), which would spend their
+    /// time on the copies.
+    pub fn segments(&self) -> usize {
+        self.threads.clamp(1, (self.bodies / (4 * GHOSTS)).max(1))
+    }
+}
+
 /// One integrator's result.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Measurement {
-    /// Every step ran: the time per body-step, and Σ(x + y) over all bodies after the run (the
-    /// same number on every machine for the same build).
+    /// Every step ran, in every run: the fastest and the median time per body-step, and Σ(x + y)
+    /// over all bodies after the run (the same number on every machine, every instruction set and
+    /// every number of threads).
     Timed {
-        ns_per_body_step: f64,
+        fastest: f64,
+        median: f64,
         checksum: f64,
     },
     /// The chain diverged at this step (heavy damping makes the explicit methods unstable);
@@ -54,24 +86,166 @@ pub enum Measurement {
     Diverged { step: u64 },
 }
 
-/// Runs the chain for `steps` steps under one integrator and times the step loop alone.
-pub fn measure(bodies: usize, steps: u64, damping: f64, integrator: Integrator) -> Measurement {
-    let mut run = Run::new(chain(bodies, damping), &[integrator], DT).without_bookkeeping();
-    let start = Instant::now();
-    for _ in 0..steps {
-        run.step();
-        // A diverged lane stops stepping: the loop would go on timing nothing.
-        if run.all_diverged() {
-            break;
+/// Runs the chain `settings.runs` times for `settings.steps` steps under one integrator and times
+/// the step loops alone; `progress` hears of the steps done, a few times a second.
+pub fn measure(
+    settings: &Settings,
+    integrator: Integrator,
+    progress: &mut impl FnMut(u64),
+) -> Measurement {
+    let mut times = Vec::new();
+    let mut checksum = 0.0;
+    for _ in 0..settings.runs.max(1) {
+        let mut segments = Segments::new(settings, integrator);
+        let start = Instant::now();
+        let mut done = 0;
+        while done < settings.steps {
+            let epoch = (settings.steps - done).min(EPOCH);
+            // A diverged lane stops stepping: the loop would go on timing nothing.
+            if let Some(step) = segments.advance(epoch) {
+                return Measurement::Diverged { step };
+            }
+            done += epoch;
+            progress(epoch);
         }
+        times.push(
+            start.elapsed().as_secs_f64() * 1e9 / (settings.steps as f64 * settings.bodies as f64),
+        );
+        if let Some(step) = segments.stop_overflowing() {
+            return Measurement::Diverged { step };
+        }
+        checksum = segments.checksum();
     }
-    let seconds = start.elapsed().as_secs_f64();
-    run.stop_overflowing();
-    if let Some(step) = run.lanes[0].diverged_at {
-        return Measurement::Diverged { step };
-    }
+    times.sort_by(f64::total_cmp);
     Measurement::Timed {
-        ns_per_body_step: seconds * 1e9 / (steps as f64 * bodies as f64),
-        checksum: run.lanes[0].state.position.iter().map(|r| r.x + r.y).sum(),
+        fastest: times[0],
+        median: median(&times),
+        checksum,
+    }
+}
+
+/// The median of sorted values.
+fn median(sorted: &[f64]) -> f64 {
+    let middle = sorted.len() / 2;
+    if sorted.len() % 2 == 1 {
+        sorted[middle]
+    } else {
+        (sorted[middle - 1] + sorted[middle]) / 2.0
+    }
+}
+
+/// Bodies a segment copies from each neighbour. A cut end feels one spring too few, and that
+/// error travels one body per step, so a segment is exact on its own bodies for [`EPOCH`] steps
+/// as long as EPOCH < GHOSTS; then the copies are refreshed from their owners.
+const GHOSTS: usize = 256;
+
+/// Steps between refreshes of the copies (and between reports of progress).
+const EPOCH: u64 = GHOSTS as u64 / 2;
+
+/// The chain cut into segments of consecutive bodies, one per thread, each stepped as a run of its
+/// own: every segment carries up to [`GHOSTS`] copies of its neighbours' bodies at each cut, so
+/// that the threads need to meet only every [`EPOCH`] steps. Each body's own segment computes it
+/// with the same operations on the same numbers as an uncut chain: the results are bit for bit
+/// those of one thread.
+struct Segments {
+    parts: Vec<Segment>,
+}
+
+struct Segment {
+    run: Run<2>,
+    /// The segment's first body in the whole chain.
+    first: usize,
+    /// The bodies the segment owns, in the whole chain.
+    owned: Range<usize>,
+}
+
+impl Segments {
+    fn new(settings: &Settings, integrator: Integrator) -> Self {
+        let (n, threads) = (settings.bodies, settings.segments());
+        let parts = (0..threads)
+            .map(|t| {
+                let owned = n * t / threads..n * (t + 1) / threads;
+                let range = owned.start.saturating_sub(GHOSTS)..(owned.end + GHOSTS).min(n);
+                let scene = chain_part(n, range.clone(), settings.damping);
+                Segment {
+                    run: Run::new(scene, &[integrator], DT)
+                        .without_bookkeeping()
+                        .on(settings.simd),
+                    first: range.start,
+                    owned,
+                }
+            })
+            .collect();
+        Self { parts }
+    }
+
+    /// `steps` steps of every segment, in parallel, then the copies refreshed; the step at which
+    /// the chain diverged, if it did.
+    fn advance(&mut self, steps: u64) -> Option<u64> {
+        let step_all = |segment: &mut Segment| {
+            for _ in 0..steps {
+                segment.run.step();
+                if segment.run.all_diverged() {
+                    break;
+                }
+            }
+        };
+        if let [first, others @ ..] = self.parts.as_mut_slice() {
+            std::thread::scope(|scope| {
+                for part in others {
+                    scope.spawn(move || step_all(part));
+                }
+                step_all(first);
+            });
+        }
+        if let Some(step) = self.diverged_at() {
+            return Some(step);
+        }
+        for i in 1..self.parts.len() {
+            let (left, right) = self.parts.split_at_mut(i);
+            if let (Some(a), Some(b)) = (left.last_mut(), right.first_mut()) {
+                // b's copies of a's last bodies, and a's copies of b's first ones.
+                b.copy_from(a, b.first..b.owned.start);
+                a.copy_from(b, a.owned.end..a.first + a.run.scene.len());
+            }
+        }
+        None
+    }
+
+    fn diverged_at(&self) -> Option<u64> {
+        self.parts
+            .iter()
+            .filter_map(|p| p.run.lanes[0].diverged_at)
+            .min()
+    }
+
+    fn stop_overflowing(&mut self) -> Option<u64> {
+        for part in &mut self.parts {
+            part.run.stop_overflowing();
+        }
+        self.diverged_at()
+    }
+
+    /// Σ(x + y) over the bodies in order, each from its own segment.
+    fn checksum(&self) -> f64 {
+        let mut sum = 0.0;
+        for part in &self.parts {
+            let position = &part.run.lanes[0].state.position;
+            for r in &position[part.owned.start - part.first..part.owned.end - part.first] {
+                sum += r.x + r.y;
+            }
+        }
+        sum
+    }
+}
+
+impl Segment {
+    /// Copies bodies `bodies` (of the whole chain) from the segment that owns them.
+    fn copy_from(&mut self, owner: &Segment, bodies: Range<usize>) {
+        let at = bodies.start - self.first;
+        let from = bodies.start - owner.first..bodies.end - owner.first;
+        self.run.lanes[0]
+            .state
+            .copy_bodies(at, &owner.run.lanes[0].state, from);
     }
 }

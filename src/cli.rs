@@ -222,9 +222,25 @@ pub struct BenchArgs {
     /// Damping of each spring, along the spring.
     #[arg(long, value_name = "C", default_value_t = 0.5, allow_negative_numbers = true, value_parser = non_negative)]
     pub damping: f64,
+    /// Timed runs of each method; the fastest and the median are printed.
+    #[arg(long, value_name = "R", default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub runs: u32,
+    /// Threads to cut the chain over (each segment needs at least 1024 bodies).
+    #[arg(long, value_name = "T", default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub threads: u16,
+    /// Vector instructions: the widest this CPU has, or the baseline ones (SSE2 on x86-64), for comparison.
+    #[arg(long, value_enum, default_value_t = SimdArg::Auto)]
+    pub simd: SimdArg,
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]
     pub format: TableFormat,
+}
+
+/// Which vector instructions `bench` runs on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SimdArg {
+    Auto,
+    Baseline,
 }
 
 /// A table for people, or the same numbers as JSON (`bench` and `stability`).

@@ -1,18 +1,22 @@
 //! `ruch bench`: the step loop timed on the benchmark chain.
 
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 
+use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
-use super::{BenchArgs, Error, TableFormat};
-use crate::bench::{Measurement, measure};
-use crate::core::{Integrator, VerletStart};
+use super::{BenchArgs, Error, SimdArg, TableFormat};
+use crate::bench::{Measurement, Settings, measure};
+use crate::core::{Integrator, Simd, VerletStart};
 use crate::units::round_trip;
 
 #[derive(Serialize)]
 struct Report {
     bodies: usize,
     steps: u64,
+    runs: u32,
+    threads: usize,
+    simd: &'static str,
     results: Vec<Timing>,
     diverged: Vec<Divergence>,
 }
@@ -20,7 +24,9 @@ struct Report {
 #[derive(Serialize)]
 struct Timing {
     integrator: Integrator,
+    /// The fastest run.
     ns_per_body_step: f64,
+    median_ns_per_body_step: f64,
     checksum: f64,
 }
 
@@ -32,16 +38,42 @@ struct Divergence {
 }
 
 pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error> {
+    let settings = Settings {
+        bodies: args.bodies,
+        steps: args.steps,
+        damping: args.damping,
+        runs: args.runs,
+        threads: args.threads.into(),
+        simd: match args.simd {
+            SimdArg::Auto => Simd::best(),
+            SimdArg::Baseline => Simd::Baseline,
+        },
+    };
+    let integrators = args.integrator.integrators(VerletStart::Taylor);
+    // A progress bar only for a person watching; pipes and CI get silence.
+    let bar = if std::io::stderr().is_terminal() {
+        ProgressBar::new(integrators.len() as u64 * u64::from(args.runs) * args.steps)
+    } else {
+        ProgressBar::hidden()
+    };
+    if let Ok(style) =
+        ProgressStyle::with_template("{prefix:>14} [{bar:30}] {percent:>3}%, {elapsed}")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
     let mut results = Vec::new();
     let mut diverged = Vec::new();
-    for integrator in args.integrator.integrators(VerletStart::Taylor) {
-        match measure(args.bodies, args.steps, args.damping, integrator) {
+    for integrator in integrators {
+        bar.set_prefix(integrator.name());
+        match measure(&settings, integrator, &mut |steps| bar.inc(steps)) {
             Measurement::Timed {
-                ns_per_body_step,
+                fastest,
+                median,
                 checksum,
             } => results.push(Timing {
                 integrator,
-                ns_per_body_step,
+                ns_per_body_step: fastest,
+                median_ns_per_body_step: median,
                 checksum,
             }),
             Measurement::Diverged { step } => diverged.push(Divergence {
@@ -51,6 +83,7 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
             }),
         }
     }
+    bar.finish_and_clear();
     let said: Vec<String> = diverged
         .iter()
         .map(|d| super::divergence(d.integrator, d.step, d.t))
@@ -60,6 +93,9 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
             let report = Report {
                 bodies: args.bodies,
                 steps: args.steps,
+                runs: args.runs,
+                threads: settings.segments(),
+                simd: settings.simd.name(),
                 results,
                 diverged,
             };
@@ -78,24 +114,34 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
                 crate::bench::DT,
                 round_trip(args.damping)
             )?;
+            let threads = settings.segments();
             writeln!(
                 out,
-                "{:<14}{:>18}  checksum Σ(x + y)",
+                "{} on {threads} thread{}, {} instructions",
+                runs(args.runs),
+                if threads == 1 { "" } else { "s" },
+                settings.simd.name()
+            )?;
+            writeln!(
+                out,
+                "{:<14}{:>24}  checksum Σ(x + y)",
                 "integrator", "ns per body-step"
             )?;
+            writeln!(out, "{:<14}{:>12}{:>12}", "", "fastest", "median")?;
             for r in &results {
                 writeln!(
                     out,
-                    "{:<14}{:>18.3}  {}",
+                    "{:<14}{:>12.3}{:>12.3}  {}",
                     r.integrator.name(),
                     r.ns_per_body_step,
+                    r.median_ns_per_body_step,
                     round_trip(r.checksum)
                 )?;
             }
             for d in &diverged {
                 writeln!(
                     out,
-                    "{:<14}{:>18}  (step {} of {}: not timed)",
+                    "{:<14}{:>24}  (step {} of {}: not timed)",
                     d.integrator.name(),
                     "diverged",
                     d.step,
@@ -108,5 +154,14 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
         Ok(())
     } else {
         Err(Error::Diverged(said))
+    }
+}
+
+/// "1 run", "3 runs".
+fn runs(n: u32) -> String {
+    if n == 1 {
+        "1 run".into()
+    } else {
+        format!("{n} runs")
     }
 }

@@ -1,5 +1,7 @@
 //! Bodies (what a scene fixes) and the state one integrator advances, stored as structures of arrays.
 
+use std::ops::Range;
+
 use super::Vector;
 
 /// The bodies' constant properties: masses, and the inverse masses the step loop multiplies by.
@@ -75,6 +77,29 @@ impl<const D: usize> State<D> {
             dissipated: 0.0,
             dissipated_power: 0.0,
             external_work: 0.0,
+        }
+    }
+}
+
+impl<const D: usize> State<D> {
+    /// Copies bodies `bodies` of `other` over this state's bodies from `at` on: every array that
+    /// carries from one step to the next (a scene cut into segments refreshes the copies of its
+    /// neighbours' bodies so; see `bench::Segments`).
+    pub(crate) fn copy_bodies(&mut self, at: usize, other: &State<D>, bodies: Range<usize>) {
+        let to = at..at + bodies.len();
+        for (mine, theirs) in [
+            (&mut self.position, &other.position),
+            (&mut self.velocity, &other.velocity),
+            (&mut self.half_step_velocity, &other.half_step_velocity),
+            (&mut self.force, &other.force),
+            (&mut self.previous_force, &other.previous_force),
+        ] {
+            if !theirs.is_empty() {
+                mine[to.clone()].copy_from_slice(&theirs[bodies.clone()]);
+            }
+        }
+        if !other.carry.is_empty() {
+            self.carry[to].copy_from_slice(&other.carry[bodies]);
         }
     }
 }
