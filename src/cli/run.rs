@@ -56,8 +56,11 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         let mut exporter = Exporter::begin(out, args.format.into(), &header)?;
         let mut flushed = Instant::now();
         let mut interrupted = None;
+        // Steps to the next sampled row: a count down, not a division per step.
+        let mut until_row = 0;
         for n in 0..=steps {
-            if n % args.every == 0 || n == steps {
+            if until_row == 0 || n == steps {
+                until_row = args.every;
                 run.stop_overflowing();
                 exporter.write_step(&run)?;
                 // Sparse samples and slow runs reach the reader as they are written.
@@ -75,6 +78,7 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
                 break;
             }
             run.step();
+            until_row -= 1;
         }
         exporter.finish(&run)?;
         let diverged = run
