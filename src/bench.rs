@@ -190,13 +190,15 @@ impl Segments {
                 }
             }
         };
-        if let [first, others @ ..] = self.parts.as_mut_slice() {
-            std::thread::scope(|scope| {
+        match self.parts.as_mut_slice() {
+            [] => {}
+            [one] => step_all(one),
+            [first, others @ ..] => std::thread::scope(|scope| {
                 for part in others {
                     scope.spawn(move || step_all(part));
                 }
                 step_all(first);
-            });
+            }),
         }
         if let Some(step) = self.diverged_at() {
             return Some(step);
