@@ -39,6 +39,11 @@ pub fn steps_for(duration: f64, dt: f64) -> Result<u64, TooManySteps> {
     }
 }
 
+/// The fewest bodies a run steps on the widest instruction set: below, the call into the vector
+/// code costs a small scene more than it saves (the oscillator's step took half as long again),
+/// and the same bits come from the baseline path.
+const VECTOR_FROM: usize = 64;
+
 /// One integrator's share of a run.
 #[derive(Clone, Debug)]
 pub struct Lane<const D: usize> {
@@ -70,6 +75,7 @@ pub struct Run<const D: usize> {
 
 impl<const D: usize> Run<D> {
     pub fn new(scene: Scene<D>, integrators: &[Integrator], dt: f64) -> Self {
+        let scene_len = scene.len();
         let lanes = integrators
             .iter()
             .map(|&integrator| Lane {
@@ -89,7 +95,11 @@ impl<const D: usize> Run<D> {
             dt,
             lanes,
             bookkeeping: true,
-            simd: Simd::best(),
+            simd: if scene_len >= VECTOR_FROM {
+                Simd::best()
+            } else {
+                Simd::Baseline
+            },
         }
     }
 
