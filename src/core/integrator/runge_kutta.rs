@@ -34,6 +34,7 @@ impl<const D: usize> Default for Stages<D> {
 /// Advances `state` by one RK4 step and leaves F(r_{n+1}, v_{n+1}) in its forces; returns whether
 /// the new state is tame and the work of the dissipative forces over the step, integrated with
 /// the method's own weights h/6·(P1 + 2P2 + 2P3 + P4) (0 without `DISSIPATION`).
+#[inline(always)] // compiled into each instruction set's copy of the step (see `Simd`)
 pub(super) fn step<const D: usize, const DISSIPATION: bool>(
     bodies: &Bodies,
     forces: &Forces<D>,

@@ -16,6 +16,7 @@ pub(super) const INNER: f64 = 1.0 - 2.0 * OUTER;
 /// Advances `state` by one step and leaves the forces of its last substep in it; returns whether
 /// the new state is tame and the work of the dissipative forces over the step, by the
 /// trapezoidal rule on each substep (0 without `DISSIPATION`).
+#[inline(always)] // compiled into each instruction set's copy of the step (see `Simd`)
 pub(super) fn step<const D: usize, const DISSIPATION: bool>(
     bodies: &Bodies,
     forces: &Forces<D>,
