@@ -4,8 +4,10 @@
 //! Near a limit the growth can be as slow as 1.0001 per step, so "unstable" is judged from the
 //! energy of a small deviation from the equilibrium over many steps, not only from overflow.
 
+use rayon::prelude::*;
+
 use crate::core::random::Lcg;
-use crate::core::{Integrator, Vector, VelocityPrediction, Verlet};
+use crate::core::{Integrator, State, Vector, VelocityPrediction, Verlet};
 use crate::lesson::Lesson;
 use crate::linear::{Equilibrium, Theory, bisect};
 use crate::run::Run;
@@ -96,21 +98,79 @@ impl<const D: usize> Trial<D> {
     }
 
     /// Whether a run of `integrator` at `dt` stays bounded by the criterion.
+    ///
+    /// A damped trial well inside the limit decays until its state repeats itself bit for bit
+    /// (often in subnormal numbers, which are slow): from then on it can only revisit energies
+    /// already checked, so it is bounded and stops there, with the verdict the remaining steps
+    /// would give. The state is compared every [`REPEAT_CHECK`] steps with a copy taken at the
+    /// last power of two (Brent's cycle detection), which finds any cycle once the copy is at
+    /// least its period (rounded up to a multiple of the check) past its start.
     pub fn is_bounded(&self, integrator: Integrator, dt: f64, criterion: Criterion) -> bool {
         let mut run = Run::new(self.scene.clone(), &[integrator], dt).without_bookkeeping();
         let ceiling = self.rest + criterion.bound * self.start;
-        for _ in 0..criterion.steps {
+        let mut copy = run.lanes[0].state.clone();
+        for done in 1..=criterion.steps {
             run.step();
+            let lane = &run.lanes[0];
             // NaN energy fails too.
-            if !run.lanes[0].is_running()
-                || run.energy(&run.lanes[0]).total().partial_cmp(&ceiling)
-                    != Some(std::cmp::Ordering::Less)
+            if !lane.is_running()
+                || run.energy(lane).total().partial_cmp(&ceiling) != Some(std::cmp::Ordering::Less)
             {
                 return false;
+            }
+            if done % REPEAT_CHECK == 0 {
+                if same_future(&lane.state, &copy) {
+                    return true;
+                }
+                if done.is_power_of_two() {
+                    copy.clone_from(&lane.state);
+                }
             }
         }
         true
     }
+}
+
+/// How often a trial compares its state with its last copy: rarely enough to cost nothing
+/// beside a step.
+const REPEAT_CHECK: u64 = 16;
+
+/// Whether two states of one run (without bookkeeping) carry the same bits into the next step:
+/// then the run goes on from both alike, step for step.
+fn same_future<const D: usize>(a: &State<D>, b: &State<D>) -> bool {
+    // Every field is named, so that one added to the state has to be placed on one side or the
+    // other.
+    let State {
+        position,
+        velocity,
+        half_step_velocity,
+        carry,
+        force,
+        previous_force,
+        // Counters and bookkeeping, which no step without bookkeeping reads.
+        step: _,
+        dissipated: _,
+        dissipated_power: _,
+        external_work: _,
+    } = a;
+    let same = |x: &Vector<D>, y: &Vector<D>| {
+        x.iter()
+            .zip(y.iter())
+            .all(|(p, q)| p.to_bits() == q.to_bits())
+    };
+    let all_same = |x: &[Vector<D>], y: &[Vector<D>]| {
+        x.len() == y.len() && x.iter().zip(y).all(|(p, q)| same(p, q))
+    };
+    all_same(position, &b.position)
+        && all_same(velocity, &b.velocity)
+        && all_same(half_step_velocity, &b.half_step_velocity)
+        && all_same(force, &b.force)
+        && all_same(previous_force, &b.previous_force)
+        && carry.len() == b.carry.len()
+        && carry
+            .iter()
+            .zip(&b.carry)
+            .all(|((u, r), (v, s))| same(u, v) && same(r, s))
 }
 
 /// One integrator's limit, measured and in theory.
@@ -160,13 +220,14 @@ impl Limit {
 pub const MAX_FORCE_TERMS: usize = 100_000;
 
 /// The limits of `integrators` on `lesson`: linear theory first, then the measured search from it.
+/// Each method's search is sequential (a bisection), the methods share every core.
 pub fn limits(lesson: &Lesson, integrators: &[Integrator], criterion: Criterion) -> Vec<Limit> {
     with_dimension!(lesson.dimensions, D => {
         let scene = lesson.scene::<D>();
         let equilibrium = Equilibrium::of(&scene);
         let trial = equilibrium.as_ref().map(|e| Trial::new(&scene, e));
         integrators
-            .iter()
+            .par_iter()
             .map(|&integrator| {
                 let (Some(equilibrium), Some(trial)) = (&equilibrium, &trial) else {
                     return Limit {
@@ -208,4 +269,55 @@ pub fn oscillator_limit(integrator: Integrator, omega: f64, zeta: f64) -> f64 {
         Integrator::Verlet(_) => 2.0 * ((1.0 + 4.0 * zeta * zeta).sqrt() - 2.0 * zeta),
     };
     limit / omega
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::VerletStart;
+    use crate::lesson::builtin;
+
+    #[test]
+    fn a_settled_damped_trial_repeats_its_state_and_a_moving_one_does_not() {
+        let lesson = builtin("damped-oscillator").unwrap();
+        let scene = lesson.scene::<1>();
+        let trial = Trial::new(&scene, &Equilibrium::of(&scene).unwrap());
+        let mut run =
+            Run::new(trial.scene.clone(), &[Integrator::VERLET], 0.5).without_bookkeeping();
+        let before = run.lanes[0].state.clone();
+        run.step();
+        assert!(!same_future(&run.lanes[0].state, &before));
+        assert!(same_future(&before, &before.clone()));
+        // Decayed far below the nudge, the state falls into a cycle of a few steps.
+        for _ in 0..100_000 {
+            run.step();
+        }
+        let settled = run.lanes[0].state.clone();
+        let period = (1..=64).find(|_| {
+            run.step();
+            same_future(&run.lanes[0].state, &settled)
+        });
+        assert!(period.is_some(), "no cycle within 64 steps");
+    }
+
+    #[test]
+    fn trials_that_stop_at_a_repeated_state_find_the_limits_full_trials_found() {
+        let lesson = builtin("damped-oscillator").unwrap();
+        let found = limits(
+            &lesson,
+            &Integrator::all(VerletStart::Taylor),
+            Criterion::for_lesson(&lesson),
+        );
+        // Pinned from `ruch stability damped-oscillator --format json` before trials stopped
+        // early (and before the methods ran in parallel).
+        let measured: Vec<_> = found.iter().map(|l| l.max_stable_dt).collect();
+        assert_eq!(
+            measured,
+            [
+                Some(0.05004572868347171),
+                Some(0.9512492194771768),
+                Some(0.9512483122952277)
+            ]
+        );
+    }
 }
