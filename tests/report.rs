@@ -163,7 +163,12 @@ fn the_plot_is_an_svg_with_a_line_per_integrator() {
 
 #[test]
 fn the_tiny_dt_sweep_shows_what_compensation_buys() {
-    let rows = report::roundoff(&builtin("oscillator").unwrap(), Timing { min_seconds: 0.0 });
+    let rows = report::roundoff(
+        &builtin("oscillator").unwrap(),
+        Timing { min_seconds: 0.0 },
+        &mut |_| true,
+    )
+    .unwrap();
     assert_eq!(rows.len(), 10);
     let finest: Vec<_> = rows.iter().filter(|r| r.dt < 2e-7).collect();
     let (plain, compensated) = (finest[0], finest[1]);
@@ -179,8 +184,102 @@ fn the_tiny_dt_sweep_shows_what_compensation_buys() {
     assert!(
         report::roundoff(
             &builtin("spring-chain").unwrap(),
-            Timing { min_seconds: 0.0 }
+            Timing { min_seconds: 0.0 },
+            &mut |_| true
         )
+        .unwrap()
         .is_empty()
     );
+}
+
+/// The rows' errors, bit for bit, without the timing columns.
+fn errors(report: &LessonReport) -> Vec<String> {
+    report
+        .rows
+        .iter()
+        .map(|row| {
+            format!(
+                "{} {:x} {} {:x?} {:x?} {}",
+                row.integrator.name(),
+                row.dt.to_bits(),
+                row.steps,
+                row.position_error.map(f64::to_bits),
+                row.energy_error.map(f64::to_bits),
+                row.overflowed
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn the_rows_are_the_same_bits_on_one_thread_or_many_as_before_the_sweep_went_parallel() {
+    let lesson = builtin("spring-chain").unwrap();
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                report::sweep(
+                    &lesson,
+                    SceneOverride::default(),
+                    Some(1.0),
+                    Timing { min_seconds: 0.0 },
+                    &mut |_| true,
+                )
+                .unwrap()
+            })
+    };
+    let (one, three) = (on(1), on(3));
+    assert_eq!(errors(&one), errors(&three));
+    assert_eq!(one.orders, three.orders);
+    assert_eq!(one.reference, three.reference);
+    // Pinned from `ruch report spring-chain --duration 1 --format csv` of the sequential sweep:
+    // the finest and the coarsest row of each method.
+    let pinned = [
+        ("euler", 0.005, 156487.8867163947, 3075101091149.452),
+        (
+            "euler",
+            0.0000390625,
+            0.000282141739175727,
+            0.00028123866623453434,
+        ),
+        (
+            "euler-cromer",
+            0.005,
+            0.01441486377760237,
+            0.0025409805047933156,
+        ),
+        (
+            "euler-cromer",
+            0.0000390625,
+            0.00010770639639671159,
+            0.000019541631914030357,
+        ),
+        (
+            "verlet",
+            0.005,
+            0.0005167568933380701,
+            0.00003360103020154976,
+        ),
+        (
+            "verlet",
+            0.0000390625,
+            0.00000003154426524589978,
+            0.000000002036276124498477,
+        ),
+    ];
+    assert_eq!(one.rows.len(), 24);
+    for (integrator, dt, position, energy) in pinned {
+        let row = one
+            .rows
+            .iter()
+            .find(|r| r.integrator.name() == integrator && r.dt == dt)
+            .unwrap();
+        assert_eq!(
+            (row.position_error, row.energy_error),
+            (Some(position), Some(energy)),
+            "{integrator} at {dt}"
+        );
+    }
 }

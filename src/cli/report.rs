@@ -48,38 +48,44 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
         ProgressBar::hidden()
     };
     bar.set_style(
-        ProgressStyle::with_template("{prefix:>14} [{bar:30}] {pos}/{len} rows, {elapsed}")
+        ProgressStyle::with_template("{prefix:>14} [{bar:30}] {pos}/{len} runs, {elapsed}")
             .expect("the template is valid")
             .progress_chars("=> "),
     );
-    let reports = lessons
+    let mut show = |p: report::Progress| {
+        bar.set_length(p.total as u64);
+        bar.set_position(p.done as u64);
+        true
+    };
+    bar.set_prefix(match &lessons[..] {
+        [one] => one.id.clone(),
+        all => format!("{} lessons", all.len()),
+    });
+    let changed: Vec<_> = lessons
         .iter()
-        .map(|lesson| {
-            bar.set_prefix(lesson.id.clone());
-            let mut report = report::sweep(
-                lesson,
-                SceneOverride::default(),
-                args.duration,
-                report::Timing::default(),
-                &mut |p| {
-                    bar.set_length(p.total as u64);
-                    bar.set_position(p.done as u64);
-                    true
-                },
-            )?;
-            if args.compensated {
+        .map(|lesson| (lesson, SceneOverride::default()))
+        .collect();
+    let reports = report::sweeps(
+        &changed,
+        args.duration,
+        report::Timing::default(),
+        &mut show,
+    )
+    .and_then(|mut reports| {
+        if args.compensated {
+            for (report, lesson) in reports.iter_mut().zip(&lessons) {
                 bar.set_prefix(format!("{} tiny dt", lesson.id));
-                report.roundoff = report::roundoff(lesson, report::Timing::default());
+                report.roundoff = report::roundoff(lesson, report::Timing::default(), &mut show)?;
             }
-            Ok(report)
-        })
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e: report::SweepError| {
-            if let Some(plot) = &plot {
-                plot.abandon();
-            }
-            Error::Invalid(e.to_string())
-        })?;
+        }
+        Ok(reports)
+    })
+    .map_err(|e: report::SweepError| {
+        if let Some(plot) = &plot {
+            plot.abandon();
+        }
+        Error::Invalid(e.to_string())
+    })?;
     bar.finish_and_clear();
     match args.format {
         ReportFormat::Md => format::markdown(&reports, out)?,

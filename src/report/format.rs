@@ -24,7 +24,7 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
             out,
             "{} s simulated; position error at the end against {}; energy error = max |E − E₀|/|E₀| of \
              total + dissipated; time = minimum and median of the timed runs (after one warm-up, at least \
-             three, at least 0.2 s in all) without energy bookkeeping.\n",
+             three, at least 0.02 s in all, one run at a time) without energy bookkeeping.\n",
             number(report.duration),
             report.reference
         )?;

@@ -1,7 +1,16 @@
 //! Measuring: each integrator over a halving sweep of dt, once with the energy checked at every
 //! step, then timed alone.
+//!
+//! The checked runs, the reference runs and linear theory do not depend on each other: they share
+//! every core (rayon), across lessons, methods and dts. The timing runs come after all of them,
+//! one at a time on one thread, so that no run is timed while another run of ruch competes with
+//! it for the caches, the memory bus or (on a machine with SMT) the same core.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Mutex, PoisonError};
 use std::time::Instant;
+
+use rayon::prelude::*;
 
 use super::{LessonReport, Reference, Row, orders, verdict};
 use crate::core::{EnergySample, EnergyTrace, Integrator, Vector, VerletStart};
@@ -22,9 +31,10 @@ pub struct Timing {
 }
 
 impl Default for Timing {
-    /// At least 0.2 s of work per row.
+    /// At least 0.02 s of work per row: the minimum of hundreds of runs for the small rows, of
+    /// three for the big ones, and a report of every built-in lesson is timed in seconds.
     fn default() -> Self {
-        Self { min_seconds: 0.2 }
+        Self { min_seconds: 0.02 }
     }
 }
 
@@ -68,34 +78,121 @@ impl From<TooManySteps> for SweepError {
     }
 }
 
-/// Where a sweep is: rows measured out of all.
+/// Where a sweep is: runs done out of all (per row a checked and a timed run, per lesson a
+/// reference).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Progress {
     pub done: usize,
     pub total: usize,
 }
 
+/// How often a long run looks for a request to stop: every 2¹⁶ steps.
+const POLL_EVERY: u64 = 1 << 16;
+
+/// The caller's progress callback, shared by the runs on every core, and whether it asked to stop.
+struct Tracker<'a> {
+    progress: Mutex<(usize, &'a mut (dyn FnMut(Progress) -> bool + Send))>,
+    total: usize,
+    cancelled: AtomicBool,
+}
+
+impl<'a> Tracker<'a> {
+    fn new(
+        total: usize,
+        progress: &'a mut (dyn FnMut(Progress) -> bool + Send),
+    ) -> Result<Self, SweepError> {
+        let tracker = Self {
+            progress: Mutex::new((0, progress)),
+            total,
+            cancelled: AtomicBool::new(false),
+        };
+        tracker.advance(0)?;
+        Ok(tracker)
+    }
+
+    /// `runs` more runs are done (0: only asks whether to go on); `Cancelled` once the callback
+    /// has said stop.
+    fn advance(&self, runs: usize) -> Result<(), SweepError> {
+        let mut guard = self.progress.lock().unwrap_or_else(PoisonError::into_inner);
+        let (done, progress) = &mut *guard;
+        *done += runs;
+        if !progress(Progress {
+            done: *done,
+            total: self.total,
+        }) {
+            self.cancelled.store(true, Ordering::Relaxed);
+        }
+        drop(guard);
+        self.check()
+    }
+
+    /// Whether the callback has said stop, without asking it again.
+    fn check(&self) -> Result<(), SweepError> {
+        if self.cancelled.load(Ordering::Relaxed) {
+            Err(SweepError::Cancelled)
+        } else {
+            Ok(())
+        }
+    }
+}
+
 /// The full report of one lesson's scene with `changes`; `duration` overrides the lesson's,
-/// `progress` hears of every row and stops the sweep by returning false.
+/// `progress` hears of every run and stops the sweep by returning false.
 pub fn sweep(
     lesson: &Lesson,
     changes: SceneOverride,
     duration: Option<f64>,
     timing: Timing,
-    progress: &mut dyn FnMut(Progress) -> bool,
+    progress: &mut (dyn FnMut(Progress) -> bool + Send),
 ) -> Result<LessonReport, SweepError> {
-    let duration = duration.unwrap_or(lesson.duration);
-    with_dimension!(lesson.dimensions, D => {
-        sweep_in(lesson, lesson.scene_with::<D>(changes), duration, timing, progress)
-    })
+    let mut reports = sweeps(&[(lesson, changes)], duration, timing, progress)?;
+    reports.pop().ok_or(SweepError::Cancelled)
 }
 
-fn sweep_in<const D: usize>(
+/// The reports of several lessons (each with its changes), in their order. The checked runs, the
+/// reference runs and linear theory of all of them share every core; the timing runs come after
+/// them all, one at a time, with no other run of ruch beside them.
+pub fn sweeps(
+    lessons: &[(&Lesson, SceneOverride)],
+    duration: Option<f64>,
+    timing: Timing,
+    progress: &mut (dyn FnMut(Progress) -> bool + Send),
+) -> Result<Vec<LessonReport>, SweepError> {
+    let methods = Integrator::all(VerletStart::Taylor);
+    let per_lesson = 1 + 2 * methods.len() * SWEEP_ROWS as usize;
+    let tracker = Tracker::new(lessons.len() * per_lesson, progress)?;
+    let checked = lessons
+        .par_iter()
+        .map(|&(lesson, changes)| {
+            let duration = duration.unwrap_or(lesson.duration);
+            with_dimension!(lesson.dimensions, D => {
+                check_lesson(lesson, lesson.scene_with::<D>(changes), duration, &methods, &tracker)
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    lessons
+        .iter()
+        .zip(checked)
+        .map(|(&(lesson, changes), mut report)| {
+            // The coarser rows a method did not reach (it overflowed first) are not timed.
+            tracker.advance(methods.len() * SWEEP_ROWS as usize - report.rows.len())?;
+            with_dimension!(lesson.dimensions, D => {
+                time_rows(&lesson.scene_with::<D>(changes), &mut report.rows, timing, &tracker)
+            })?;
+            report.verdict = verdict(report.duration, &report.rows);
+            Ok(report)
+        })
+        .collect()
+}
+
+/// One lesson's rows with their errors (timing still zero), its orders and stable limits; the
+/// verdict, which needs the timings, is left empty.
+fn check_lesson<const D: usize>(
     lesson: &Lesson,
     scene: Scene<D>,
     duration: f64,
-    timing: Timing,
-    progress: &mut dyn FnMut(Progress) -> bool,
+    methods: &[Integrator],
+    tracker: &Tracker,
 ) -> Result<LessonReport, SweepError> {
     // From twice the lesson's dt if that is still well inside the symplectic limit ω·dt < 2.
     let top = match scene.highest_frequency() {
@@ -106,82 +203,72 @@ fn sweep_in<const D: usize>(
     // top/2^k land exactly on T.
     let base_steps = steps_for(duration, top)?.max(1);
     // The reference takes 2^(rows − 1 + 6) times as many steps as the coarsest row.
-    let reference_steps = base_steps
+    let Some(reference_steps) = base_steps
         .checked_mul(1 << (SWEEP_ROWS - 1 + 6))
-        .filter(|&n| n <= MAX_STEPS);
-    if reference_steps.is_none() {
+        .filter(|&n| n <= MAX_STEPS)
+    else {
         return Err(SweepError::ReferenceTooLong {
             lesson: lesson.id.clone(),
             duration,
             finest_dt: top / f64::powi(2.0, SWEEP_ROWS as i32 + 5),
         });
-    }
-    let integrators = Integrator::all(VerletStart::Taylor);
-    let total = integrators.len() * SWEEP_ROWS as usize + usize::from(scene.exact.is_none());
-    let mut done = 0;
-    let mut tick = |progress: &mut dyn FnMut(Progress) -> bool| {
-        done += 1;
-        if progress(Progress { done, total }) {
-            Ok(())
-        } else {
-            Err(SweepError::Cancelled)
-        }
     };
-    if !progress(Progress { done: 0, total }) {
-        return Err(SweepError::Cancelled);
-    }
-
     let finest = top / f64::powi(2.0, SWEEP_ROWS as i32 - 1);
-    let (reference, target) = match &scene.exact {
-        Some(exact) => {
-            let t = base_steps as f64 * top;
-            (
-                Reference::Exact,
-                (0..scene.len())
-                    .map(|b| exact.state(b, t).0)
-                    .collect::<Vec<_>>(),
+    // Every method at every dt, finest first; the rows past a method's first overflow are
+    // dropped below, as if never run (they are the cheapest of its rows).
+    let runs: Vec<(Integrator, u32)> = methods
+        .iter()
+        .flat_map(|&integrator| (0..SWEEP_ROWS).rev().map(move |k| (integrator, k)))
+        .collect();
+    let (reference, (ends, theory)) = rayon::join(
+        || {
+            reference_run(
+                &scene,
+                top * base_steps as f64,
+                finest / 64.0,
+                reference_steps,
+                tracker,
             )
-        }
-        None => {
-            let dt = finest / 64.0;
-            let steps = reference_steps.unwrap_or(MAX_STEPS);
-            let mut run = Run::new(scene.clone(), &[Integrator::VERLET], dt).without_bookkeeping();
-            for n in 0..steps {
-                run.step();
-                // The reference can be long: hear a request to stop every 2¹⁶ steps.
-                if n % 65_536 == 65_535 && !progress(Progress { done: 0, total }) {
-                    return Err(SweepError::Cancelled);
-                }
-            }
-            tick(progress)?;
-            (
-                Reference::Verlet { dt },
-                run.lanes[0].state.position.clone(),
+        },
+        || {
+            rayon::join(
+                || {
+                    runs.par_iter()
+                        .map(|&(integrator, k)| {
+                            let dt = top / f64::powi(2.0, k as i32);
+                            let end = check(&scene, integrator, dt, base_steps << k, tracker)?;
+                            tracker.advance(1)?;
+                            Ok(end)
+                        })
+                        .collect::<Result<Vec<_>, SweepError>>()
+                },
+                // The stability column is linear theory, the same numbers `ruch stability` prints.
+                || {
+                    let equilibrium = crate::linear::Equilibrium::of(&scene);
+                    methods
+                        .par_iter()
+                        .map(|&integrator| {
+                            equilibrium
+                                .as_ref()
+                                .and_then(|e| e.theory(&scene, integrator, lesson.dt).dt())
+                        })
+                        .collect::<Vec<_>>()
+                },
             )
-        }
-    };
-
+        },
+    );
+    let (reference, target) = reference?;
     let mut rows = Vec::new();
-    for integrator in integrators {
-        // Finest first; coarser steps only until the method overflows.
-        for k in (0..SWEEP_ROWS).rev() {
+    for (&(integrator, k), end) in runs.iter().zip(ends?) {
+        let past_overflow = rows
+            .last()
+            .is_some_and(|r: &Row| r.integrator == integrator && r.overflowed);
+        if !past_overflow {
             let dt = top / f64::powi(2.0, k as i32);
-            let steps = base_steps << k;
-            let row = measure(&scene, integrator, dt, steps, &target, &lesson.id, timing);
-            let overflowed = row.overflowed;
-            rows.push(row);
-            tick(progress)?;
-            if overflowed {
-                for _ in 0..k {
-                    tick(progress)?;
-                }
-                break;
-            }
+            rows.push(end.into_row(&lesson.id, integrator, dt, base_steps << k, &target));
         }
     }
-    let rank = |r: &Row| integrators.iter().position(|&i| i == r.integrator);
-    // The stability column is linear theory, the same numbers `ruch stability` prints.
-    let equilibrium = crate::linear::Equilibrium::of(&scene);
+    let rank = |r: &Row| methods.iter().position(|&i| i == r.integrator);
     rows.sort_by(|a, b| rank(a).cmp(&rank(b)).then(b.dt.total_cmp(&a.dt)));
     Ok(LessonReport {
         lesson: lesson.id.clone(),
@@ -189,68 +276,135 @@ fn sweep_in<const D: usize>(
         duration: base_steps as f64 * top,
         reference,
         orders: orders(&lesson.id, &rows, |integrator| {
-            equilibrium
-                .as_ref()
-                .and_then(|e| e.theory(&scene, integrator, lesson.dt).dt())
+            methods
+                .iter()
+                .position(|&i| i == integrator)
+                .and_then(|i| theory[i])
         }),
-        verdict: verdict(base_steps as f64 * top, &rows),
+        verdict: String::new(),
         rows,
         roundoff: Vec::new(),
     })
 }
 
-/// One row: the errors from a checked run, the time from the fastest of several unchecked ones.
-fn measure<const D: usize>(
+/// What the position errors are measured against at time `end`: the exact solution, or a Verlet
+/// run of `steps` steps of `dt`.
+fn reference_run<const D: usize>(
+    scene: &Scene<D>,
+    end: f64,
+    dt: f64,
+    steps: u64,
+    tracker: &Tracker,
+) -> Result<(Reference, Vec<Vector<D>>), SweepError> {
+    let found = match &scene.exact {
+        Some(exact) => (
+            Reference::Exact,
+            (0..scene.len()).map(|b| exact.state(b, end).0).collect(),
+        ),
+        None => {
+            let mut run = Run::new(scene.clone(), &[Integrator::VERLET], dt).without_bookkeeping();
+            for n in 0..steps {
+                run.step();
+                // The reference can be long: it asks whether to go on as it goes.
+                if n % POLL_EVERY == POLL_EVERY - 1 {
+                    tracker.advance(0)?;
+                }
+            }
+            (
+                Reference::Verlet { dt },
+                run.lanes[0].state.position.clone(),
+            )
+        }
+    };
+    tracker.advance(1)?;
+    Ok(found)
+}
+
+/// The end of a run checked at every step.
+struct Checked<const D: usize> {
+    /// The positions at the end; `None` once overflowed.
+    end: Option<Vec<Vector<D>>>,
+    /// max |E − E₀| / |E₀| over the steps run.
+    energy_error: f64,
+}
+
+impl<const D: usize> Checked<D> {
+    /// The row, its errors against `target`; its timing is still zero (see [`time_rows`]).
+    fn into_row(
+        self,
+        lesson: &str,
+        integrator: Integrator,
+        dt: f64,
+        steps: u64,
+        target: &[Vector<D>],
+    ) -> Row {
+        let position_error = self.end.as_ref().map(|end| {
+            end.iter()
+                .zip(target)
+                .map(|(r, t)| (r - t).norm())
+                .fold(0.0, f64::max)
+        });
+        Row {
+            lesson: lesson.to_owned(),
+            integrator,
+            dt,
+            steps,
+            seconds: 0.0,
+            median_seconds: 0.0,
+            timed_runs: 0,
+            ns_per_step: 0.0,
+            position_error,
+            energy_error: self.end.is_some().then_some(self.energy_error),
+            overflowed: self.end.is_none(),
+        }
+    }
+}
+
+/// A run of `steps` steps with the energy checked at every step, until it overflows.
+fn check<const D: usize>(
     scene: &Scene<D>,
     integrator: Integrator,
     dt: f64,
     steps: u64,
-    target: &[Vector<D>],
-    lesson: &str,
-    timing: Timing,
-) -> Row {
-    let new_run = |bookkeeping: bool| {
-        let run = Run::new(scene.clone(), &[integrator], dt);
-        if bookkeeping {
-            run
-        } else {
-            run.without_bookkeeping()
-        }
-    };
-    let mut run = new_run(true);
+    tracker: &Tracker,
+) -> Result<Checked<D>, SweepError> {
+    let mut run = Run::new(scene.clone(), &[integrator], dt);
     let energy = |run: &Run<D>| -> EnergySample { run.energy(&run.lanes[0]) };
     let mut trace = EnergyTrace::new(energy(&run), scene.energy_scale(), 2);
-    for _ in 0..steps {
+    for n in 0..steps {
         run.step();
         if !run.lanes[0].is_running() {
             break;
         }
         trace.push(energy(&run));
+        if n % POLL_EVERY == POLL_EVERY - 1 {
+            tracker.check()?;
+        }
     }
-    let overflowed = !run.lanes[0].is_running();
-    let position_error = (!overflowed).then(|| {
-        run.lanes[0]
-            .state
-            .position
-            .iter()
-            .zip(target)
-            .map(|(r, t)| (r - t).norm())
-            .fold(0.0, f64::max)
-    });
-    let times = timed_runs(|| new_run(false), steps, timing);
-    Row {
-        lesson: lesson.to_owned(),
-        integrator,
-        dt,
-        steps,
-        seconds: times.minimum,
-        median_seconds: times.median,
-        timed_runs: times.runs,
-        ns_per_step: times.minimum * 1e9 / steps as f64,
-        position_error,
-        energy_error: (!overflowed).then(|| trace.worst_error()),
-        overflowed,
+    let lane = &run.lanes[0];
+    Ok(Checked {
+        end: lane.is_running().then(|| lane.state.position.clone()),
+        energy_error: trace.worst_error(),
+    })
+}
+
+/// Times every row, one run at a time on the calling thread.
+fn time_rows<const D: usize>(
+    scene: &Scene<D>,
+    rows: &mut [Row],
+    timing: Timing,
+    tracker: &Tracker,
+) -> Result<(), SweepError> {
+    for row in rows {
+        let new_run = || Run::new(scene.clone(), &[row.integrator], row.dt).without_bookkeeping();
+        let times = timed_runs(new_run, row.steps, timing);
+        row.seconds = times.minimum;
+        row.median_seconds = times.median;
+        row.timed_runs = times.runs;
+        row.ns_per_step = times.minimum * 1e9 / row.steps as f64;
+        tracker.advance(1)?;
     }
+    Ok(())
 }
 
 /// How a row's time was obtained.
@@ -261,7 +415,8 @@ struct Times {
 }
 
 /// One warm-up, then runs totalling at least `timing.min_seconds` (three at least): their minimum
-/// and median.
+/// and median. A first run that alone takes `min_seconds` is counted, not thrown away: a run that
+/// long is warm after its first milliseconds.
 fn timed_runs<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing: Timing) -> Times {
     let time_one = || {
         let mut run = new_run();
@@ -272,8 +427,12 @@ fn timed_runs<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing: 
         std::hint::black_box(&run.lanes[0].state.position);
         start.elapsed().as_secs_f64()
     };
-    time_one();
-    let (mut times, mut spent) = (Vec::new(), 0.0);
+    let first = time_one();
+    let (mut times, mut spent) = if first >= timing.min_seconds {
+        (vec![first], first)
+    } else {
+        (Vec::new(), 0.0)
+    };
     while spent < timing.min_seconds || times.len() < MIN_TIMED_RUNS as usize {
         let t = time_one();
         times.push(t);
@@ -296,18 +455,30 @@ fn timed_runs<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing: 
 /// Verlet at dt = 1e-3 … 1e-7 s over 1 s, with and without compensated sums, against the exact
 /// solution: plain sums lose digits to roundoff once the steps are tiny, and the error curve
 /// leaves the dt² line; compensated sums stay on it. Empty for lessons without an exact
-/// solution.
-pub fn roundoff(lesson: &Lesson, timing: Timing) -> Vec<Row> {
+/// solution. Checked on every core, then timed one run at a time, as [`sweeps`] does.
+pub fn roundoff(
+    lesson: &Lesson,
+    timing: Timing,
+    progress: &mut (dyn FnMut(Progress) -> bool + Send),
+) -> Result<Vec<Row>, SweepError> {
     with_dimension!(lesson.dimensions, D => {
         let scene = lesson.scene::<D>();
-        let Some(exact) = &scene.exact else { return Vec::new() };
+        let Some(exact) = &scene.exact else { return Ok(Vec::new()) };
         let target: Vec<_> = (0..scene.len()).map(|b| exact.state(b, 1.0).0).collect();
-        (3..=7)
+        let runs: Vec<(i32, Integrator)> = (3..=7)
             .flat_map(|k| [Integrator::VERLET, Integrator::VERLET.compensated()].map(|verlet| (k, verlet)))
-            .map(|(k, verlet)| {
-                let dt = 10f64.powi(-k);
-                measure(&scene, verlet, dt, 10u64.pow(k as u32), &target, &lesson.id, timing)
+            .collect();
+        let tracker = Tracker::new(2 * runs.len(), progress)?;
+        let mut rows = runs
+            .par_iter()
+            .map(|&(k, verlet)| {
+                let (dt, steps) = (10f64.powi(-k), 10u64.pow(k as u32));
+                let checked = check(&scene, verlet, dt, steps, &tracker)?;
+                tracker.advance(1)?;
+                Ok(checked.into_row(&lesson.id, verlet, dt, steps, &target))
             })
-            .collect()
+            .collect::<Result<Vec<_>, SweepError>>()?;
+        time_rows(&scene, &mut rows, timing, &tracker)?;
+        Ok(rows)
     })
 }

@@ -134,7 +134,7 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
             .areas(inner);
             let (done, total) = (job.progress.done, job.progress.total.max(1));
             Paragraph::new(format!(
-            "measuring {} integrators × {} time steps, each timed for ≥ {} s: {done}/{total} rows",
+            "measuring {} integrators × {} time steps, each timed for ≥ {} s: {done}/{total} runs",
             app.sim.lane_count(),
             crate::report::sweep::SWEEP_ROWS,
             crate::report::Timing::default().min_seconds
