@@ -12,7 +12,7 @@ use crate::core::Integrator;
 use crate::units;
 
 pub use long::{LongError, LongReport, long_run};
-pub use sweep::{Progress, SweepError, Timing, roundoff, sweep};
+pub use sweep::{Progress, SweepError, Timing, roundoff, sweep, sweeps};
 
 /// Position errors below this are roundoff: a method that exact has no order to fit.
 pub const ROUNDOFF: f64 = 1e-11;

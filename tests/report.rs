@@ -195,7 +195,12 @@ fn the_plot_is_an_svg_with_a_line_per_integrator() {
 
 #[test]
 fn the_tiny_dt_sweep_shows_what_compensation_buys() {
-    let rows = report::roundoff(&builtin("oscillator").unwrap(), Timing { min_seconds: 0.0 });
+    let rows = report::roundoff(
+        &builtin("oscillator").unwrap(),
+        Timing { min_seconds: 0.0 },
+        &mut |_| true,
+    )
+    .unwrap();
     assert_eq!(rows.len(), 10);
     let finest: Vec<_> = rows.iter().filter(|r| r.dt < 2e-7).collect();
     let (plain, compensated) = (finest[0], finest[1]);
@@ -211,8 +216,10 @@ fn the_tiny_dt_sweep_shows_what_compensation_buys() {
     assert!(
         report::roundoff(
             &builtin("spring-chain").unwrap(),
-            Timing { min_seconds: 0.0 }
+            Timing { min_seconds: 0.0 },
+            &mut |_| true
         )
+        .unwrap()
         .is_empty()
     );
 }
@@ -276,4 +283,125 @@ fn the_long_run_measures_what_theory_says() {
     let euler = at("euler", 1e2);
     let growth = (1.0 + y * y).powi((euler.t / dt).round() as i32) - 1.0;
     assert!((euler.energy_error.unwrap() / growth - 1.0).abs() < 1e-9);
+}
+
+/// The rows' errors, bit for bit, without the timing columns.
+fn errors(report: &LessonReport) -> Vec<String> {
+    report
+        .rows
+        .iter()
+        .map(|row| {
+            format!(
+                "{} {:x} {} {:x?} {:x?} {}",
+                row.integrator.name(),
+                row.dt.to_bits(),
+                row.steps,
+                row.position_error.map(f64::to_bits),
+                row.energy_error.map(f64::to_bits),
+                row.overflowed
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn the_rows_are_the_same_bits_on_one_thread_or_many_as_before_the_sweep_went_parallel() {
+    let lesson = builtin("spring-chain").unwrap();
+    let methods = Integrator::with_references(VerletStart::Taylor);
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                report::sweep(
+                    &lesson,
+                    SceneOverride::default(),
+                    &methods,
+                    Some(1.0),
+                    Timing { min_seconds: 0.0 },
+                    &mut |_| true,
+                )
+                .unwrap()
+            })
+    };
+    let (one, three) = (on(1), on(3));
+    assert_eq!(errors(&one), errors(&three));
+    assert_eq!(one.orders, three.orders);
+    assert_eq!(one.reference, three.reference);
+    // From `ruch report spring-chain --duration 1 --format csv` of the sequential sweep, the
+    // coarsest and the finest row of each method (the finest from the verdicts' halvings). The
+    // positions are the same bits; the energy errors the same to roundoff, since the damper
+    // power of the chain's links is now summed lane by lane (see `forces.rs`).
+    let pinned = [
+        ("euler", 0.005, 156487.8867163947, 3075101091149.452),
+        (
+            "euler",
+            0.00000244140625,
+            0.00001757665270009787,
+            0.00001750036954422238,
+        ),
+        (
+            "euler-cromer",
+            0.005,
+            0.014414863784628832,
+            0.0025409805047933156,
+        ),
+        (
+            "euler-cromer",
+            0.00000244140625,
+            0.000006729544521237456,
+            0.0000012212166631708095,
+        ),
+        (
+            "verlet",
+            0.005,
+            0.0005167569019077511,
+            0.00003360103020154976,
+        ),
+        (
+            "verlet",
+            0.00001953125,
+            0.000000007888415647970776,
+            0.0000000005090722180645146,
+        ),
+        (
+            "rk4",
+            0.005,
+            0.0000037897577402771434,
+            0.00000013256119938519358,
+        ),
+        (
+            "rk4",
+            0.0000390625,
+            0.0000000000003795246095823049,
+            0.000000000000004056105321362447,
+        ),
+        (
+            "yoshida4",
+            0.005,
+            0.000019905178241416174,
+            0.000007375618378282745,
+        ),
+        (
+            "yoshida4",
+            0.0000390625,
+            0.000000000944611980678186,
+            0.00000000040017940711094036,
+        ),
+    ];
+    assert_eq!(one.rows.len(), 49);
+    for (integrator, dt, position, energy) in pinned {
+        let row = one
+            .rows
+            .iter()
+            .find(|r| r.integrator.name() == integrator && r.dt == dt)
+            .unwrap();
+        assert_eq!(row.position_error, Some(position), "{integrator} at {dt}");
+        let e = row.energy_error.unwrap();
+        assert!(
+            (e / energy - 1.0).abs() < 1e-12,
+            "{integrator} at {dt}: {e} vs {energy}"
+        );
+    }
 }

@@ -1,7 +1,16 @@
 //! Measuring: each integrator over a halving sweep of dt, once with the energy checked at every
 //! step, then timed alone.
+//!
+//! The checked runs, the reference runs and linear theory do not depend on each other: they share
+//! every core (rayon), across lessons, methods and dts. The timing runs come after all of them,
+//! one at a time on one thread, so that no run is timed while another run of ruch competes with
+//! it for the caches, the memory bus or (on a machine with SMT) the same core.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Mutex, PoisonError};
 use std::time::Instant;
+
+use rayon::prelude::*;
 
 use super::{
     LessonReport, REFERENCE_REFINEMENT, Reference, Row, VERDICT_BUDGET, VERDICT_TARGETS, orders,
@@ -13,7 +22,7 @@ use crate::run::{MAX_STEPS, Run, TooManySteps, steps_for};
 use crate::scene::Scene;
 use crate::with_dimension;
 
-/// Rows of the sweep per integrator: dt, dt/2, … dt/128 (and finer ones for the verdict, see
+/// Rows of the sweep per integrator: dt, dt/2, … dt/128 (and finer ones for the verdicts, see
 /// [`VERDICT_BUDGET`]).
 pub const SWEEP_ROWS: u32 = 8;
 /// Timed runs per row, at least (after one warm-up).
@@ -26,9 +35,10 @@ pub struct Timing {
 }
 
 impl Default for Timing {
-    /// At least 0.2 s of work per row.
+    /// At least 0.02 s of work per row: the minimum of hundreds of runs for the small rows, of
+    /// three for the big ones, and a report of every built-in lesson is timed in seconds.
     fn default() -> Self {
-        Self { min_seconds: 0.2 }
+        Self { min_seconds: 0.02 }
     }
 }
 
@@ -73,54 +83,126 @@ impl From<TooManySteps> for SweepError {
     }
 }
 
-/// Where a sweep is: rows measured out of all known so far (the verdict's further halvings add
-/// to the total as they are decided on).
+/// Where a sweep is: runs done out of all known so far (per row a checked and a timed run, per
+/// lesson a reference; the verdicts' further halvings add to the total as they are decided on).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Progress {
     pub done: usize,
     pub total: usize,
 }
 
-impl Progress {
-    /// Tells `progress` where the sweep is; an error if it asks to stop.
-    fn report(&self, progress: &mut dyn FnMut(Progress) -> bool) -> Result<(), SweepError> {
-        if progress(*self) {
-            Ok(())
-        } else {
-            Err(SweepError::Cancelled)
-        }
+/// How often a long run looks for a request to stop: every 2¹⁶ steps.
+const POLL_EVERY: u64 = 1 << 16;
+
+/// The caller's progress callback, shared by the runs on every core, and whether it asked to stop.
+struct Tracker<'a> {
+    progress: Mutex<(Progress, &'a mut (dyn FnMut(Progress) -> bool + Send))>,
+    cancelled: AtomicBool,
+}
+
+impl<'a> Tracker<'a> {
+    fn new(
+        total: usize,
+        progress: &'a mut (dyn FnMut(Progress) -> bool + Send),
+    ) -> Result<Self, SweepError> {
+        let tracker = Self {
+            progress: Mutex::new((Progress { done: 0, total }, progress)),
+            cancelled: AtomicBool::new(false),
+        };
+        tracker.advance(0)?;
+        Ok(tracker)
     }
 
-    /// Counts a row as done and tells `progress`.
-    fn row_done(&mut self, progress: &mut dyn FnMut(Progress) -> bool) -> Result<(), SweepError> {
-        self.done += 1;
-        self.report(progress)
+    /// `runs` more runs are done (0: only asks whether to go on); `Cancelled` once the callback
+    /// has said stop.
+    fn advance(&self, runs: usize) -> Result<(), SweepError> {
+        self.update(|p| p.done += runs)
+    }
+
+    /// `runs` more runs to do than planned.
+    fn plan(&self, runs: usize) -> Result<(), SweepError> {
+        self.update(|p| p.total += runs)
+    }
+
+    fn update(&self, change: impl FnOnce(&mut Progress)) -> Result<(), SweepError> {
+        let mut guard = self.progress.lock().unwrap_or_else(PoisonError::into_inner);
+        let (where_, progress) = &mut *guard;
+        change(where_);
+        if !progress(*where_) {
+            self.cancelled.store(true, Ordering::Relaxed);
+        }
+        drop(guard);
+        self.check()
+    }
+
+    /// Whether the callback has said stop, without asking it again.
+    fn check(&self) -> Result<(), SweepError> {
+        if self.cancelled.load(Ordering::Relaxed) {
+            Err(SweepError::Cancelled)
+        } else {
+            Ok(())
+        }
     }
 }
 
 /// The full report of one lesson's scene with `changes` under `methods`; `duration` overrides
-/// the lesson's, `progress` hears of every row and stops the sweep by returning false.
+/// the lesson's, `progress` hears of every run and stops the sweep by returning false.
 pub fn sweep(
     lesson: &Lesson,
     changes: SceneOverride,
     methods: &[Integrator],
     duration: Option<f64>,
     timing: Timing,
-    progress: &mut dyn FnMut(Progress) -> bool,
+    progress: &mut (dyn FnMut(Progress) -> bool + Send),
 ) -> Result<LessonReport, SweepError> {
-    let duration = duration.unwrap_or(lesson.duration);
-    with_dimension!(lesson.dimensions, D => {
-        sweep_in(lesson, lesson.scene_with::<D>(changes), methods, duration, timing, progress)
-    })
+    let mut reports = sweeps(&[(lesson, changes)], methods, duration, timing, progress)?;
+    reports.pop().ok_or(SweepError::Cancelled)
 }
 
-fn sweep_in<const D: usize>(
+/// The reports of several lessons (each with its changes), in their order. The checked runs, the
+/// reference runs and linear theory of all of them share every core; the timing runs come after
+/// them all, one at a time, with no other run of ruch beside them.
+pub fn sweeps(
+    lessons: &[(&Lesson, SceneOverride)],
+    methods: &[Integrator],
+    duration: Option<f64>,
+    timing: Timing,
+    progress: &mut (dyn FnMut(Progress) -> bool + Send),
+) -> Result<Vec<LessonReport>, SweepError> {
+    let per_lesson = 1 + 2 * methods.len() * SWEEP_ROWS as usize;
+    let tracker = Tracker::new(lessons.len() * per_lesson, progress)?;
+    let checked = lessons
+        .par_iter()
+        .map(|&(lesson, changes)| {
+            let duration = duration.unwrap_or(lesson.duration);
+            with_dimension!(lesson.dimensions, D => {
+                check_lesson(lesson, lesson.scene_with::<D>(changes), duration, methods, &tracker)
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    lessons
+        .iter()
+        .zip(checked)
+        .map(|(&(lesson, changes), mut report)| {
+            let bodies = with_dimension!(lesson.dimensions, D => {
+                let scene = lesson.scene_with::<D>(changes);
+                time_rows(&scene, &mut report.rows, timing, &tracker)?;
+                scene.len()
+            });
+            report.verdicts = verdicts(report.duration, bodies, &report.rows);
+            Ok(report)
+        })
+        .collect()
+}
+
+/// One lesson's rows with their errors (timing still zero), its orders and stable limits; the
+/// verdicts, which need the timings, are left empty.
+fn check_lesson<const D: usize>(
     lesson: &Lesson,
     scene: Scene<D>,
-    integrators: &[Integrator],
     duration: f64,
-    timing: Timing,
-    progress: &mut dyn FnMut(Progress) -> bool,
+    methods: &[Integrator],
+    tracker: &Tracker,
 ) -> Result<LessonReport, SweepError> {
     // From twice the lesson's dt if that is still well inside the symplectic limit ω·dt < 2.
     let top = match scene.highest_frequency() {
@@ -132,106 +214,109 @@ fn sweep_in<const D: usize>(
     let base_steps = steps_for(duration, top)?.max(1);
     // The reference takes 2^(rows − 1) · REFERENCE_REFINEMENT times as many steps as the
     // coarsest row.
-    let refinement = (1u64 << (SWEEP_ROWS - 1)) * u64::from(REFERENCE_REFINEMENT);
     let finest = top / f64::powi(2.0, SWEEP_ROWS as i32 - 1);
-    let reference_steps = base_steps
+    let refinement = (1u64 << (SWEEP_ROWS - 1)) * u64::from(REFERENCE_REFINEMENT);
+    let Some(reference_steps) = base_steps
         .checked_mul(refinement)
-        .filter(|&n| n <= MAX_STEPS);
-    if reference_steps.is_none() {
+        .filter(|&n| n <= MAX_STEPS)
+    else {
         return Err(SweepError::ReferenceTooLong {
             lesson: lesson.id.clone(),
             duration,
             finest_dt: finest / f64::from(REFERENCE_REFINEMENT),
         });
-    }
-    let mut tally = Progress {
-        done: 0,
-        total: integrators.len() * SWEEP_ROWS as usize + usize::from(scene.exact.is_none()),
     };
-    tally.report(progress)?;
-
-    let (reference, target) = match &scene.exact {
-        Some(exact) => {
-            let t = base_steps as f64 * top;
-            (
-                Reference::Exact,
-                (0..scene.len())
-                    .map(|b| exact.state(b, t).0)
-                    .collect::<Vec<_>>(),
+    // Every method at every dt, finest first; the rows past a method's first overflow are
+    // dropped below, as if never run (they are the cheapest of its rows).
+    let runs: Vec<(Integrator, u32)> = methods
+        .iter()
+        .flat_map(|&integrator| (0..SWEEP_ROWS).rev().map(move |k| (integrator, k)))
+        .collect();
+    let (reference, (ends, theory)) = rayon::join(
+        || {
+            reference_run(
+                &scene,
+                top * base_steps as f64,
+                finest / f64::from(REFERENCE_REFINEMENT),
+                reference_steps,
+                tracker,
             )
-        }
-        None => {
-            let dt = finest / f64::from(REFERENCE_REFINEMENT);
-            let steps = reference_steps.unwrap_or(MAX_STEPS);
-            let mut run =
-                Run::new(scene.clone(), &[Integrator::RungeKutta4], dt).without_bookkeeping();
-            for n in 0..steps {
-                run.step();
-                // The reference can be long: hear a request to stop every 2¹⁶ steps.
-                if n % 65_536 == 65_535 {
-                    tally.report(progress)?;
-                }
-            }
-            tally.row_done(progress)?;
-            (
-                Reference::RungeKutta4 { dt },
-                run.lanes[0].state.position.clone(),
+        },
+        || {
+            rayon::join(
+                || {
+                    runs.par_iter()
+                        .map(|&(integrator, k)| {
+                            let dt = top / f64::powi(2.0, k as i32);
+                            let end = check(&scene, integrator, dt, base_steps << k, tracker)?;
+                            tracker.advance(1)?;
+                            Ok(end)
+                        })
+                        .collect::<Result<Vec<_>, SweepError>>()
+                },
+                // The stability column is linear theory, the same numbers `ruch stability` prints.
+                || {
+                    let equilibrium = crate::linear::Equilibrium::of(&scene);
+                    methods
+                        .par_iter()
+                        .map(|&integrator| {
+                            equilibrium
+                                .as_ref()
+                                .and_then(|e| e.theory(&scene, integrator, lesson.dt).dt())
+                        })
+                        .collect::<Vec<_>>()
+                },
             )
-        }
-    };
-
+        },
+    );
+    let (reference, target) = reference?;
     let mut rows = Vec::new();
+    for (&(integrator, k), end) in runs.iter().zip(ends?) {
+        let past_overflow = rows
+            .last()
+            .is_some_and(|r: &Row| r.integrator == integrator && r.overflowed);
+        if !past_overflow {
+            let dt = top / f64::powi(2.0, k as i32);
+            rows.push(end.into_row(&lesson.id, integrator, dt, base_steps << k, &target));
+        }
+    }
+    // The rows a method did not reach (it overflowed first) are not timed either.
+    tracker.advance(runs.len() - rows.len())?;
+    // Finer steps, for the verdicts, until the tightest target is met or the budget is spent:
+    // each method's halvings one after another, the methods side by side.
     let tightest = VERDICT_TARGETS
         .iter()
         .copied()
         .fold(f64::INFINITY, f64::min);
-    for &integrator in integrators {
-        let row_at = |k: u32| {
-            let dt = top / f64::powi(2.0, k as i32);
-            measure(
-                &scene,
-                integrator,
-                dt,
-                base_steps << k,
-                &target,
-                &lesson.id,
-                timing,
-            )
-        };
-        // Finest first; coarser steps only until the method overflows.
-        let mut finest_row = None;
-        for k in (0..SWEEP_ROWS).rev() {
-            let row = row_at(k);
-            let overflowed = row.overflowed;
-            finest_row.get_or_insert(row.clone());
-            rows.push(row);
-            tally.row_done(progress)?;
-            if overflowed {
-                for _ in 0..k {
-                    tally.row_done(progress)?;
+    let finer = methods
+        .par_iter()
+        .map(|&integrator| {
+            let mut finer: Vec<Row> = Vec::new();
+            let mut k = SWEEP_ROWS;
+            loop {
+                let finest_row = finer.last().or_else(|| {
+                    rows.iter()
+                        .filter(|r| r.integrator == integrator)
+                        .min_by(|a, b| a.dt.total_cmp(&b.dt))
+                });
+                let met = finest_row.is_some_and(|r| {
+                    !r.overflowed && r.energy_error.is_some_and(|e| e <= tightest)
+                });
+                let steps = base_steps.checked_shl(k).unwrap_or(u64::MAX);
+                if met || steps.saturating_mul(scene.len() as u64) > VERDICT_BUDGET {
+                    return Ok(finer);
                 }
-                break;
+                tracker.plan(2)?; // its checked run and its timed run
+                let dt = top / f64::powi(2.0, k as i32);
+                let end = check(&scene, integrator, dt, steps, tracker)?;
+                tracker.advance(1)?;
+                finer.push(end.into_row(&lesson.id, integrator, dt, steps, &target));
+                k += 1;
             }
-        }
-        // Finer steps, for the verdict, until the tightest target is met or the budget spent.
-        let mut k = SWEEP_ROWS;
-        while let Some(row) = finest_row.take() {
-            let met = !row.overflowed && row.energy_error.is_some_and(|e| e <= tightest);
-            let steps = base_steps.checked_shl(k).unwrap_or(u64::MAX);
-            if met || steps.saturating_mul(scene.len() as u64) > VERDICT_BUDGET {
-                break;
-            }
-            let finer = row_at(k);
-            rows.push(finer.clone());
-            tally.total += 1;
-            tally.row_done(progress)?;
-            finest_row = Some(finer);
-            k += 1;
-        }
-    }
-    let rank = |r: &Row| integrators.iter().position(|&i| i == r.integrator);
-    // The stability column is linear theory, the same numbers `ruch stability` prints.
-    let equilibrium = crate::linear::Equilibrium::of(&scene);
+        })
+        .collect::<Result<Vec<Vec<Row>>, SweepError>>()?;
+    rows.extend(finer.into_iter().flatten());
+    let rank = |r: &Row| methods.iter().position(|&i| i == r.integrator);
     rows.sort_by(|a, b| rank(a).cmp(&rank(b)).then(b.dt.total_cmp(&a.dt)));
     Ok(LessonReport {
         lesson: lesson.id.clone(),
@@ -239,69 +324,137 @@ fn sweep_in<const D: usize>(
         duration: base_steps as f64 * top,
         reference,
         orders: orders(&lesson.id, &rows, |integrator| {
-            equilibrium
-                .as_ref()
-                .and_then(|e| e.theory(&scene, integrator, lesson.dt).dt())
+            methods
+                .iter()
+                .position(|&i| i == integrator)
+                .and_then(|i| theory[i])
         }),
-        verdicts: verdicts(base_steps as f64 * top, scene.len(), &rows),
+        verdicts: Vec::new(),
         rows,
         roundoff: Vec::new(),
     })
 }
 
-/// One row: the errors from a checked run, the time from the fastest of several unchecked ones.
-fn measure<const D: usize>(
+/// What the position errors are measured against at time `end`: the exact solution, or an RK4
+/// run of `steps` steps of `dt`.
+fn reference_run<const D: usize>(
+    scene: &Scene<D>,
+    end: f64,
+    dt: f64,
+    steps: u64,
+    tracker: &Tracker,
+) -> Result<(Reference, Vec<Vector<D>>), SweepError> {
+    let found = match &scene.exact {
+        Some(exact) => (
+            Reference::Exact,
+            (0..scene.len()).map(|b| exact.state(b, end).0).collect(),
+        ),
+        None => {
+            let mut run =
+                Run::new(scene.clone(), &[Integrator::RungeKutta4], dt).without_bookkeeping();
+            for n in 0..steps {
+                run.step();
+                // The reference can be long: it asks whether to go on as it goes.
+                if n % POLL_EVERY == POLL_EVERY - 1 {
+                    tracker.advance(0)?;
+                }
+            }
+            (
+                Reference::RungeKutta4 { dt },
+                run.lanes[0].state.position.clone(),
+            )
+        }
+    };
+    tracker.advance(1)?;
+    Ok(found)
+}
+
+/// The end of a run checked at every step.
+struct Checked<const D: usize> {
+    /// The positions at the end; `None` once overflowed.
+    end: Option<Vec<Vector<D>>>,
+    /// max |E − E₀| / |E₀| over the steps run.
+    energy_error: f64,
+}
+
+impl<const D: usize> Checked<D> {
+    /// The row, its errors against `target`; its timing is still zero (see [`time_rows`]).
+    fn into_row(
+        self,
+        lesson: &str,
+        integrator: Integrator,
+        dt: f64,
+        steps: u64,
+        target: &[Vector<D>],
+    ) -> Row {
+        let position_error = self.end.as_ref().map(|end| {
+            end.iter()
+                .zip(target)
+                .map(|(r, t)| (r - t).norm())
+                .fold(0.0, f64::max)
+        });
+        Row {
+            lesson: lesson.to_owned(),
+            integrator,
+            dt,
+            steps,
+            force_evaluations: steps * u64::from(integrator.force_evaluations()),
+            seconds: 0.0,
+            median_seconds: 0.0,
+            timed_runs: 0,
+            ns_per_step: 0.0,
+            position_error,
+            energy_error: self.end.is_some().then_some(self.energy_error),
+            overflowed: self.end.is_none(),
+        }
+    }
+}
+
+/// A run of `steps` steps with the energy checked at every step, until it overflows.
+fn check<const D: usize>(
     scene: &Scene<D>,
     integrator: Integrator,
     dt: f64,
     steps: u64,
-    target: &[Vector<D>],
-    lesson: &str,
-    timing: Timing,
-) -> Row {
-    let new_run = |bookkeeping: bool| {
-        let run = Run::new(scene.clone(), &[integrator], dt);
-        if bookkeeping {
-            run
-        } else {
-            run.without_bookkeeping()
-        }
-    };
-    let mut run = new_run(true);
+    tracker: &Tracker,
+) -> Result<Checked<D>, SweepError> {
+    let mut run = Run::new(scene.clone(), &[integrator], dt);
     let energy = |run: &Run<D>| -> EnergySample { run.energy(&run.lanes[0]) };
     let mut trace = EnergyTrace::new(energy(&run), scene.energy_scale(), 2);
-    for _ in 0..steps {
+    for n in 0..steps {
         run.step();
         if !run.lanes[0].is_running() {
             break;
         }
         trace.push(energy(&run));
+        if n % POLL_EVERY == POLL_EVERY - 1 {
+            tracker.check()?;
+        }
     }
-    let overflowed = !run.lanes[0].is_running();
-    let position_error = (!overflowed).then(|| {
-        run.lanes[0]
-            .state
-            .position
-            .iter()
-            .zip(target)
-            .map(|(r, t)| (r - t).norm())
-            .fold(0.0, f64::max)
-    });
-    let times = timed_runs(|| new_run(false), steps, timing);
-    Row {
-        lesson: lesson.to_owned(),
-        integrator,
-        dt,
-        steps,
-        force_evaluations: steps * u64::from(integrator.force_evaluations()),
-        seconds: times.minimum,
-        median_seconds: times.median,
-        timed_runs: times.runs,
-        ns_per_step: times.minimum * 1e9 / steps as f64,
-        position_error,
-        energy_error: (!overflowed).then(|| trace.worst_error()),
-        overflowed,
+    let lane = &run.lanes[0];
+    Ok(Checked {
+        end: lane.is_running().then(|| lane.state.position.clone()),
+        energy_error: trace.worst_error(),
+    })
+}
+
+/// Times every row, one run at a time on the calling thread.
+fn time_rows<const D: usize>(
+    scene: &Scene<D>,
+    rows: &mut [Row],
+    timing: Timing,
+    tracker: &Tracker,
+) -> Result<(), SweepError> {
+    for row in rows {
+        let new_run = || Run::new(scene.clone(), &[row.integrator], row.dt).without_bookkeeping();
+        let times = timed_runs(new_run, row.steps, timing);
+        row.seconds = times.minimum;
+        row.median_seconds = times.median;
+        row.timed_runs = times.runs;
+        row.ns_per_step = times.minimum * 1e9 / row.steps as f64;
+        tracker.advance(1)?;
     }
+    Ok(())
 }
 
 /// How a row's time was obtained.
@@ -312,7 +465,8 @@ struct Times {
 }
 
 /// One warm-up, then runs totalling at least `timing.min_seconds` (three at least): their minimum
-/// and median.
+/// and median. A first run that alone takes `min_seconds` is counted, not thrown away: a run that
+/// long is warm after its first milliseconds.
 fn timed_runs<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing: Timing) -> Times {
     let time_one = || {
         let mut run = new_run();
@@ -323,8 +477,12 @@ fn timed_runs<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing: 
         std::hint::black_box(&run.lanes[0].state.position);
         start.elapsed().as_secs_f64()
     };
-    time_one();
-    let (mut times, mut spent) = (Vec::new(), 0.0);
+    let first = time_one();
+    let (mut times, mut spent) = if first >= timing.min_seconds {
+        (vec![first], first)
+    } else {
+        (Vec::new(), 0.0)
+    };
     while spent < timing.min_seconds || times.len() < MIN_TIMED_RUNS as usize {
         let t = time_one();
         times.push(t);
@@ -347,18 +505,30 @@ fn timed_runs<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing: 
 /// Verlet at dt = 1e-3 … 1e-7 s over 1 s, with and without compensated sums, against the exact
 /// solution: plain sums lose digits to roundoff once the steps are tiny, and the error curve
 /// leaves the dt² line; compensated sums stay on it. Empty for lessons without an exact
-/// solution.
-pub fn roundoff(lesson: &Lesson, timing: Timing) -> Vec<Row> {
+/// solution. Checked on every core, then timed one run at a time, as [`sweeps`] does.
+pub fn roundoff(
+    lesson: &Lesson,
+    timing: Timing,
+    progress: &mut (dyn FnMut(Progress) -> bool + Send),
+) -> Result<Vec<Row>, SweepError> {
     with_dimension!(lesson.dimensions, D => {
         let scene = lesson.scene::<D>();
-        let Some(exact) = &scene.exact else { return Vec::new() };
+        let Some(exact) = &scene.exact else { return Ok(Vec::new()) };
         let target: Vec<_> = (0..scene.len()).map(|b| exact.state(b, 1.0).0).collect();
-        (3..=7)
+        let runs: Vec<(i32, Integrator)> = (3..=7)
             .flat_map(|k| [Integrator::VERLET, Integrator::VERLET.compensated()].map(|verlet| (k, verlet)))
-            .map(|(k, verlet)| {
-                let dt = 10f64.powi(-k);
-                measure(&scene, verlet, dt, 10u64.pow(k as u32), &target, &lesson.id, timing)
+            .collect();
+        let tracker = Tracker::new(2 * runs.len(), progress)?;
+        let mut rows = runs
+            .par_iter()
+            .map(|&(k, verlet)| {
+                let (dt, steps) = (10f64.powi(-k), 10u64.pow(k as u32));
+                let checked = check(&scene, verlet, dt, steps, &tracker)?;
+                tracker.advance(1)?;
+                Ok(checked.into_row(&lesson.id, verlet, dt, steps, &target))
             })
-            .collect()
+            .collect::<Result<Vec<_>, SweepError>>()?;
+        time_rows(&scene, &mut rows, timing, &tracker)?;
+        Ok(rows)
     })
 }
