@@ -413,8 +413,6 @@ fn recording_seconds(text: &str) -> Result<f64, String> {
     }
 }
 
-/// dt or a duration: the rule of a lesson file's (finite, at least
-/// [`SMALLEST_POSITIVE`](crate::lesson::SMALLEST_POSITIVE)).
 /// A long run of at least 10² periods and at most 10⁹.
 fn long_periods(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
@@ -423,6 +421,8 @@ fn long_periods(text: &str) -> Result<f64, String> {
     }
 }
 
+/// dt or a duration: the rule of a lesson file's (finite, at least
+/// [`SMALLEST_POSITIVE`](crate::lesson::SMALLEST_POSITIVE)).
 fn positive_seconds(text: &str) -> Result<f64, String> {
     use crate::lesson::SMALLEST_POSITIVE;
     match text.parse::<f64>() {

@@ -238,10 +238,11 @@ fn verdict(duration: f64, bodies: usize, rows: &[Row], target: f64) -> String {
     reached.sort_by(|a, b| {
         (a.force_evaluations.cmp(&b.force_evaluations)).then(a.seconds.total_cmp(&b.seconds))
     });
-    // "RK4 3,200 (dt = 0.025 s, 52.7 µs)"; the first says what is counted.
+    // "RK4: 3,200 (dt = 0.025 s, 52.7 µs)"; the first says what is counted. The colon keeps a
+    // label ending in a digit (Yoshida 4) apart from the count.
     let cost = |r: &Row, unit: &str| {
         format!(
-            "{} {}{unit} (dt = {} s, {})",
+            "{}: {}{unit} (dt = {} s, {})",
             r.integrator.label(),
             units::count(r.force_evaluations),
             units::number(r.dt),
@@ -323,11 +324,11 @@ mod tests {
         assert_eq!(
             verdicts(20.0, 2, &rows),
             [
-                "energy error ≤ 1e-3 over 20 s: cheapest Verlet 1 force evaluations (dt = 0.1 s, \
-                 800 µs); Euler-Cromer 2 (dt = 0.05 s, 2.9 ms); RK4 4 (dt = 0.1 s, 900 µs); \
+                "energy error ≤ 1e-3 over 20 s: cheapest Verlet: 1 force evaluations (dt = 0.1 s, \
+                 800 µs); Euler-Cromer: 2 (dt = 0.05 s, 2.9 ms); RK4: 4 (dt = 0.1 s, 900 µs); \
                  Euler: not reached down to dt = 0.05 s; Yoshida 4: overflowed at every dt down \
                  to 0.1 s",
-                "energy error ≤ 1e-6 over 20 s: cheapest RK4 4 force evaluations (dt = 0.1 s, \
+                "energy error ≤ 1e-6 over 20 s: cheapest RK4: 4 force evaluations (dt = 0.1 s, \
                  900 µs); Euler, Euler-Cromer: not reached down to dt = 0.05 s; Verlet: not \
                  reached down to dt = 0.1 s; Yoshida 4: overflowed at every dt down to 0.1 s",
                 "energy error ≤ 1e-9 over 20 s: Euler, Euler-Cromer: not reached down to dt = \

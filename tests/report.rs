@@ -75,13 +75,26 @@ fn oscillator_orders_and_energy_bound() {
     assert_eq!(orders("euler").max_stable_dt, Some(0.0));
     // Every method reaches 1e-3, Euler by halvings beyond the sweep (its error is about 80·dt);
     // at 1e-9 RK4 is cheapest, and the first-order methods run out of budget.
-    let [loose, _, tight] = &r.verdicts[..] else {
+    let [loose, middle, tight] = &r.verdicts[..] else {
         panic!("{:?}", r.verdicts)
     };
     assert_eq!(r.verdicts.len(), VERDICT_TARGETS.len());
-    assert!(loose.contains("Euler 1,638,400 (dt = 1.22e-5 s"), "{loose}");
+    // At 1e-3 and 1e-6 Yoshida's three evaluations a step at dt = 0.1 s and 0.025 s beat both
+    // Verlet and RK4.
     assert!(
-        tight.starts_with("energy error ≤ 1e-9 over 20 s: cheapest RK4 12,800 force evaluations"),
+        loose.starts_with("energy error ≤ 1e-3 over 20 s: cheapest Yoshida 4: 600 force"),
+        "{loose}"
+    );
+    assert!(
+        middle.starts_with("energy error ≤ 1e-6 over 20 s: cheapest Yoshida 4: 2,400 force"),
+        "{middle}"
+    );
+    assert!(
+        loose.contains("Euler: 1,638,400 (dt = 1.22e-5 s"),
+        "{loose}"
+    );
+    assert!(
+        tight.starts_with("energy error ≤ 1e-9 over 20 s: cheapest RK4: 12,800 force evaluations"),
         "{tight}"
     );
     assert!(
@@ -224,14 +237,14 @@ fn the_tiny_dt_sweep_shows_what_compensation_buys() {
     );
 }
 
-/// The long run at ω·dt = 0.1 over 10³ periods against an independent Python computation (own
+/// The long run at ω·dt = 0.1 over 10⁴ periods against an independent Python computation (own
 /// integrators, own one-step matrices): the numerical frequencies, RK4's phase lag and energy
-/// loss, Yoshida's bounded energy band.
+/// loss, the symplectic methods' bounded energy bands (the README's table).
 #[test]
 fn the_long_run_measures_what_theory_says() {
     let lesson = builtin("oscillator").unwrap();
     let methods = Integrator::with_references(VerletStart::Taylor);
-    let long = report::long_run(&lesson, &methods, 1e3).unwrap();
+    let long = report::long_run(&lesson, &methods, 1e4).unwrap();
     let (omega, dt) = (long.omega, long.dt);
     let y = omega * dt;
     assert_eq!(y, 0.1);
@@ -256,9 +269,10 @@ fn the_long_run_measures_what_theory_says() {
             (theory / expected - 1.0).abs() < 1e-9,
             "{name}: {theory} vs {expected}"
         );
+        // The tilt of the symplectic orbits adds a bounded angle: 7·10⁻⁷ after 10⁴ periods.
         let measured = f.measured.unwrap();
         assert!(
-            (measured / theory - 1.0).abs() < 2e-6,
+            (measured / theory - 1.0).abs() < 1e-6,
             "{name}: measured {measured}"
         );
     }
@@ -268,16 +282,25 @@ fn the_long_run_measures_what_theory_says() {
             .find(|s| s.integrator.name() == name && (s.periods / periods - 1.0).abs() < 1e-3)
             .unwrap()
     };
-    // RK4 lags by 5.2173e-6 rad a period and loses 1 − (1 − y⁶/72 + y⁸/576)^n of its energy.
-    let rk4 = at("rk4", 1e3);
-    assert!((rk4.phase_error.unwrap() / -5.21729995e-3 - 1.0).abs() < 1e-3);
+    // RK4 lags by 5.2173e-6 rad a period and loses 1 − (1 − y⁶/72 + y⁸/576)^n of its energy:
+    // 0.868 % after 10⁴ periods, 58 % after 10⁶.
+    let rk4 = at("rk4", 1e4);
+    assert!((rk4.phase_error.unwrap() / -5.21729995e-2 - 1.0).abs() < 1e-3);
     let steps = (rk4.t / dt).round() as i32;
     let loss = 1.0 - (1.0 - y.powi(6) / 72.0 + y.powi(8) / 576.0).powi(steps);
     assert!((rk4.energy_error.unwrap() / loss - 1.0).abs() < 1e-6);
-    // Yoshida's band is reached within the first hundred periods and never left: 7.6639e-6.
-    for periods in [1e2, 1e3] {
-        let band = at("yoshida4", periods).energy_error.unwrap();
-        assert!((band / 7.663932e-6 - 1.0).abs() < 1e-4, "{periods}: {band}");
+    assert!((rk4.energy_error.unwrap() / 0.00868 - 1.0).abs() < 1e-3);
+    // The symplectic methods' bands are reached within the first hundred periods and never left:
+    // Yoshida 7.6639e-6 (Python), Verlet (ω·dt)²/4, Euler-Cromer 0.0526.
+    for periods in [1e2, 1e3, 1e4] {
+        for (name, band) in [
+            ("yoshida4", 7.663932e-6),
+            ("verlet", y * y / 4.0),
+            ("euler-cromer", 0.0526),
+        ] {
+            let e = at(name, periods).energy_error.unwrap();
+            assert!((e / band - 1.0).abs() < 1e-3, "{name}, {periods}: {e}");
+        }
     }
     // Euler's energy grows by 1 + y² every step: 1.42·10²⁷-fold in a hundred periods.
     let euler = at("euler", 1e2);
@@ -404,4 +427,31 @@ fn the_rows_are_the_same_bits_on_one_thread_or_many_as_before_the_sweep_went_par
             "{integrator} at {dt}: {e} vs {energy}"
         );
     }
+}
+
+/// The nonlinear elastic pendulum over 10³ periods of its fastest mode: RK4's energy drifts
+/// (3.4·10⁻⁵ per thousand periods), the symplectic methods' stay in their bands.
+#[test]
+fn on_a_nonlinear_scene_the_symplectic_bands_hold_and_rk4_drifts() {
+    let lesson = builtin("elastic-pendulum").unwrap();
+    let methods = [
+        Integrator::VERLET,
+        Integrator::RungeKutta4,
+        Integrator::Yoshida4,
+    ];
+    let long = report::long_run(&lesson, &methods, 1e3).unwrap();
+    let error = |name: &str, periods: f64| {
+        long.samples
+            .iter()
+            .find(|s| s.integrator.name() == name && (s.periods / periods - 1.0).abs() < 1e-3)
+            .and_then(|s| s.energy_error)
+            .unwrap()
+    };
+    for (name, expected) in [("verlet", 6.69e-4), ("yoshida4", 1.25e-6), ("rk4", 3.42e-5)] {
+        let e = error(name, 1e3);
+        assert!((e / expected - 1.0).abs() < 0.01, "{name}: {e}");
+    }
+    assert!(error("verlet", 1e3) < 1.01 * error("verlet", 1e2));
+    assert!(error("rk4", 1e3) > 9.0 * error("rk4", 1e2));
+    assert!(long.samples.iter().all(|s| s.phase_error.is_none()));
 }

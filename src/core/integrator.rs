@@ -9,7 +9,7 @@ mod yoshida;
 
 use std::fmt;
 
-pub use runge_kutta::Stages;
+pub(crate) use runge_kutta::Stages;
 
 use super::{Bodies, Forces, State, Vector};
 

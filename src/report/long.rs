@@ -18,7 +18,7 @@ use crate::run::{Run, steps_for};
 use crate::scene::Scene;
 use crate::with_dimension;
 
-/// Periods sampled: 10², 10^2.5, 10³, … up to the run's length.
+/// Periods sampled: 10², 10^2.5, 10³, … below the run's length, and the run's length.
 const FIRST_DECADE: i32 = 2;
 
 /// One method at one time of a long run.
@@ -43,7 +43,9 @@ pub struct LongSample {
 pub struct Frequency {
     pub lesson: String,
     pub integrator: Integrator,
-    /// The turns of the run over its last sampled time, 2π·turns/t (with an exact solution).
+    /// The unwrapped phase the run advanced by, over its last sampled time: (θ − θ₀)/t (with an
+    /// exact solution). The tilt of a symplectic method's orbit adds a bounded angle to θ, so
+    /// this converges to the theory as 1/t.
     pub measured: Option<f64>,
     /// arg λ / dt of the step's own linearised map at the equilibrium: what theory says the run
     /// must measure.
@@ -106,12 +108,12 @@ fn long_run_in<const D: usize>(
         .ok_or_else(|| LongError::NoOscillation(lesson.id.clone()))?;
     let dt = lesson.dt;
     let period = TAU / omega;
-    let half_decades = (2.0 * periods.max(100.0).log10() + 1e-9).floor() as i32;
-    let checkpoints = (2 * FIRST_DECADE..=half_decades)
-        .map(|half_decade| {
-            let periods = 10f64.powf(f64::from(half_decade) / 2.0);
-            steps_for(periods * period, dt).map(|steps| steps.max(1))
-        })
+    let periods = periods.max(100.0);
+    let half_decades = (2.0 * periods.log10() - 1e-9).ceil() as i32;
+    let checkpoints = (2 * FIRST_DECADE..half_decades)
+        .map(|half_decade| 10f64.powf(f64::from(half_decade) / 2.0))
+        .chain([periods])
+        .map(|periods| steps_for(periods * period, dt).map(|steps| steps.max(1)))
         .collect::<Result<Vec<u64>, _>>()
         .map_err(|e| LongError::Sweep(e.into()))?;
     // The exact phase of a damped oscillator does not advance at ω_max: no phase there.
@@ -152,9 +154,10 @@ fn long_run_in<const D: usize>(
     })
 }
 
-/// The largest arg λ / dt among the eigenvalues of the method's linearised step, leaving out the
-/// (numerically) zero ones of what Verlet carries besides r and u: forces that are functions of
-/// the position, whose roundoff-sized eigenvalues could have any argument.
+/// The largest arg λ / dt among the eigenvalues of the method's linearised step within a factor
+/// two of its spectral radius: the modes of the motion. That leaves out the eigenvalues of the
+/// forces Verlet and Yoshida carry, which are roundoff-sized without damping (any argument) and
+/// about a tenth with it, far from the unit circle.
 fn step_frequency<const D: usize>(
     equilibrium: &Equilibrium<D>,
     scene: &Scene<D>,
@@ -165,7 +168,7 @@ fn step_frequency<const D: usize>(
     let radius = lambda.iter().map(|l| l.norm()).fold(0.0, f64::max);
     let fastest = lambda
         .iter()
-        .filter(|l| l.norm() > 1e-3 * radius)
+        .filter(|l| l.norm() >= 0.5 * radius)
         .map(|l| l.arg().abs())
         .fold(0.0, f64::max);
     (fastest > 0.0).then_some(fastest / dt)

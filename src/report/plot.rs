@@ -167,11 +167,17 @@ pub fn long_svg(reports: &[LongReport]) -> Result<String, Failure> {
         let root = SVGBackend::with_string(&mut svg, (1100, height)).into_drawing_area();
         root.fill(&WHITE)?;
         for (report, row) in reports.iter().zip(root.split_evenly((reports.len(), 1))) {
-            let (left, right) = row.split_horizontally(550);
             let energy = |s: &super::long::LongSample| s.energy_error;
             let phase = |s: &super::long::LongSample| s.phase_error.map(f64::abs);
-            long_panel(&left, report, "energy error, max |ΔE|/E₀ so far", &energy)?;
-            long_panel(&right, report, "|phase error| (rad)", &phase)?;
+            let what = "energy error, max |ΔE|/E₀ so far";
+            // Without an exact solution there is no phase to plot: the energy takes the row.
+            if report.samples.iter().any(|s| s.phase_error.is_some()) {
+                let (left, right) = row.split_horizontally(550);
+                long_panel(&left, report, what, &energy)?;
+                long_panel(&right, report, "|phase error| (rad)", &phase)?;
+            } else {
+                long_panel(&row, report, what, &energy)?;
+            }
         }
         root.present()?;
     }

@@ -302,7 +302,10 @@ fn check_lesson<const D: usize>(
                 let met = finest_row.is_some_and(|r| {
                     !r.overflowed && r.energy_error.is_some_and(|e| e <= tightest)
                 });
-                let steps = base_steps.checked_shl(k).unwrap_or(u64::MAX);
+                let steps = 1u64
+                    .checked_shl(k)
+                    .and_then(|halvings| base_steps.checked_mul(halvings))
+                    .unwrap_or(u64::MAX);
                 if met || steps.saturating_mul(scene.len() as u64) > VERDICT_BUDGET {
                     return Ok(finer);
                 }

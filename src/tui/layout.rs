@@ -114,7 +114,6 @@ fn text_width(width: u16) -> u16 {
     (width / 4).clamp(32, 50)
 }
 
-/// `count` equal parts of `area` along `direction`.
 /// `count` panes in rows of as many as keep [`PANE_MIN_WIDTH`] columns each (at least one), the
 /// rows of equal height: side by side when they fit, stacked on the narrowest terminals, a grid
 /// between (five panes at 80 columns: three above two).
@@ -132,6 +131,7 @@ fn grid(area: Rect, count: usize) -> Vec<Rect> {
         .collect()
 }
 
+/// `count` equal parts of `area` along `direction`.
 fn split(area: Rect, count: usize, direction: Direction) -> std::rc::Rc<[Rect]> {
     Layout::default()
         .direction(direction)
@@ -152,8 +152,9 @@ pub struct PaneRects {
     pub readout: Rect,
 }
 
-/// A pane shows its energy plot from this inner height on (an 80×24 terminal has 20).
-const CHART_MIN_HEIGHT: u16 = 9;
+/// A pane shows its energy plot from this inner height on (an 80×24 terminal has 20): the plot
+/// takes two fifths, and draws nothing in fewer than four rows.
+const CHART_MIN_HEIGHT: u16 = 10;
 
 impl PaneRects {
     pub fn new(outer: Rect) -> Self {

@@ -9,9 +9,9 @@ use super::{is_tame, zipped};
 use crate::core::{Bodies, Forces, State};
 
 /// w1 = 1/(2 − 2^{1/3}), correctly rounded (a `const` cannot take a cube root).
-pub(super) const OUTER: f64 = 1.351_207_191_959_657_8;
+const OUTER: f64 = 1.351_207_191_959_657_8;
 /// w0 = 1 − 2·w1.
-pub(super) const INNER: f64 = 1.0 - 2.0 * OUTER;
+const INNER: f64 = 1.0 - 2.0 * OUTER;
 
 /// Advances `state` by one step and leaves the forces of its last substep in it; returns whether
 /// the new state is tame and the work of the dissipative forces over the step, by the

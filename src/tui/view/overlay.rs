@@ -171,12 +171,26 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
         .map(|v| Line::from(format!("{v}.")).bold());
     let text = Paragraph::new(std::iter::once(head).chain(verdicts).collect::<Vec<_>>())
         .wrap(ratatui::widgets::Wrap { trim: true });
-    // The text takes the rows it wraps to, up to half the window; the chart the rest.
-    let rows = (text.line_count(inner.width) as u16).min(inner.height / 2);
+    // The text takes the rows it wraps to, leaving the chart its four rows at least; what does
+    // not fit is said to be elsewhere.
+    let needed = text.line_count(inner.width) as u16;
+    let rows = needed.min(inner.height.saturating_sub(4));
     let [chart_area, text_area] =
-        Layout::vertical([Constraint::Min(3), Constraint::Length(rows)]).areas(inner);
+        Layout::vertical([Constraint::Min(4), Constraint::Length(rows)]).areas(inner);
     work_precision(app, job, report, chart_area, buf);
-    text.render(text_area, buf);
+    if needed > rows && rows > 0 {
+        let [shown, more] =
+            Layout::vertical([Constraint::Min(0), Constraint::Length(1)]).areas(text_area);
+        text.render(shown, buf);
+        Line::from(format!(
+            "… more: `ruch report {}` prints every verdict",
+            app.lesson().id
+        ))
+        .dark_gray()
+        .render(more, buf);
+    } else {
+        text.render(text_area, buf);
+    }
 }
 
 /// Time against position error, both in decades, one line per method named with its order.

@@ -326,10 +326,8 @@ impl Pane<'_> {
                 ))
                 .red()
                 .bold(),
-                Line::from(format!(
-                    "worst {label} before: {}",
-                    short(energy.worst_error())
-                )),
+                // Short, so that a narrow pane does not cut the number (1.1e298 into 1.1e2).
+                Line::from(format!("max {label} {}", short(energy.worst_error()))),
             ],
             None => vec![
                 Line::from(format!(
