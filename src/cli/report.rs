@@ -47,9 +47,23 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
         .transpose()?;
     let methods = MethodChoice::integrators(&args.integrator, VerletStart::Taylor);
     if args.long {
+        // A spinner naming the lesson being run, for a person watching; pipes get silence.
+        let spinner = if std::io::stderr().is_terminal() {
+            ProgressBar::new_spinner()
+        } else {
+            ProgressBar::hidden()
+        };
+        spinner.enable_steady_tick(std::time::Duration::from_millis(100));
         let reports = lessons
             .iter()
-            .map(|lesson| report::long_run(lesson, &methods, args.periods))
+            .map(|lesson| {
+                spinner.set_message(format!(
+                    "{}: {} periods of every method",
+                    lesson.id,
+                    crate::units::number(args.periods)
+                ));
+                report::long_run(lesson, &methods, args.periods)
+            })
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| {
                 if let Some(plot) = &plot {
@@ -57,6 +71,7 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
                 }
                 Error::Invalid(e.to_string())
             })?;
+        spinner.finish_and_clear();
         match args.format {
             ReportFormat::Md => format::long_markdown(&reports, out)?,
             ReportFormat::Csv => format::long_csv(&reports, out)?,
