@@ -14,7 +14,7 @@ use crate::report::{self, format};
 /// The lessons `--long` runs when none are named: the linear oscillator, and a nonlinear one.
 const LONG_LESSONS: [&str; 2] = ["oscillator", "elastic-pendulum"];
 
-pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Error> {
+pub(super) fn report<W: Write>(args: &ReportArgs, out: &mut W) -> Result<(), Error> {
     let names: Vec<String> = match (args.lessons.is_empty(), args.long) {
         (false, _) => args.lessons.clone(),
         (true, true) => LONG_LESSONS.map(String::from).to_vec(),
@@ -54,7 +54,7 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
             ProgressBar::hidden()
         };
         spinner.enable_steady_tick(std::time::Duration::from_millis(100));
-        let reports = lessons
+        let measured = lessons
             .iter()
             .map(|lesson| {
                 spinner.set_message(format!(
@@ -64,25 +64,14 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
                 ));
                 report::long_run(lesson, &methods, args.periods)
             })
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| {
-                if let Some(plot) = &plot {
-                    plot.abandon();
-                }
-                Error::Invalid(e.to_string())
-            })?;
+            .collect::<Result<Vec<_>, _>>();
         spinner.finish_and_clear();
-        match args.format {
-            ReportFormat::Md => format::long_markdown(&reports, out)?,
-            ReportFormat::Csv => format::long_csv(&reports, out)?,
-            ReportFormat::Json => format::long_json(&reports, out)?,
-        }
-        if let Some(plot) = plot {
-            let svg = report::plot::long_svg(&reports)
-                .map_err(|e| Error::Invalid(format!("cannot draw the plot: {e}")))?;
-            plot.write(svg.as_bytes())?;
-        }
-        return Ok(());
+        let print = |reports: &[_], out: &mut W| match args.format {
+            ReportFormat::Md => format::long_markdown(reports, out),
+            ReportFormat::Csv => format::long_csv(reports, out),
+            ReportFormat::Json => format::long_json(reports, out),
+        };
+        return deliver(measured, plot, out, print, report::plot::long_svg);
     }
     // A progress bar only for a person watching; pipes and CI get silence.
     let bar = if std::io::stderr().is_terminal() {
@@ -108,7 +97,7 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
         .iter()
         .map(|lesson| (lesson, SceneOverride::default()))
         .collect();
-    let reports = report::sweeps(
+    let measured = report::sweeps(
         &changed,
         &methods,
         args.duration,
@@ -123,22 +112,35 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
             }
         }
         Ok(reports)
-    })
-    .map_err(|e: report::SweepError| {
+    });
+    bar.finish_and_clear();
+    let print = |reports: &[_], out: &mut W| match args.format {
+        ReportFormat::Md => format::markdown(reports, out),
+        ReportFormat::Csv => format::csv(reports, out),
+        ReportFormat::Json => format::json(reports, out),
+    };
+    deliver(measured, plot, out, print, report::plot::svg)
+}
+
+/// Prints what was measured in the chosen format and draws its plot; a failed measurement
+/// removes the plot file made for it.
+fn deliver<R, E: std::fmt::Display, W: Write>(
+    measured: Result<Vec<R>, E>,
+    plot: Option<Plot>,
+    out: &mut W,
+    print: impl FnOnce(&[R], &mut W) -> std::io::Result<()>,
+    draw: impl FnOnce(&[R]) -> Result<String, Box<dyn std::error::Error>>,
+) -> Result<(), Error> {
+    let reports = measured.map_err(|e| {
         if let Some(plot) = &plot {
             plot.abandon();
         }
         Error::Invalid(e.to_string())
     })?;
-    bar.finish_and_clear();
-    match args.format {
-        ReportFormat::Md => format::markdown(&reports, out)?,
-        ReportFormat::Csv => format::csv(&reports, out)?,
-        ReportFormat::Json => format::json(&reports, out)?,
-    }
+    print(&reports, out)?;
     if let Some(plot) = plot {
-        let svg = report::plot::svg(&reports)
-            .map_err(|e| Error::Invalid(format!("cannot draw the plot: {e}")))?;
+        let svg =
+            draw(&reports).map_err(|e| Error::Invalid(format!("cannot draw the plot: {e}")))?;
         plot.write(svg.as_bytes())?;
     }
     Ok(())
