@@ -5,6 +5,8 @@
 //! Nothing here knows a closed form: the oscillator's ω·dt = 2, Euler's 2ζ/ω and the chain's
 //! 2/ω_max come out of the eigenvalues (the tests check them to 10⁻⁶).
 
+use std::sync::OnceLock;
+
 use nalgebra::{DMatrix, DVector};
 
 use crate::core::{Integrator, State, Vector, VelocityPrediction, Verlet};
@@ -17,6 +19,11 @@ pub const MAX_DEGREES_OF_FREEDOM: usize = 1500;
 /// How far above 1 a spectral radius may be and still count as 1: roundoff in the finite
 /// differences. Undamped symplectic maps have |λ| = 1 exactly below their limit.
 const ROUNDOFF_RADIUS: f64 = 1e-9;
+
+/// A singular value of the stiffness (or of the damping on the stiffness' null space) below this
+/// share of the largest is roundoff: its direction is free. Finite-difference noise in the
+/// stiffness is about 10⁻¹¹ of it; a real mode this soft would have ω below 3·10⁻⁵ ω_max.
+const FREE_SINGULAR_VALUE: f64 = 1e-9;
 
 /// What linear theory says about one integrator on one scene.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,6 +68,9 @@ pub struct Equilibrium<const D: usize> {
     pub position: Vec<Vector<D>>,
     /// (body, axis) of every degree of freedom.
     coordinates: Vec<(usize, usize)>,
+    /// The free directions (see [`Equilibrium::free_directions`]), found on first use: only linear
+    /// theory needs them, and only for scenes small enough for it.
+    free: OnceLock<DMatrix<f64>>,
 }
 
 impl<const D: usize> Equilibrium<D> {
@@ -88,6 +98,7 @@ impl<const D: usize> Equilibrium<D> {
         let mut equilibrium = Self {
             position: scene.position.clone(),
             coordinates,
+            free: OnceLock::new(),
         };
         let mut damping = 1e-3;
         for _ in 0..500 {
@@ -126,11 +137,21 @@ impl<const D: usize> Equilibrium<D> {
 
     /// The force at rest (v = 0) at `position`, on the degrees of freedom.
     fn rest_force(&self, scene: &Scene<D>, position: &[Vector<D>]) -> DVector<f64> {
-        let mut force = vec![Vector::<D>::zeros(); scene.len()];
         let rest = vec![Vector::<D>::zeros(); scene.len()];
+        self.force(scene, position, &rest)
+    }
+
+    /// F(r, v) on the degrees of freedom.
+    fn force(
+        &self,
+        scene: &Scene<D>,
+        position: &[Vector<D>],
+        velocity: &[Vector<D>],
+    ) -> DVector<f64> {
+        let mut force = vec![Vector::<D>::zeros(); scene.len()];
         scene
             .forces
-            .accumulate::<false>(&scene.bodies, position, &rest, &mut force);
+            .accumulate::<false>(&scene.bodies, position, velocity, &mut force);
         DVector::from_iterator(
             self.coordinates.len(),
             self.coordinates.iter().map(|&(b, k)| force[b][k]),
@@ -159,6 +180,74 @@ impl<const D: usize> Equilibrium<D> {
             k.set_column(j, &((minus - plus) / (2.0 * h)));
         }
         k
+    }
+
+    /// −∂F/∂v at the equilibrium, by central differences (exact: the forces are linear in v).
+    fn damping(&self, scene: &Scene<D>) -> DMatrix<f64> {
+        let n = self.coordinates.len();
+        let h = 1e-6 * scene.size().max(1.0);
+        let mut c = DMatrix::zeros(n, n);
+        for (j, &(b, k)) in self.coordinates.iter().enumerate() {
+            let mut velocity = vec![Vector::<D>::zeros(); scene.len()];
+            velocity[b][k] = h;
+            let plus = self.force(scene, &self.position, &velocity);
+            velocity[b][k] = -h;
+            let minus = self.force(scene, &self.position, &velocity);
+            c.set_column(j, &((minus - plus) / (2.0 * h)));
+        }
+        c
+    }
+
+    /// An orthonormal basis (columns, over the degrees of freedom) of the directions in which the
+    /// scene moves freely about the equilibrium: neither a displacement nor a velocity along them
+    /// changes the force (the jelly cube turning about the vertical through its hook). Along each,
+    /// every method's step is the shear (r, v) → (r + v·dt, v), a double eigenvalue 1 that
+    /// roundoff splits into 1 ± √ε ≈ 1 ± 10⁻⁸: a tolerance on the radius cannot tell that from a
+    /// slow instability, so the radius is taken without them (see [`Equilibrium::without_free`]).
+    pub fn free_directions(&self, scene: &Scene<D>) -> &DMatrix<f64> {
+        self.free.get_or_init(|| {
+            let stiffness = self.stiffness(scene);
+            let unstiff = null_space(&stiffness, largest_singular_value(&stiffness));
+            if unstiff.ncols() == 0 {
+                return unstiff;
+            }
+            let damping = self.damping(scene);
+            let scale = damping.amax();
+            &unstiff * null_space(&(damping * &unstiff), scale)
+        })
+    }
+
+    /// `matrix`, a map of the quantities the step of `integrator` carries (or of their rates),
+    /// with the free directions' positions and velocities sent to 0: in a basis of those
+    /// directions and their complement its eigenvalues are 2f zeros and the map on the rest.
+    fn without_free(
+        &self,
+        scene: &Scene<D>,
+        integrator: Integrator,
+        matrix: DMatrix<f64>,
+    ) -> DMatrix<f64> {
+        let free = self.free_directions(scene);
+        let (n, f) = (self.degrees_of_freedom(), free.ncols());
+        if f == 0 {
+            return matrix;
+        }
+        // The carried quantities are stacked field by field; positions and velocities of the free
+        // directions share their scale within a field, so the directions are the same there.
+        let fields = Field::carried_by(integrator);
+        let blocks = fields.iter().enumerate().filter(|(_, field)| {
+            matches!(
+                field,
+                Field::Position | Field::Velocity | Field::HalfStepVelocity
+            )
+        });
+        let mut basis = DMatrix::zeros(matrix.nrows(), 2 * f);
+        for (column, (block, _)) in blocks.enumerate() {
+            basis
+                .view_mut((block * n, column * f), (n, f))
+                .copy_from(free);
+        }
+        let projected = &matrix * &basis;
+        matrix - projected * basis.transpose()
     }
 
     /// The Jacobian of one step of `integrator` at `dt` about the equilibrium at rest, over the
@@ -231,9 +320,10 @@ impl<const D: usize> Equilibrium<D> {
         jacobian
     }
 
-    /// The spectral radius of one step of `integrator` at `dt`.
+    /// The spectral radius of one step of `integrator` at `dt`, without the free directions.
     pub fn spectral_radius(&self, scene: &Scene<D>, integrator: Integrator, dt: f64) -> f64 {
-        spectral_radius(self.step_jacobian(scene, integrator, dt))
+        let jacobian = self.step_jacobian(scene, integrator, dt);
+        spectral_radius(self.without_free(scene, integrator, jacobian))
     }
 
     /// Linear theory for `integrator`, searched from the lesson's dt `start`.
@@ -264,6 +354,8 @@ impl<const D: usize> Equilibrium<D> {
         let jacobian = self.step_jacobian(scene, Integrator::Euler, start);
         let n = jacobian.nrows();
         let motion = (jacobian - DMatrix::identity(n, n)) / start;
+        // The free directions' μ = 0 would split into ±√ε/dt, which may have Re μ ≥ 0.
+        let motion = self.without_free(scene, Integrator::Euler, motion);
         let Some(mu) = eigenvalues(motion) else {
             return Theory::NoEquilibrium;
         };
@@ -289,6 +381,43 @@ pub fn eigenvalues(matrix: DMatrix<f64>) -> Option<Vec<nalgebra::Complex<f64>>> 
     let n = matrix.nrows();
     nalgebra::linalg::Schur::try_new(matrix, f64::EPSILON, 1000 * n.max(1))
         .map(|schur| schur.complex_eigenvalues().iter().copied().collect())
+}
+
+/// The largest singular value of a matrix; its largest entry if the decomposition does not
+/// converge (a scale is all it is used for).
+fn largest_singular_value(matrix: &DMatrix<f64>) -> f64 {
+    svd(matrix, false).map_or(matrix.amax(), |svd| svd.singular_values.max())
+}
+
+/// The singular value decomposition, with the right singular vectors if `vectors`; `None` if the
+/// iteration does not converge (as for [`eigenvalues`]).
+fn svd(
+    matrix: &DMatrix<f64>,
+    vectors: bool,
+) -> Option<nalgebra::linalg::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> {
+    let iterations = 1000 * matrix.nrows().max(matrix.ncols()).max(1);
+    nalgebra::linalg::SVD::try_new(matrix.clone(), false, vectors, f64::EPSILON, iterations)
+}
+
+/// An orthonormal basis (columns) of the vectors x with |matrix·x| at roundoff level, for a matrix
+/// with at least as many rows as columns: the right singular vectors whose singular value is at
+/// most [`FREE_SINGULAR_VALUE`] × `scale`; none if the decomposition does not converge.
+fn null_space(matrix: &DMatrix<f64>, scale: f64) -> DMatrix<f64> {
+    let columns = matrix.ncols();
+    let Some((singular_values, Some(v_t))) =
+        svd(matrix, true).map(|svd| (svd.singular_values, svd.v_t))
+    else {
+        return DMatrix::zeros(columns, 0);
+    };
+    let free: Vec<DVector<f64>> = (0..singular_values.len())
+        .filter(|&i| singular_values[i] <= FREE_SINGULAR_VALUE * scale)
+        .map(|i| v_t.row(i).transpose())
+        .collect();
+    if free.is_empty() {
+        DMatrix::zeros(columns, 0)
+    } else {
+        DMatrix::from_columns(&free)
+    }
 }
 
 /// The largest |λ| of a square matrix; infinite if its eigenvalues cannot be found.
@@ -471,6 +600,44 @@ mod tests {
         }
     }
 
+    /// Two equal masses on one damped spring at its rest length, floating in the plane: they
+    /// move apart and together (ω² = 2k/m, ζ = c/(m·ω)), and move and turn freely.
+    #[test]
+    fn free_motion_is_neither_stable_nor_unstable() {
+        let (k, m, c) = (8.0, 1.0, 0.4);
+        let law = SpringLaw {
+            stiffness: k,
+            rest_length: 1.0,
+            damping: c,
+        };
+        let scene = Scene {
+            names: vec!["a".into(), "b".into()],
+            bodies: Bodies::new([Some(m), Some(m)]),
+            position: vec![Vector::<2>::new(0.0, 0.0), Vector::<2>::new(1.0, 0.0)],
+            velocity: vec![Vector::zeros(); 2],
+            forces: Forces::new([ForceTerm::Springs(vec![Spring { a: 0, b: 1, law }])]),
+            exact: None,
+        };
+        let equilibrium = Equilibrium::of(&scene).unwrap();
+        // Two translations and the turn; the stretch is stiff and damped.
+        assert_eq!(equilibrium.free_directions(&scene).ncols(), 3);
+        let omega = (2.0 * k / m).sqrt();
+        let zeta = c / (m * omega);
+        for integrator in [
+            Integrator::Euler,
+            Integrator::EulerCromer,
+            Integrator::VERLET,
+            one_point(),
+        ] {
+            let dt = equilibrium.theory(&scene, integrator, 0.01).dt().unwrap();
+            let closed = oscillator_limit(integrator, omega, zeta);
+            assert!(
+                (dt / closed - 1.0).abs() < 1e-6,
+                "{integrator:?}: {dt} vs {closed}"
+            );
+        }
+    }
+
     #[test]
     fn a_linear_chain_breaks_at_two_over_omega_max() {
         let (n, k, m): (usize, f64, f64) = (10, 50.0, 0.2);
@@ -508,6 +675,7 @@ mod tests {
         let equilibrium = Equilibrium {
             position: big.position.clone(),
             coordinates: (1..=MAX_DEGREES_OF_FREEDOM + 1).map(|b| (b, 0)).collect(),
+            free: OnceLock::new(),
         };
         assert!(matches!(
             equilibrium.theory(&big, Integrator::EulerCromer, 0.01),
