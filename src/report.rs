@@ -10,7 +10,7 @@ use serde::Serialize;
 use crate::core::Integrator;
 use crate::units;
 
-pub use sweep::{Progress, SweepError, Timing, roundoff, sweep};
+pub use sweep::{Progress, SweepError, Timing, planned_rows, roundoff, sweep};
 
 /// Position errors below this are roundoff: a method that exact has no order to fit.
 pub const ROUNDOFF: f64 = 1e-11;

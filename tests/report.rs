@@ -2,7 +2,7 @@
 //! timing repeats (time is measured in reports, never asserted in tests).
 
 use ruch::lesson::{SceneOverride, builtin};
-use ruch::report::{self, LessonReport, ROUNDOFF, Reference, Timing, format};
+use ruch::report::{self, LessonReport, Progress, ROUNDOFF, Reference, Timing, format};
 
 fn sweep(id: &str, duration: Option<f64>) -> LessonReport {
     report::sweep(
@@ -116,6 +116,32 @@ fn the_chain_is_measured_against_a_fine_verlet_run() {
         "{:?}",
         verlet.order
     );
+}
+
+/// A progress bar shows the whole of the work from its first frame: the first call already
+/// counts every row, the reference run of a lesson without an exact solution included.
+#[test]
+fn the_progress_counts_the_planned_rows_from_the_first_call() {
+    for (id, rows) in [("oscillator", 24), ("elastic-pendulum", 25)] {
+        let lesson = builtin(id).unwrap();
+        assert_eq!(report::planned_rows(&lesson), rows, "{id}");
+        let mut heard = Vec::new();
+        report::sweep(
+            &lesson,
+            SceneOverride::default(),
+            Some(1.0),
+            Timing { min_seconds: 0.0 },
+            &mut |p| {
+                heard.push(p);
+                true
+            },
+        )
+        .unwrap();
+        let all = |done| Progress { done, total: rows };
+        assert_eq!(heard.first(), Some(&all(0)), "{id}");
+        assert_eq!(heard.last(), Some(&all(rows)), "{id}");
+        assert!(heard.iter().all(|p| p.total == rows), "{id}");
+    }
 }
 
 #[test]

@@ -41,9 +41,11 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
         .as_ref()
         .map(|path| Plot::open(path))
         .transpose()?;
-    // A progress bar only for a person watching; pipes and CI get silence.
+    // A progress bar only for a person watching; pipes and CI get silence. It counts the rows of
+    // every lesson, planned before any is measured, so that its first frame shows all the work.
+    let planned: Vec<usize> = lessons.iter().map(report::planned_rows).collect();
     let bar = if std::io::stderr().is_terminal() {
-        ProgressBar::new(0)
+        ProgressBar::new(planned.iter().sum::<usize>() as u64)
     } else {
         ProgressBar::hidden()
     };
@@ -52,21 +54,28 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
             .expect("the template is valid")
             .progress_chars("=> "),
     );
+    let mut measured = 0; // rows of the lessons before this one
     let reports = lessons
         .iter()
-        .map(|lesson| {
+        .zip(&planned)
+        .enumerate()
+        .map(|(i, (lesson, &rows))| {
             bar.set_prefix(lesson.id.clone());
+            let later: usize = planned[i + 1..].iter().sum();
+            let mut total = rows; // as the sweep counts them
             let mut report = report::sweep(
                 lesson,
                 SceneOverride::default(),
                 args.duration,
                 report::Timing::default(),
                 &mut |p| {
-                    bar.set_length(p.total as u64);
-                    bar.set_position(p.done as u64);
+                    total = p.total;
+                    bar.set_length((measured + total + later) as u64);
+                    bar.set_position((measured + p.done) as u64);
                     true
                 },
             )?;
+            measured += total;
             if args.compensated {
                 bar.set_prefix(format!("{} tiny dt", lesson.id));
                 report.roundoff = report::roundoff(lesson, report::Timing::default());

@@ -90,6 +90,13 @@ pub fn sweep(
     })
 }
 
+/// The rows a sweep of `lesson` measures: every integrator's, and the reference run where there
+/// is no exact solution. Known before the sweep, so that its progress shows the work from the start.
+pub fn planned_rows(lesson: &Lesson) -> usize {
+    Integrator::all(VerletStart::Taylor).len() * SWEEP_ROWS as usize
+        + usize::from(lesson.exact.is_none())
+}
+
 fn sweep_in<const D: usize>(
     lesson: &Lesson,
     scene: Scene<D>,
@@ -117,7 +124,7 @@ fn sweep_in<const D: usize>(
         });
     }
     let integrators = Integrator::all(VerletStart::Taylor);
-    let total = integrators.len() * SWEEP_ROWS as usize + usize::from(scene.exact.is_none());
+    let total = planned_rows(lesson);
     let mut done = 0;
     let mut tick = |progress: &mut dyn FnMut(Progress) -> bool| {
         done += 1;

@@ -30,6 +30,7 @@ impl ReportJob {
     pub fn start(lesson: &Lesson, changes: SceneOverride, index: usize) -> Self {
         let (sender, messages) = channel();
         let cancelled = Arc::new(AtomicBool::new(false));
+        let total = report::planned_rows(lesson);
         let (lesson, stop) = (lesson.clone(), Arc::clone(&cancelled));
         std::thread::spawn(move || {
             let timing = report::Timing::default();
@@ -42,7 +43,7 @@ impl ReportJob {
         });
         Self {
             lesson: index,
-            progress: Progress { done: 0, total: 0 },
+            progress: Progress { done: 0, total },
             result: None,
             series: Vec::new(),
             messages,
