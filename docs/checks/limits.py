@@ -29,7 +29,7 @@ def analyse(path):
         S[n:2 * n, f:] = free
         return J - (J @ S) @ S.T
     out = {"free": f}
-    for method in ["euler-cromer", "verlet", "verlet-one-point"]:
+    for method in ["euler-cromer", "verlet", "verlet-two-point"]:
         out[method] = largest_stable(lambda dt: radius(deflate(s.step_matrix(method, dt, K, C))) <= 1 + 1e-9, s.dt)
     Mi = np.diag([s.w[b] for b, _ in s.dofs()])
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-Mi @ K, -Mi @ C]])
@@ -53,5 +53,5 @@ for path in sys.argv[1:]:
         print(f"{name}: no springs, no equilibrium")
         continue
     print(f"{name}: free {r['free']}, euler {r['euler']:.6g} s, euler-cromer {r['euler-cromer']:.9g} s, "
-          f"verlet two-point {r['verlet']:.9g} s, one-point {r['verlet-one-point']:.9g} s, "
+          f"verlet (one-point) {r['verlet']:.9g} s, two-point {r['verlet-two-point']:.9g} s, "
           f"omega_max {r['omega_max']:.6g}, least damped zeta {r['least damped'][0]:.3g} at {r['least damped'][1]:.4g} rad/s")

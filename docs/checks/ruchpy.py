@@ -87,6 +87,20 @@ class Scene:
         stretch = np.linalg.norm(d, axis=1) - self.L
         return -np.sum(self.m[self.movable] * (r[self.movable] @ self.g)) + 0.5 * np.sum(self.k * stretch ** 2)
 
+    def energy_scale(self):
+        """E*: every movable body's kinetic energy and its weight lifted across the scene, plus
+        every spring stretched by its own length (the errors' scale when E0 is about 0)."""
+        size = np.linalg.norm(self.r0.max(axis=0) - self.r0.min(axis=0))
+        mv = self.movable
+        bodies = np.sum(0.5 * self.m[mv] * np.sum(self.v0[mv] ** 2, axis=1) + self.m[mv] * np.linalg.norm(self.g) * size)
+        length = np.maximum(np.linalg.norm(self.r0[self.sb] - self.r0[self.sa], axis=1), self.L)
+        return bodies + np.sum(0.5 * self.k * length ** 2)
+
+    def error_scale(self, E0):
+        """|E0|, or E* when |E0| is below a millionth of it."""
+        scale = self.energy_scale()
+        return abs(E0) if abs(E0) >= 1e-6 * scale else scale
+
     def kinetic(self, v):
         return 0.5 * np.sum(self.m[:, None] * v ** 2)
 
@@ -116,9 +130,9 @@ class Scene:
                 a = F * w
                 u = u + a * dt
                 r = r + u * dt
-                if method == "verlet":  # two-point
+                if method == "verlet-two-point":
                     vhat = u + (a + Fp * w) * dt / 4.0
-                else:  # verlet-one-point
+                else:  # verlet, the one-point prediction
                     vhat = u + a * dt / 2.0
                 Fp = F
                 Fn, Pn = self.force(r, vhat)
@@ -205,7 +219,7 @@ class Scene:
             Q = np.hstack([I, Z]) + dt * V
             return np.vstack([Q, V])
         # Verlet: state (q, u_{n-1/2}, a_n[, a_{n-1}])
-        if method == "verlet":
+        if method == "verlet-two-point":
             # u' = u + dt a; q' = q + dt u'; vhat = u' + (a + ap) dt/4; a' = A q' + B vhat; ap' = a
             U = np.hstack([Z, I, dt * I, Z])
             Q = np.hstack([I, Z, Z, Z]) + dt * U
