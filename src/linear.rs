@@ -564,8 +564,8 @@ mod tests {
             .theory(scene, integrator, 0.01)
     }
 
-    fn one_point() -> Integrator {
-        Integrator::VERLET.predicting(VelocityPrediction::OnePoint)
+    fn two_point() -> Integrator {
+        Integrator::VERLET.predicting(VelocityPrediction::TwoPoint)
     }
 
     #[test]
@@ -583,7 +583,7 @@ mod tests {
                 Integrator::Euler,
                 Integrator::EulerCromer,
                 Integrator::VERLET,
-                one_point(),
+                two_point(),
             ] {
                 let found = theory(&scene, integrator);
                 if zeta == 0.0 && integrator == Integrator::Euler {
@@ -627,7 +627,7 @@ mod tests {
             Integrator::Euler,
             Integrator::EulerCromer,
             Integrator::VERLET,
-            one_point(),
+            two_point(),
         ] {
             let dt = equilibrium.theory(&scene, integrator, 0.01).dt().unwrap();
             let closed = oscillator_limit(integrator, omega, zeta);
@@ -645,7 +645,7 @@ mod tests {
             2.0 * (k / m).sqrt() * (n as f64 * std::f64::consts::PI / (2.0 * (n + 1) as f64)).sin();
         // With gravity along the line the equilibrium is no longer evenly spaced.
         let scene = chain(n, k, m, 0.0, 0.0, -9.81);
-        for integrator in [Integrator::EulerCromer, Integrator::VERLET, one_point()] {
+        for integrator in [Integrator::EulerCromer, Integrator::VERLET, two_point()] {
             let dt = theory(&scene, integrator).dt().unwrap();
             assert!(
                 (dt * omega_max / 2.0 - 1.0).abs() < 1e-6,

@@ -96,7 +96,7 @@ fn damped_limits_are_found_within_one_percent() {
         EULER,
         CROMER,
         VERLET,
-        VERLET.predicting(VelocityPrediction::OnePoint),
+        VERLET.predicting(VelocityPrediction::TwoPoint),
     ] {
         let theory = assert_limit_holds(&lesson, integrator);
         let closed = oscillator_limit(integrator, omega, zeta);

@@ -13,7 +13,7 @@ const VERLET: Integrator = Integrator::VERLET;
 const VERLET_EULER_START: Integrator = Integrator::Verlet(Verlet {
     start: VerletStart::Euler,
     compensated: false,
-    prediction: VelocityPrediction::TwoPoint,
+    prediction: VelocityPrediction::OnePoint,
 });
 
 fn free_fall_run(integrators: &[Integrator], dt: f64, steps: u64) -> Run<2> {
@@ -117,12 +117,50 @@ fn observed_orders_on_the_oscillator() {
     }
 }
 
-/// Damping makes the force depend on velocity; Verlet's predicted velocity keeps it second order.
+/// Damping makes the force depend on velocity; Verlet's predicted velocity, either of them, keeps
+/// it second order.
 #[test]
 fn damped_oscillator_keeps_the_orders() {
-    for (integrator, expected) in [(EULER, 1.0), (CROMER, 1.0), (VERLET, 2.0)] {
+    let two_point = VERLET.predicting(VelocityPrediction::TwoPoint);
+    for (integrator, expected) in [(EULER, 1.0), (CROMER, 1.0), (VERLET, 2.0), (two_point, 2.0)] {
         let p = order(integrator, 0.8);
         assert!((p - expected).abs() <= 0.1, "{integrator:?}: order {p}");
+    }
+}
+
+/// What chose the one-point prediction as the default: on the damped-oscillator lesson at its dt
+/// its worst error of total + dissipated energy is half the two-point's (0.0100 against 0.0198),
+/// and both errors fall as dt² (at dt/2 and dt/4 by 4.0 ± 0.1 each time).
+#[test]
+fn the_one_point_prediction_halves_the_damped_energy_error() {
+    let lesson = ruch::lesson::builtin("damped-oscillator").unwrap();
+    let worst = |integrator: Integrator, dt: f64| {
+        let steps = (lesson.duration / dt).round() as u64;
+        let mut run = run_1d(&lesson, &[integrator], dt, 0);
+        let start = run.energy(&run.lanes[0]).conserved();
+        let mut worst: f64 = 0.0;
+        for _ in 0..steps {
+            run.step();
+            worst = worst.max((run.energy(&run.lanes[0]).conserved() - start).abs() / start);
+        }
+        worst
+    };
+    let two_point = VERLET.predicting(VelocityPrediction::TwoPoint);
+    let (one, two) = (worst(VERLET, lesson.dt), worst(two_point, lesson.dt));
+    assert!(
+        (one - 0.0100).abs() < 5e-5 && (two - 0.0198).abs() < 5e-5,
+        "{one} {two}"
+    );
+    for integrator in [VERLET, two_point] {
+        let errors: Vec<f64> = (0..3)
+            .map(|k| worst(integrator, lesson.dt / f64::powi(2.0, k)))
+            .collect();
+        for pair in errors.windows(2) {
+            assert!(
+                (pair[0] / pair[1] - 4.0).abs() < 0.1,
+                "{integrator:?}: {errors:?}"
+            );
+        }
     }
 }
 
@@ -270,13 +308,16 @@ fn damped_stability_limits() {
     let cases = [
         (EULER, 2.0 * zeta / omega),
         (CROMER, 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega),
-        // The two-point velocity prediction keeps Euler-Cromer's limit…
-        (VERLET, 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega),
-        // …the one-point prediction costs Verlet some of it: Euler-Cromer's limit at twice the
-        // damping ratio.
+        // The one-point velocity prediction costs Verlet some of Euler-Cromer's limit: it is
+        // Euler-Cromer's at twice the damping ratio…
         (
-            VERLET.predicting(VelocityPrediction::OnePoint),
+            VERLET,
             2.0 * ((1.0 + 4.0 * zeta * zeta).sqrt() - 2.0 * zeta) / omega,
+        ),
+        // …the two-point prediction keeps Euler-Cromer's limit.
+        (
+            VERLET.predicting(VelocityPrediction::TwoPoint),
+            2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega,
         ),
     ];
     for (integrator, theory) in cases {

@@ -109,8 +109,8 @@ fn the_chain_is_measured_against_a_fine_verlet_run() {
         .iter()
         .find(|o| o.integrator.name() == "verlet")
         .unwrap();
-    // Linear theory about the hanging rope: 15.4 ms.
-    assert!((verlet.max_stable_dt.unwrap() / 0.015372 - 1.0).abs() < 1e-4);
+    // Linear theory about the hanging rope: 14.9 ms (15.4 ms under Euler-Cromer).
+    assert!((verlet.max_stable_dt.unwrap() / 0.0148958 - 1.0).abs() < 1e-4);
     assert!(
         (verlet.order.unwrap() - 2.0).abs() < 0.15,
         "{:?}",

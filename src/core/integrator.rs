@@ -42,14 +42,17 @@ pub struct Verlet {
 }
 
 /// The velocity the forces at step n+1 see under Verlet, before a_{n+1} (and so v_{n+1}) is known.
+/// Both keep the method second order; the README's integrator section has the measurements that
+/// chose the default.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum VelocityPrediction {
     /// v̂_{n+1} = v_n + dt·(3a_n + a_{n−1})/4 = u_{n+1/2} + (a_n + a_{n−1})·dt/4: one stored vector
-    /// more, and a damped oscillator keeps Euler-Cromer's limit ω·dt = 2(√(1 + ζ²) − ζ).
-    #[default]
+    /// more, and a damped oscillator keeps Euler-Cromer's limit ω·dt = 2(√(1 + ζ²) − ζ), but its
+    /// energy error is about twice the one-point's at the same dt.
     TwoPoint,
     /// v̂_{n+1} = v_n + a_n·dt = u_{n+1/2} + a_n·dt/2 (Groot–Warren's modified velocity Verlet with
     /// λ = 1): the limit falls to ω·dt = 2(√(1 + 4ζ²) − 2ζ), Euler-Cromer's at twice the damping.
+    #[default]
     OnePoint,
 }
 
@@ -79,11 +82,11 @@ pub struct Swatch {
 }
 
 impl Integrator {
-    /// Verlet with the Taylor start and plain sums.
+    /// Verlet with the Taylor start, plain sums and the one-point prediction.
     pub const VERLET: Self = Self::Verlet(Verlet {
         start: VerletStart::Taylor,
         compensated: false,
-        prediction: VelocityPrediction::TwoPoint,
+        prediction: VelocityPrediction::OnePoint,
     });
 
     /// The methods every lesson is shown with, in the order they are shown everywhere; Verlet
@@ -139,9 +142,9 @@ impl Integrator {
                 compensated: true, ..
             }) => "verlet-compensated",
             Self::Verlet(Verlet {
-                prediction: VelocityPrediction::OnePoint,
+                prediction: VelocityPrediction::TwoPoint,
                 ..
-            }) => "verlet-one-point",
+            }) => "verlet-two-point",
             Self::Verlet(_) => "verlet",
         }
     }
@@ -155,9 +158,9 @@ impl Integrator {
                 compensated: true, ..
             }) => "Verlet (compensated)",
             Self::Verlet(Verlet {
-                prediction: VelocityPrediction::OnePoint,
+                prediction: VelocityPrediction::TwoPoint,
                 ..
-            }) => "Verlet (one-point prediction)",
+            }) => "Verlet (two-point prediction)",
             Self::Verlet(_) => "Verlet",
         }
     }
