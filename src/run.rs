@@ -152,15 +152,26 @@ impl<const D: usize> Run<D> {
 
     /// Stops, as diverged at its current step, every running lane whose energy is not a finite
     /// number: a tame state can still overflow it (a mass of 1e10 at 1e150 m/s). Checked where
-    /// the energy is read, not in the step loop, which it would slow down by a pass.
-    pub fn stop_overflowing(&mut self) {
+    /// the energy is read, not in the step loop, which it would slow down by a pass. Hands
+    /// `read` each lane that was running and its energy, so that a reader of the energies (the
+    /// app) need not evaluate them a second time.
+    pub fn stop_overflowing_reading(&mut self, mut read: impl FnMut(usize, EnergySample)) {
         for i in 0..self.lanes.len() {
             let lane = &self.lanes[i];
-            let overflowed = lane.is_running() && !self.energy(lane).total().is_finite();
-            if overflowed {
+            if !lane.is_running() {
+                continue;
+            }
+            let energy = self.energy(lane);
+            read(i, energy);
+            if !energy.total().is_finite() {
                 self.lanes[i].diverged_at = Some(self.lanes[i].state.step);
             }
         }
+    }
+
+    /// [`Run::stop_overflowing_reading`] for a caller that reads the energies itself.
+    pub fn stop_overflowing(&mut self) {
+        self.stop_overflowing_reading(|_, _| {});
     }
 
     pub fn all_diverged(&self) -> bool {

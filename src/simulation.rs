@@ -42,6 +42,9 @@ pub struct Simulated<const D: usize> {
     run: Run<D>,
     /// The bodies each spring joins: chains unrolled once, not at every frame.
     spring_pairs: Vec<(usize, usize)>,
+    /// Each running lane's energy at its current step, evaluated once per step (an O(N) pass) for
+    /// the overflow check and kept for the histories and the readouts.
+    energies: Vec<EnergySample>,
 }
 
 impl<const D: usize> Simulated<D> {
@@ -53,7 +56,12 @@ impl<const D: usize> Simulated<D> {
             .iter()
             .map(|s| (s.a, s.b))
             .collect();
-        Self { run, spring_pairs }
+        let energies = run.lanes.iter().map(|lane| run.energy(lane)).collect();
+        Self {
+            run,
+            spring_pairs,
+            energies,
+        }
     }
 }
 
@@ -70,7 +78,9 @@ impl<const D: usize> Simulation for Simulated<D> {
     }
     fn step(&mut self) {
         self.run.step();
-        self.run.stop_overflowing();
+        let energies = &mut self.energies;
+        self.run
+            .stop_overflowing_reading(|lane, energy| energies[lane] = energy);
     }
     fn lane_count(&self) -> usize {
         self.run.lanes.len()
@@ -82,7 +92,12 @@ impl<const D: usize> Simulation for Simulated<D> {
         self.run.lanes[lane].diverged_at
     }
     fn energy(&self, lane: usize) -> EnergySample {
-        self.run.energy(&self.run.lanes[lane])
+        // A stopped lane may have stopped inside its step, before its energy was read.
+        if self.run.lanes[lane].is_running() {
+            self.energies[lane]
+        } else {
+            self.run.energy(&self.run.lanes[lane])
+        }
     }
     fn body_count(&self) -> usize {
         self.run.scene.len()
@@ -114,5 +129,8 @@ impl<const D: usize> Simulation for Simulated<D> {
             Tether::holding(h.body, target, bodies.mass[h.body], dt)
         });
         self.run.set_tether(tether);
+        for (energy, lane) in self.energies.iter_mut().zip(&self.run.lanes) {
+            *energy = self.run.energy(lane);
+        }
     }
 }
