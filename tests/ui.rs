@@ -600,6 +600,31 @@ fn tick_labels_sit_on_their_values() {
     }
 }
 
+/// More decades than rows: the labels are thinned, but the top decade keeps its label, on the
+/// top row of the data.
+#[test]
+fn the_top_decade_keeps_its_label() {
+    use ratatui::buffer::Buffer;
+    use ratatui::layout::Rect;
+    use ratatui::widgets::Widget;
+    use ruch::tui::view::plot::{Axis, Plot};
+    // 6 data rows for decades 1e-17 … 1e0, and for 1e-16 … 1e0 (an even and an odd count).
+    for lo in [-17.0, -16.0] {
+        let area = Rect::new(0, 0, 30, 8);
+        let mut buf = Buffer::empty(area);
+        Plot {
+            x: Axis::ends("t [s]", [0.0, 1.0], |v| format!("{v}")),
+            y: Axis::decades("ΔE", [lo, 0.0]),
+            series: Vec::new(),
+            markers: ruch::tui::app::Markers::Ascii,
+        }
+        .render(area, &mut buf);
+        let text = buffer_text(&buf);
+        let top = text.lines().nth(1).unwrap();
+        assert!(top.starts_with("1e0"), "from 1e{lo}:\n{text}");
+    }
+}
+
 #[test]
 fn e_shows_the_energy_error_on_a_log_scale() {
     let mut app = app("oscillator");

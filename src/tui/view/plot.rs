@@ -106,11 +106,22 @@ impl Widget for Plot<'_> {
         buf[(data.x - 1, labels_row)]
             .set_symbol("└")
             .set_style(style);
-        // A label on every row it has to itself: with more decades than rows, some are skipped.
+        // A label on every row it has to itself, from the top down: with more decades than rows
+        // some are skipped, never the top one (the largest value, the one a reader looks for).
+        let mut rows: Vec<(u16, f64, &str)> = self
+            .y
+            .ticks
+            .iter()
+            .map(|(value, label)| {
+                let row = data.y + cell(*value, self.y.bounds, data.height, true);
+                (row, *value, label.as_str())
+            })
+            .collect();
+        // Of the ticks that round to one row, the largest first.
+        rows.sort_by(|a, b| a.0.cmp(&b.0).then(b.1.total_cmp(&a.1)));
         let mut last_row = None;
-        for (value, label) in &self.y.ticks {
-            let row = data.y + cell(*value, self.y.bounds, data.height, true);
-            if last_row.is_none_or(|last: u16| last.abs_diff(row) >= 2) {
+        for (row, _, label) in rows {
+            if last_row.is_none_or(|last: u16| row - last >= 2) {
                 put(buf, area.x, row, gutter - 1, label, style);
                 last_row = Some(row);
             }
