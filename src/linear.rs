@@ -204,7 +204,7 @@ impl<const D: usize> Equilibrium<D> {
     /// every method's step is the shear (r, v) → (r + v·dt, v), a double eigenvalue 1 that
     /// roundoff splits into 1 ± √ε ≈ 1 ± 10⁻⁸: a tolerance on the radius cannot tell that from a
     /// slow instability, so the radius is taken without them (see [`Equilibrium::without_free`]).
-    pub fn free_directions(&self, scene: &Scene<D>) -> &DMatrix<f64> {
+    fn free_directions(&self, scene: &Scene<D>) -> &DMatrix<f64> {
         self.free.get_or_init(|| {
             let stiffness = self.stiffness(scene);
             let unstiff = null_space(&stiffness, largest_singular_value(&stiffness));
