@@ -290,8 +290,8 @@ impl<const D: usize> Equilibrium<D> {
             let mut state = base.clone();
             let (field, b, k, scale) = carried[shift];
             field.of_mut(&mut state)[b][k] += by * scale;
-            if !matches!(integrator, Integrator::Verlet(_)) {
-                // A one-step method's forces are F(r, v) of its own state.
+            if Field::carried_by(integrator) == [Field::Position, Field::Velocity] {
+                // The forces of a method that carries only r and v are F(r, v) of its state.
                 let State {
                     position,
                     velocity,
@@ -488,12 +488,17 @@ enum Field {
 }
 
 impl Field {
-    /// What one step of `integrator` reads and is not recomputed from the rest: r and v for the
-    /// one-step methods (their forces are F(r, v)); r, u_{n−1/2} and F_n for Verlet (F_n saw the
-    /// predicted velocity, not v_n), and F_{n−1} for its two-point prediction.
+    /// What one step of `integrator` reads and is not recomputed from the rest: r and v for
+    /// Euler, Euler-Cromer and RK4 (their forces are F(r, v)); r, v and F for Yoshida's method and
+    /// r, u_{n−1/2} and F_n for Verlet (F saw a predicted velocity, not v), and F_{n−1} for
+    /// Verlet's two-point prediction.
     fn carried_by(integrator: Integrator) -> &'static [Field] {
         match integrator {
-            Integrator::Euler | Integrator::EulerCromer => &[Self::Position, Self::Velocity],
+            Integrator::Euler | Integrator::EulerCromer | Integrator::RungeKutta4 => {
+                &[Self::Position, Self::Velocity]
+            }
+            // The forces of the last substep saw a predicted velocity, as Verlet's do.
+            Integrator::Yoshida4 => &[Self::Position, Self::Velocity, Self::Force],
             Integrator::Verlet(Verlet {
                 prediction: VelocityPrediction::TwoPoint,
                 ..
@@ -584,13 +589,17 @@ mod tests {
                 Integrator::EulerCromer,
                 Integrator::VERLET,
                 two_point(),
+                Integrator::RungeKutta4,
+                Integrator::Yoshida4,
             ] {
                 let found = theory(&scene, integrator);
                 if zeta == 0.0 && integrator == Integrator::Euler {
                     assert_eq!(found, Theory::Never);
                     continue;
                 }
-                let closed = oscillator_limit(integrator, omega, zeta);
+                let Some(closed) = oscillator_limit(integrator, omega, zeta) else {
+                    continue; // the fourth-order methods with damping: see the next test
+                };
                 let dt = found.dt().unwrap();
                 assert!(
                     (dt / closed - 1.0).abs() < 1e-6,
@@ -630,11 +639,42 @@ mod tests {
             two_point(),
         ] {
             let dt = equilibrium.theory(&scene, integrator, 0.01).dt().unwrap();
-            let closed = oscillator_limit(integrator, omega, zeta);
+            let closed = oscillator_limit(integrator, omega, zeta).unwrap();
             assert!(
                 (dt / closed - 1.0).abs() < 1e-6,
                 "{integrator:?}: {dt} vs {closed}"
             );
+        }
+    }
+
+    /// The damped limits of the fourth-order methods have no closed form; these ω·dt come from
+    /// an independent Python computation (its own integrators, the spectral radius of their
+    /// one-step matrices on (x, v) for RK4 and (x, v, a) for Yoshida, bisected to 10⁻¹⁰).
+    #[test]
+    fn the_damped_fourth_order_limits_agree_with_an_independent_computation() {
+        let omega: f64 = 2.0;
+        for (zeta, rk4, yoshida) in [
+            (0.05, 2.9097996855, 1.6365943783),
+            (0.2, 2.9400876652, 1.4673897902),
+            (1.0, 2.7852935634, 0.4869836730),
+        ] {
+            let mut scene = chain(1, omega * omega, 1.0, 2.0 * zeta * omega, 0.0, -1.0);
+            let spring = scene.forces.springs()[0];
+            scene.forces = Forces::new([
+                ForceTerm::Gravity(Vector::<1>::new(-1.0)),
+                ForceTerm::Springs(vec![spring]),
+            ]);
+            for (integrator, expected) in [
+                (Integrator::RungeKutta4, rk4),
+                (Integrator::Yoshida4, yoshida),
+            ] {
+                let dt = theory(&scene, integrator).dt().unwrap();
+                assert!(
+                    (dt * omega / expected - 1.0).abs() < 1e-6,
+                    "ζ = {zeta}, {integrator:?}: ω·dt = {} vs {expected}",
+                    dt * omega
+                );
+            }
         }
     }
 

@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use crate::core::{EnergySample, Integrator, State, Tether};
+use crate::core::{EnergySample, Integrator, Simd, State, Tether};
 use crate::scene::Scene;
 
 /// The most steps one run may take.
@@ -39,6 +39,11 @@ pub fn steps_for(duration: f64, dt: f64) -> Result<u64, TooManySteps> {
     }
 }
 
+/// The fewest bodies a run steps on the widest instruction set: below, the call into the vector
+/// code costs a small scene more than it saves (the oscillator's step took half as long again),
+/// and the same bits come from the baseline path.
+const VECTOR_FROM: usize = 64;
+
 /// One integrator's share of a run.
 #[derive(Clone, Debug)]
 pub struct Lane<const D: usize> {
@@ -64,10 +69,13 @@ pub struct Run<const D: usize> {
     pub lanes: Vec<Lane<D>>,
     /// Whether the work of the dissipative forces is tracked (on unless a timing run turns it off).
     bookkeeping: bool,
+    /// The instructions the steps run on: the widest the CPU has, unless a comparison says otherwise.
+    simd: Simd,
 }
 
 impl<const D: usize> Run<D> {
     pub fn new(scene: Scene<D>, integrators: &[Integrator], dt: f64) -> Self {
+        let scene_len = scene.len();
         let lanes = integrators
             .iter()
             .map(|&integrator| Lane {
@@ -87,6 +95,11 @@ impl<const D: usize> Run<D> {
             dt,
             lanes,
             bookkeeping: true,
+            simd: if scene_len >= VECTOR_FROM {
+                Simd::best()
+            } else {
+                Simd::Baseline
+            },
         }
     }
 
@@ -97,21 +110,45 @@ impl<const D: usize> Run<D> {
         self
     }
 
+    /// The same run on the instruction set `simd` (the same bits, at another speed).
+    pub fn on(mut self, simd: Simd) -> Self {
+        self.simd = simd;
+        self
+    }
+
+    pub fn simd(&self) -> Simd {
+        self.simd
+    }
+
     /// Advances every running lane by one step.
     pub fn step(&mut self) {
-        let (scene, dt) = (&self.scene, self.dt);
-        for lane in self.lanes.iter_mut().filter(|lane| lane.is_running()) {
-            let finite = if self.bookkeeping {
-                lane.integrator
-                    .step::<D, true>(&scene.bodies, &scene.forces, &mut lane.state, dt)
-            } else {
-                lane.integrator
-                    .step::<D, false>(&scene.bodies, &scene.forces, &mut lane.state, dt)
-            };
-            if !finite {
-                lane.diverged_at = Some(lane.state.step);
-            }
-        }
+        let (scene, dt, bookkeeping) = (&self.scene, self.dt, self.bookkeeping);
+        let lanes = &mut self.lanes;
+        self.simd.run(
+            #[inline(always)]
+            || {
+                for lane in lanes.iter_mut().filter(|lane| lane.is_running()) {
+                    let finite = if bookkeeping {
+                        lane.integrator.step::<D, true>(
+                            &scene.bodies,
+                            &scene.forces,
+                            &mut lane.state,
+                            dt,
+                        )
+                    } else {
+                        lane.integrator.step::<D, false>(
+                            &scene.bodies,
+                            &scene.forces,
+                            &mut lane.state,
+                            dt,
+                        )
+                    };
+                    if !finite {
+                        lane.diverged_at = Some(lane.state.step);
+                    }
+                }
+            },
+        )
     }
 
     /// Ties a body to a point in every lane, or lets go (`None`); the next step starts from the

@@ -99,10 +99,30 @@ fn damped_limits_are_found_within_one_percent() {
         VERLET.predicting(VelocityPrediction::TwoPoint),
     ] {
         let theory = assert_limit_holds(&lesson, integrator);
-        let closed = oscillator_limit(integrator, omega, zeta);
+        let closed = oscillator_limit(integrator, omega, zeta).unwrap();
         assert!(
             (theory / closed - 1.0).abs() < 1e-6,
             "{integrator:?}: {theory} vs {closed}"
+        );
+    }
+}
+
+/// The fourth-order methods' limits on the damped oscillator (ζ = 0.05), measured, agree with
+/// linear theory, and theory with an independent Python computation: ω·dt = 2.9097996855 (RK4)
+/// and 1.6365943783 (Yoshida). The undamped ones are `linear`'s unit tests.
+#[test]
+fn fourth_order_limits_are_found_within_one_percent() {
+    let omega = 2.0;
+    let lesson = ruch::lesson::builtin("damped-oscillator").unwrap();
+    for (integrator, expected) in [
+        (Integrator::RungeKutta4, 2.9097996855),
+        (Integrator::Yoshida4, 1.6365943783),
+    ] {
+        let theory = assert_limit_holds(&lesson, integrator);
+        assert!(
+            (theory * omega / expected - 1.0).abs() < 1e-6,
+            "{integrator:?}: ω·dt = {}",
+            theory * omega
         );
     }
 }
@@ -115,14 +135,14 @@ fn critically_and_over_damped_limits_are_measured_too() {
     for zeta in [1.0, 3.0] {
         let lesson = oscillator(1.0, omega * omega, 2.0 * zeta * omega, 1.0, 0.0);
         let euler = 2.0 / (omega * (zeta + (zeta * zeta - 1.0).sqrt()));
-        assert!((oscillator_limit(EULER, omega, zeta) / euler - 1.0).abs() < 1e-12);
+        assert!((oscillator_limit(EULER, omega, zeta).unwrap() / euler - 1.0).abs() < 1e-12);
         for limit in limits(
             &lesson,
             &[EULER, CROMER, VERLET],
             Criterion::for_lesson(&lesson),
         ) {
             let (found, theory) = (limit.max_stable_dt.unwrap(), limit.theory_dt().unwrap());
-            let closed = oscillator_limit(limit.integrator, omega, zeta);
+            let closed = oscillator_limit(limit.integrator, omega, zeta).unwrap();
             assert!(
                 (theory / closed - 1.0).abs() < 1e-6,
                 "ζ = {zeta}, {:?}: {theory} vs {closed}",

@@ -6,15 +6,19 @@ use std::path::Path;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::{Error, ReportArgs, ReportFormat};
+use super::{Error, MethodChoice, ReportArgs, ReportFormat};
+use crate::core::VerletStart;
 use crate::lesson::{BUILTIN, SceneOverride};
 use crate::report::{self, format};
 
+/// The lessons `--long` runs when none are named: the linear oscillator, and a nonlinear one.
+const LONG_LESSONS: [&str; 2] = ["oscillator", "elastic-pendulum"];
+
 pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Error> {
-    let names: Vec<String> = if args.lessons.is_empty() {
-        BUILTIN.iter().map(|(id, _)| id.to_string()).collect()
-    } else {
-        args.lessons.clone()
+    let names: Vec<String> = match (args.lessons.is_empty(), args.long) {
+        (false, _) => args.lessons.clone(),
+        (true, true) => LONG_LESSONS.map(String::from).to_vec(),
+        (true, false) => BUILTIN.iter().map(|(id, _)| id.to_string()).collect(),
     };
     let lessons = names
         .iter()
@@ -41,9 +45,36 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
         .as_ref()
         .map(|path| Plot::open(path))
         .transpose()?;
+    let methods = MethodChoice::integrators(&args.integrator, VerletStart::Taylor);
+    if args.long {
+        let reports = lessons
+            .iter()
+            .map(|lesson| report::long_run(lesson, &methods, args.periods))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| {
+                if let Some(plot) = &plot {
+                    plot.abandon();
+                }
+                Error::Invalid(e.to_string())
+            })?;
+        match args.format {
+            ReportFormat::Md => format::long_markdown(&reports, out)?,
+            ReportFormat::Csv => format::long_csv(&reports, out)?,
+            ReportFormat::Json => format::long_json(&reports, out)?,
+        }
+        if let Some(plot) = plot {
+            let svg = report::plot::long_svg(&reports)
+                .map_err(|e| Error::Invalid(format!("cannot draw the plot: {e}")))?;
+            plot.write(svg.as_bytes())?;
+        }
+        return Ok(());
+    }
     // A progress bar only for a person watching; pipes and CI get silence. It counts the rows of
     // every lesson, planned before any is measured, so that its first frame shows all the work.
-    let planned: Vec<usize> = lessons.iter().map(report::planned_rows).collect();
+    let planned: Vec<usize> = lessons
+        .iter()
+        .map(|lesson| report::planned_rows(lesson, &methods))
+        .collect();
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::new(planned.iter().sum::<usize>() as u64)
     } else {
@@ -66,6 +97,7 @@ pub(super) fn report(args: &ReportArgs, out: &mut impl Write) -> Result<(), Erro
             let mut report = report::sweep(
                 lesson,
                 SceneOverride::default(),
+                &methods,
                 args.duration,
                 report::Timing::default(),
                 &mut |p| {

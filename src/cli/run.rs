@@ -4,7 +4,7 @@ use std::io::Write;
 use std::time::{Duration, Instant};
 
 use super::interrupt::Interrupt;
-use super::{Error, RunArgs};
+use super::{Error, MethodChoice, RunArgs};
 use crate::core::{Integrator, VerletStart};
 use crate::export::{Exporter, Header};
 use crate::run::Run;
@@ -32,9 +32,7 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         }
     };
     let start = VerletStart::from(args.verlet_start);
-    let integrators: Vec<Integrator> = args
-        .integrator
-        .integrators(start)
+    let integrators: Vec<Integrator> = MethodChoice::integrators(&args.integrator, start)
         .into_iter()
         .map(|i| if args.compensated { i.compensated() } else { i })
         .collect();
@@ -56,8 +54,11 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         let mut exporter = Exporter::begin(out, args.format.into(), &header)?;
         let mut flushed = Instant::now();
         let mut interrupted = None;
+        // Steps to the next sampled row: a count down, not a division per step.
+        let mut until_row = 0;
         for n in 0..=steps {
-            if n % args.every == 0 || n == steps {
+            if until_row == 0 || n == steps {
+                until_row = args.every;
                 run.stop_overflowing();
                 exporter.write_step(&run)?;
                 // Sparse samples and slow runs reach the reader as they are written.
@@ -75,6 +76,7 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
                 break;
             }
             run.step();
+            until_row -= 1;
         }
         exporter.finish(&run)?;
         let diverged = run

@@ -1,6 +1,9 @@
 //! Bodies (what a scene fixes) and the state one integrator advances, stored as structures of arrays.
 
+use std::ops::Range;
+
 use super::Vector;
+use super::integrator::Stages;
 
 /// The bodies' constant properties: masses, and the inverse masses the step loop multiplies by.
 ///
@@ -41,8 +44,11 @@ pub struct State<const D: usize> {
     pub position: Vec<Vector<D>>,
     /// v_n, at the same instant as the position (for Verlet, the central difference).
     pub velocity: Vec<Vector<D>>,
-    /// Verlet's u_{n−1/2} = (r_n − r_{n−1})/dt; empty for the other integrators.
+    /// Verlet's u_{n−1/2} = (r_n − r_{n−1})/dt, Yoshida's velocity between a substep's kicks;
+    /// empty for the other integrators.
     pub(crate) half_step_velocity: Vec<Vector<D>>,
+    /// RK4's start of the step and sums of slopes, per body; empty for the other integrators.
+    pub(crate) stages: Vec<Stages<D>>,
     /// Kahan's compensation terms of Verlet's two sums (u and r), when it runs compensated
     /// (see [`Verlet::compensated`](super::integrator::Verlet)); empty otherwise.
     pub(crate) carry: Vec<(Vector<D>, Vector<D>)>,
@@ -68,6 +74,7 @@ impl<const D: usize> State<D> {
             position,
             velocity,
             half_step_velocity: Vec::new(),
+            stages: Vec::new(),
             carry: Vec::new(),
             force,
             previous_force: Vec::new(),
@@ -75,6 +82,29 @@ impl<const D: usize> State<D> {
             dissipated: 0.0,
             dissipated_power: 0.0,
             external_work: 0.0,
+        }
+    }
+}
+
+impl<const D: usize> State<D> {
+    /// Copies bodies `bodies` of `other` over this state's bodies from `at` on: every array that
+    /// carries from one step to the next (a scene cut into segments refreshes the copies of its
+    /// neighbours' bodies so; see `bench::Segments`).
+    pub(crate) fn copy_bodies(&mut self, at: usize, other: &State<D>, bodies: Range<usize>) {
+        let to = at..at + bodies.len();
+        for (mine, theirs) in [
+            (&mut self.position, &other.position),
+            (&mut self.velocity, &other.velocity),
+            (&mut self.half_step_velocity, &other.half_step_velocity),
+            (&mut self.force, &other.force),
+            (&mut self.previous_force, &other.previous_force),
+        ] {
+            if !theirs.is_empty() {
+                mine[to.clone()].copy_from_slice(&theirs[bodies.clone()]);
+            }
+        }
+        if !other.carry.is_empty() {
+            self.carry[to].copy_from_slice(&other.carry[bodies]);
         }
     }
 }

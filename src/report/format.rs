@@ -4,11 +4,12 @@ use std::io::{self, Write};
 
 use serde::Serialize;
 
-use super::{LessonReport, Row};
+use super::{LessonReport, LongReport, Row};
+use crate::core::Integrator;
 use crate::units::{duration, number};
 
 /// The exact CSV header of the report's rows.
-pub const CSV_HEADER: &str = "lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,overflowed,median_seconds,timed_runs";
+pub const CSV_HEADER: &str = "lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,overflowed,median_seconds,timed_runs,force_evaluations";
 
 fn optional(x: Option<f64>) -> String {
     x.map_or_else(|| "—".into(), number)
@@ -30,19 +31,20 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
         )?;
         writeln!(
             out,
-            "| integrator | dt (s) | steps | time (min) | median | runs | ns/step | position error | energy error | |"
+            "| integrator | dt (s) | steps | force evaluations | time (min) | median | runs | ns/step | position error | energy error | |"
         )?;
         writeln!(
             out,
-            "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |"
+            "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |"
         )?;
         for row in &report.rows {
             writeln!(
                 out,
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 row.integrator.name(),
                 number(row.dt),
                 row.steps,
+                row.force_evaluations,
                 duration(row.seconds),
                 duration(row.median_seconds),
                 row.timed_runs,
@@ -76,7 +78,14 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
                 }
             )?;
         }
-        writeln!(out, "\n**Verdict:** {}.\n", report.verdict)?;
+        writeln!(
+            out,
+            "\n**Verdicts** (the cheapest method first, by force evaluations):\n"
+        )?;
+        for verdict in &report.verdicts {
+            writeln!(out, "- {verdict}.")?;
+        }
+        writeln!(out)?;
         if !report.roundoff.is_empty() {
             writeln!(
                 out,
@@ -120,7 +129,7 @@ pub fn csv(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
     {
         writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
             row.lesson,
             row.integrator.name(),
             row.dt,
@@ -131,7 +140,8 @@ pub fn csv(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
             csv_number(row.energy_error),
             row.overflowed,
             row.median_seconds,
-            row.timed_runs
+            row.timed_runs,
+            row.force_evaluations
         )?;
     }
     Ok(())
@@ -159,7 +169,10 @@ pub fn json(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
             .flat_map(|r| r.rows.iter().chain(&r.roundoff))
             .collect(),
         orders: reports.iter().flat_map(|r| &r.orders).collect(),
-        verdicts: reports.iter().map(|r| r.verdict.as_str()).collect(),
+        verdicts: reports
+            .iter()
+            .flat_map(|r| r.verdicts.iter().map(String::as_str))
+            .collect(),
         references: reports
             .iter()
             .map(|r| ReferenceOf {
@@ -167,6 +180,132 @@ pub fn json(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
                 reference: r.reference,
             })
             .collect(),
+    };
+    serde_json::to_writer_pretty(&mut *out, &document)?;
+    writeln!(out)
+}
+
+/// The exact CSV header of the long runs' samples.
+pub const LONG_CSV_HEADER: &str =
+    "lesson,integrator,dt,periods,t,energy_error,phase_error,overflowed";
+
+/// The long runs as tables: energy error and phase error against periods, one column per
+/// method, then the numerical frequencies.
+pub fn long_markdown(reports: &[LongReport], out: &mut impl Write) -> io::Result<()> {
+    writeln!(out, "# Long-time behaviour\n")?;
+    for report in reports {
+        let methods: Vec<Integrator> = report.frequencies.iter().map(|f| f.integrator).collect();
+        writeln!(
+            out,
+            "## {} — dt = {} s, ω_max·dt = {}\n",
+            report.lesson,
+            number(report.dt),
+            number(report.omega * report.dt)
+        )?;
+        let names: Vec<&str> = methods.iter().map(|m| m.name()).collect();
+        let columns = format!("| periods | t (s) | {} |", names.join(" | "));
+        let rule = format!("| ---: | ---: |{}", " ---: |".repeat(methods.len()));
+        for (what, value) in [
+            (
+                "Energy error, max |E − E₀|/|E₀| so far:",
+                (|s: &super::long::LongSample| s.energy_error) as fn(&_) -> Option<f64>,
+            ),
+            (
+                "Phase error θ − θ_exact (rad; positive: ahead of the exact motion):",
+                |s: &super::long::LongSample| s.phase_error,
+            ),
+        ] {
+            if report.samples.iter().all(|s| value(s).is_none()) {
+                continue;
+            }
+            writeln!(out, "{what}\n\n{columns}\n{rule}")?;
+            let first = methods.first().copied();
+            for sample in report
+                .samples
+                .iter()
+                .filter(|s| Some(s.integrator) == first)
+            {
+                let cells: Vec<String> = methods
+                    .iter()
+                    .map(|&m| {
+                        report
+                            .samples
+                            .iter()
+                            .find(|s| s.integrator == m && s.periods == sample.periods)
+                            .map_or_else(String::new, |s| {
+                                if s.overflowed {
+                                    "overflowed".into()
+                                } else {
+                                    optional(value(s))
+                                }
+                            })
+                    })
+                    .collect();
+                writeln!(
+                    out,
+                    "| {} | {} | {} |",
+                    number(sample.periods),
+                    number(sample.t),
+                    cells.join(" | ")
+                )?;
+            }
+            writeln!(out)?;
+        }
+        writeln!(
+            out,
+            "Numerical frequency ω̃ (rad/s) against ω = {}: measured from the run's turns, and \
+             arg λ/dt of the step's linearised map.\n",
+            number(report.omega)
+        )?;
+        writeln!(
+            out,
+            "| integrator | measured ω̃ | theory ω̃ | ω̃/ω − 1 (theory) |"
+        )?;
+        writeln!(out, "| --- | ---: | ---: | ---: |")?;
+        for f in &report.frequencies {
+            let precise = |x: Option<f64>| x.map_or_else(|| "—".into(), crate::units::precise);
+            writeln!(
+                out,
+                "| {} | {} | {} | {} |",
+                f.integrator.name(),
+                precise(f.measured),
+                precise(f.theory),
+                optional(f.theory.map(|w| w / report.omega - 1.0))
+            )?;
+        }
+        writeln!(out)?;
+    }
+    Ok(())
+}
+
+pub fn long_csv(reports: &[LongReport], out: &mut impl Write) -> io::Result<()> {
+    writeln!(out, "{LONG_CSV_HEADER}")?;
+    for s in reports.iter().flat_map(|r| &r.samples) {
+        writeln!(
+            out,
+            "{},{},{},{},{},{},{},{}",
+            s.lesson,
+            s.integrator.name(),
+            s.dt,
+            s.periods,
+            s.t,
+            csv_number(s.energy_error),
+            csv_number(s.phase_error),
+            s.overflowed
+        )?;
+    }
+    Ok(())
+}
+
+pub fn long_json(reports: &[LongReport], out: &mut impl Write) -> io::Result<()> {
+    #[derive(Serialize)]
+    struct Long<'a> {
+        samples: Vec<&'a super::long::LongSample>,
+        frequencies: Vec<&'a super::long::Frequency>,
+    }
+    let document = Long {
+        samples: reports.iter().flat_map(|r| &r.samples).collect(),
+        frequencies: reports.iter().flat_map(|r| &r.frequencies).collect(),
     };
     serde_json::to_writer_pretty(&mut *out, &document)?;
     writeln!(out)

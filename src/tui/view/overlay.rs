@@ -135,7 +135,7 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
             let (done, total) = (job.progress.done, job.progress.total.max(1));
             Paragraph::new(format!(
             "measuring {} integrators × {} time steps, each timed for ≥ {} s: {done}/{total} rows",
-            app.sim.lane_count(),
+            job.methods.len(),
             crate::report::sweep::SWEEP_ROWS,
             crate::report::Timing::default().min_seconds
         ))
@@ -148,9 +148,6 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
             return;
         }
     };
-    let [chart_area, text_area] =
-        Layout::vertical([Constraint::Min(3), Constraint::Length(4)]).areas(inner);
-    work_precision(app, job, report, chart_area, buf);
     let stable: Vec<String> = report
         .orders
         .iter()
@@ -163,16 +160,23 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
             )
         })
         .collect();
-    Paragraph::new(vec![
-        Line::from(format!(
-            "largest stable dt: {} · errors against {}",
-            stable.join(", "),
-            report.reference
-        )),
-        Line::from(format!("{}.", report.verdict)).bold(),
-    ])
-    .wrap(ratatui::widgets::Wrap { trim: true })
-    .render(text_area, buf);
+    let head = Line::from(format!(
+        "largest stable dt: {} · errors against {}",
+        stable.join(", "),
+        report.reference
+    ));
+    let verdicts = report
+        .verdicts
+        .iter()
+        .map(|v| Line::from(format!("{v}.")).bold());
+    let text = Paragraph::new(std::iter::once(head).chain(verdicts).collect::<Vec<_>>())
+        .wrap(ratatui::widgets::Wrap { trim: true });
+    // The text takes the rows it wraps to, up to half the window; the chart the rest.
+    let rows = (text.line_count(inner.width) as u16).min(inner.height / 2);
+    let [chart_area, text_area] =
+        Layout::vertical([Constraint::Min(3), Constraint::Length(rows)]).areas(inner);
+    work_precision(app, job, report, chart_area, buf);
+    text.render(text_area, buf);
 }
 
 /// Time against position error, both in decades, one line per method named with its order.
