@@ -307,7 +307,6 @@ fn yoshida_undamped_limit() -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::VerletStart;
     use crate::lesson::builtin;
 
     #[test]
@@ -336,9 +335,11 @@ mod tests {
     #[test]
     fn trials_that_stop_at_a_repeated_state_find_the_limits_full_trials_found() {
         let lesson = builtin("damped-oscillator").unwrap();
+        // Verlet with the two-point prediction, the default when the limits were pinned.
+        let two_point = Integrator::VERLET.predicting(VelocityPrediction::TwoPoint);
         let found = limits(
             &lesson,
-            &Integrator::all(VerletStart::Taylor),
+            &[Integrator::Euler, Integrator::EulerCromer, two_point],
             Criterion::for_lesson(&lesson),
         );
         // Pinned from `ruch stability damped-oscillator --format json` before trials stopped

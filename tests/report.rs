@@ -1,9 +1,11 @@
 //! The report's numbers: orders, stable limits and formats, from sweeps measured without the
 //! timing repeats (time is measured in reports, never asserted in tests).
 
-use ruch::core::{Integrator, VerletStart};
+use ruch::core::{Integrator, VelocityPrediction, VerletStart};
 use ruch::lesson::{SceneOverride, builtin};
-use ruch::report::{self, LessonReport, ROUNDOFF, Reference, Timing, VERDICT_TARGETS, format};
+use ruch::report::{
+    self, LessonReport, Progress, ROUNDOFF, Reference, Timing, VERDICT_TARGETS, format,
+};
 
 fn sweep(id: &str, duration: Option<f64>) -> LessonReport {
     report::sweep(
@@ -145,13 +147,53 @@ fn the_chain_is_measured_against_a_fine_rk4_run() {
         .iter()
         .find(|o| o.integrator.name() == "verlet")
         .unwrap();
-    // Linear theory about the hanging rope: 15.4 ms.
-    assert!((verlet.max_stable_dt.unwrap() / 0.015372 - 1.0).abs() < 1e-4);
+    // Linear theory about the hanging rope: 14.9 ms (15.4 ms under Euler-Cromer).
+    assert!((verlet.max_stable_dt.unwrap() / 0.0148958 - 1.0).abs() < 1e-4);
     assert!(
         (verlet.order.unwrap() - 2.0).abs() < 0.15,
         "{:?}",
         verlet.order
     );
+}
+
+/// A progress bar shows the whole of the work from its first frame: the first call already
+/// counts every planned run (a checked and a timed one per row, and the reference); the halvings
+/// a verdict asks for later only add to it.
+#[test]
+fn the_progress_counts_the_planned_runs_from_the_first_call() {
+    let methods = Integrator::all(VerletStart::Taylor);
+    for id in ["oscillator", "elastic-pendulum"] {
+        let lesson = builtin(id).unwrap();
+        let rows = 1 + 2 * methods.len() * 8;
+        assert_eq!(report::planned_runs(&methods), rows, "{id}");
+        let mut heard = Vec::new();
+        report::sweep(
+            &lesson,
+            SceneOverride::default(),
+            &methods,
+            Some(1.0),
+            Timing { min_seconds: 0.0 },
+            &mut |p| {
+                heard.push(p);
+                true
+            },
+        )
+        .unwrap();
+        assert_eq!(
+            heard.first(),
+            Some(&Progress {
+                done: 0,
+                total: rows
+            }),
+            "{id}"
+        );
+        let last = heard.last().unwrap();
+        assert!(
+            last.done == last.total && last.total >= rows,
+            "{id}: {last:?}"
+        );
+        assert!(heard.windows(2).all(|w| w[1].total >= w[0].total), "{id}");
+    }
 }
 
 #[test]
@@ -330,7 +372,9 @@ fn errors(report: &LessonReport) -> Vec<String> {
 #[test]
 fn the_rows_are_the_same_bits_on_one_thread_or_many_as_before_the_sweep_went_parallel() {
     let lesson = builtin("spring-chain").unwrap();
-    let methods = Integrator::with_references(VerletStart::Taylor);
+    // Verlet with the two-point prediction, the default when the rows were pinned.
+    let methods = Integrator::with_references(VerletStart::Taylor)
+        .map(|m| m.predicting(VelocityPrediction::TwoPoint));
     let on = |threads: usize| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -377,13 +421,13 @@ fn the_rows_are_the_same_bits_on_one_thread_or_many_as_before_the_sweep_went_par
             0.0000012212166631708095,
         ),
         (
-            "verlet",
+            "verlet-two-point",
             0.005,
             0.0005167569019077511,
             0.00003360103020154976,
         ),
         (
-            "verlet",
+            "verlet-two-point",
             0.00001953125,
             0.000000007888415647970776,
             0.0000000005090722180645146,

@@ -13,7 +13,7 @@ fn methods() -> Vec<Integrator> {
     let all = Integrator::with_references(VerletStart::Taylor);
     let mut methods = all.to_vec();
     methods.push(Integrator::VERLET.compensated());
-    methods.push(Integrator::VERLET.predicting(VelocityPrediction::OnePoint));
+    methods.push(Integrator::VERLET.predicting(VelocityPrediction::TwoPoint));
     methods.extend(Integrator::all(VerletStart::Euler));
     methods
 }
@@ -96,25 +96,35 @@ fn bench(settings: Settings, integrator: Integrator) -> f64 {
 }
 
 /// The checksums of `ruch bench` (N = 1000, 10⁴ steps) as the step loop gave them before it was
-/// vectorised: the physics has not changed by a bit.
+/// vectorised: the physics has not changed by a bit. Verlet was then run with the two-point
+/// prediction; its default, the one-point one, gives 38615.3906007076 on every path.
 #[test]
 fn the_bench_checksums_are_those_of_the_scalar_loop() {
-    let settings = Settings {
-        bodies: 1000,
-        steps: 10_000,
-        damping: 0.5,
-        runs: 1,
-        threads: 1,
-        simd: Simd::best(),
-    };
-    let sums: Vec<f64> = Integrator::all(VerletStart::Taylor)
-        .into_iter()
-        .map(|i| bench(settings, i))
-        .collect();
-    assert_eq!(
-        sums,
-        [38657.44868442614, 38570.91175283652, 38615.39059017962]
-    );
+    for simd in [Simd::best(), Simd::Baseline] {
+        let settings = Settings {
+            bodies: 1000,
+            steps: 10_000,
+            damping: 0.5,
+            runs: 1,
+            threads: 1,
+            simd,
+        };
+        let sums: Vec<f64> = Integrator::all(VerletStart::Taylor)
+            .into_iter()
+            .chain([Integrator::VERLET.predicting(VelocityPrediction::TwoPoint)])
+            .map(|i| bench(settings, i))
+            .collect();
+        assert_eq!(
+            sums,
+            [
+                38657.44868442614,
+                38570.91175283652,
+                38615.3906007076,
+                38615.39059017962
+            ],
+            "{simd:?}"
+        );
+    }
 }
 
 #[test]

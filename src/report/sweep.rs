@@ -159,6 +159,14 @@ pub fn sweep(
     reports.pop().ok_or(SweepError::Cancelled)
 }
 
+/// The runs a sweep of one lesson under `methods` plans: a checked and a timed run per row, and
+/// the reference (the exact solution, or a run). Known before the sweep, so that its progress
+/// shows the work from the start; the halvings a verdict may still ask for are added as they
+/// come, and the rows a method does not reach (it overflowed first) count as done.
+pub fn planned_runs(methods: &[Integrator]) -> usize {
+    1 + 2 * methods.len() * SWEEP_ROWS as usize
+}
+
 /// The reports of several lessons (each with its changes), in their order. The checked runs, the
 /// reference runs and linear theory of all of them share every core; the timing runs come after
 /// them all, one at a time, with no other run of ruch beside them.
@@ -169,8 +177,7 @@ pub fn sweeps(
     timing: Timing,
     progress: &mut (dyn FnMut(Progress) -> bool + Send),
 ) -> Result<Vec<LessonReport>, SweepError> {
-    let per_lesson = 1 + 2 * methods.len() * SWEEP_ROWS as usize;
-    let tracker = Tracker::new(lessons.len() * per_lesson, progress)?;
+    let tracker = Tracker::new(lessons.len() * planned_runs(methods), progress)?;
     let checked = lessons
         .par_iter()
         .map(|&(lesson, changes)| {

@@ -38,6 +38,7 @@ impl ReportJob {
     ) -> Self {
         let (sender, messages) = channel();
         let cancelled = Arc::new(AtomicBool::new(false));
+        let total = report::planned_runs(&methods);
         let (lesson, stop, measured) = (lesson.clone(), Arc::clone(&cancelled), methods.clone());
         std::thread::spawn(move || {
             let timing = report::Timing::default();
@@ -51,7 +52,7 @@ impl ReportJob {
         Self {
             lesson: index,
             methods,
-            progress: Progress { done: 0, total: 0 },
+            progress: Progress { done: 0, total },
             result: None,
             series: Vec::new(),
             messages,
