@@ -191,9 +191,9 @@ pub struct ReportArgs {
         value_parser = method_choice()
     )]
     pub integrator: Vec<MethodChoice>,
-    /// Instead of the sweep: each method at the lesson's dt over 10²…10⁶ periods of its fastest
-    /// mode (default lessons: oscillator, elastic-pendulum), the energy and phase error against
-    /// t and the numerical frequency.
+    /// Instead of the sweep: each method at the lesson's dt from 10² up to `--periods` periods of
+    /// its fastest mode (default lessons: oscillator, elastic-pendulum), the energy and phase
+    /// error against t and the numerical frequency.
     #[arg(long, conflicts_with_all = ["compensated", "duration"])]
     pub long: bool,
     /// How many periods `--long` runs (at least 100).
