@@ -24,6 +24,12 @@ pub const VERDICT_TARGETS: [f64; 3] = [1e-3, 1e-6, 1e-9];
 /// halvings of dt while a run takes at most this many body-steps (steps × bodies).
 pub const VERDICT_BUDGET: u64 = 10_000_000;
 
+/// Whether a run of `steps` steps of `bodies` bodies fits [`VERDICT_BUDGET`]: the one rule by which
+/// the sweep halves dt on and the verdict says the budget stopped it.
+pub fn within_budget(steps: u64, bodies: usize) -> bool {
+    steps.saturating_mul(bodies as u64) <= VERDICT_BUDGET
+}
+
 /// One integrator at one dt.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Row {
@@ -220,7 +226,7 @@ fn verdict(duration: f64, bodies: usize, rows: &[Row], target: f64) -> String {
         let finest = units::number(own.iter().map(|r| r.dt).fold(f64::INFINITY, f64::min));
         let most_steps = own.iter().map(|r| r.steps).max().unwrap_or(0);
         // The sweep halves dt on while the next run fits the budget.
-        let budget = if most_steps.saturating_mul(2 * bodies as u64) > VERDICT_BUDGET {
+        let budget = if !within_budget(most_steps.saturating_mul(2), bodies) {
             format!(" (the budget: {} body-steps)", units::count(VERDICT_BUDGET))
         } else {
             String::new()

@@ -332,6 +332,14 @@ fn the_long_run_measures_what_theory_says() {
     let loss = 1.0 - (1.0 - y.powi(6) / 72.0 + y.powi(8) / 576.0).powi(steps);
     assert!((rk4.energy_error.unwrap() / loss - 1.0).abs() < 1e-6);
     assert!((rk4.energy_error.unwrap() / 0.00868 - 1.0).abs() < 1e-3);
+    // So RK4's loss passes Verlet's band (ω·dt)²/4 after 2,872 periods and Yoshida's after 8.8,
+    // as the README says.
+    let factor = 1.0 - y.powi(6) / 72.0 + y.powi(8) / 576.0;
+    let periods_to =
+        |band: f64| (1.0 - band).ln() / factor.ln() * dt * omega / std::f64::consts::TAU;
+    assert!((periods_to(y * y / 4.0) - 2872.0).abs() < 1.0);
+    assert!((periods_to(7.663932e-6) - 8.8).abs() < 0.05);
+    assert!(at("rk4", 1e3).energy_error.unwrap() < y * y / 4.0);
     // The symplectic methods' bands are reached within the first hundred periods and never left:
     // Yoshida 7.6639e-6 (Python), Verlet (ω·dt)²/4, Euler-Cromer 0.0526.
     for periods in [1e2, 1e3, 1e4] {

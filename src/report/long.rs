@@ -116,13 +116,12 @@ fn long_run_in<const D: usize>(
         .map(|periods| steps_for(periods * period, dt).map(|steps| steps.max(1)))
         .collect::<Result<Vec<u64>, _>>()
         .map_err(|e| LongError::Sweep(e.into()))?;
-    // The exact phase of a damped oscillator does not advance at ω_max: no phase there.
-    let phase = scene
-        .exact
-        .as_ref()
-        .filter(|_| !lesson.is_damped())
-        .and_then(|_| Phase::of(&scene, omega));
     let equilibrium = Equilibrium::of(&scene);
+    // The exact phase of a damped oscillator does not advance at ω_max: no phase there.
+    let phase = equilibrium
+        .as_ref()
+        .filter(|_| scene.exact.is_some() && !lesson.is_damped())
+        .and_then(|e| Phase::of(&scene, e, omega));
     let results: Vec<(Vec<LongSample>, Frequency)> = std::thread::scope(|threads| {
         let handles: Vec<_> = methods
             .iter()
@@ -184,9 +183,13 @@ struct Phase {
 }
 
 impl Phase {
-    fn of<const D: usize>(scene: &Scene<D>, omega: f64) -> Option<Self> {
+    fn of<const D: usize>(
+        scene: &Scene<D>,
+        equilibrium: &Equilibrium<D>,
+        omega: f64,
+    ) -> Option<Self> {
         let body = (0..scene.len()).find(|&b| !scene.bodies.is_fixed(b))?;
-        let rest = Equilibrium::of(scene)?.position[body][0];
+        let rest = equilibrium.position[body][0];
         Some(Self { body, rest, omega })
     }
 

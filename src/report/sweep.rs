@@ -13,8 +13,8 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::{
-    LessonReport, REFERENCE_REFINEMENT, Reference, Row, VERDICT_BUDGET, VERDICT_TARGETS, orders,
-    verdicts,
+    LessonReport, REFERENCE_REFINEMENT, Reference, Row, VERDICT_TARGETS, orders, verdicts,
+    within_budget,
 };
 use crate::core::{EnergySample, EnergyTrace, Integrator, Vector};
 use crate::lesson::{Lesson, SceneOverride};
@@ -23,7 +23,7 @@ use crate::scene::Scene;
 use crate::with_dimension;
 
 /// Rows of the sweep per integrator: dt, dt/2, … dt/128 (and finer ones for the verdicts, see
-/// [`VERDICT_BUDGET`]).
+/// [`VERDICT_BUDGET`](super::VERDICT_BUDGET)).
 pub const SWEEP_ROWS: u32 = 8;
 /// Timed runs per row, at least (after one warm-up).
 const MIN_TIMED_RUNS: u32 = 3;
@@ -313,7 +313,7 @@ fn check_lesson<const D: usize>(
                     .checked_shl(k)
                     .and_then(|halvings| base_steps.checked_mul(halvings))
                     .unwrap_or(u64::MAX);
-                if met || steps.saturating_mul(scene.len() as u64) > VERDICT_BUDGET {
+                if met || !within_budget(steps, scene.len()) {
                     return Ok(finer);
                 }
                 tracker.plan(2)?; // its checked run and its timed run
