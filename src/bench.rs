@@ -182,14 +182,7 @@ impl Segments {
     /// `steps` steps of every segment, in parallel, then the copies refreshed; the step at which
     /// the chain diverged, if it did.
     fn advance(&mut self, steps: u64) -> Option<u64> {
-        let step_all = |segment: &mut Segment| {
-            for _ in 0..steps {
-                segment.run.step();
-                if segment.run.all_diverged() {
-                    break;
-                }
-            }
-        };
+        let step_all = |segment: &mut Segment| segment.run.advance(steps);
         match self.parts.as_mut_slice() {
             [] => {}
             [one] => step_all(one),

@@ -9,7 +9,7 @@ use std::sync::OnceLock;
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::core::{Integrator, State, Vector, VelocityPrediction, Verlet};
+use crate::core::{Integrator, Simd, State, Vector, VelocityPrediction, Verlet};
 use crate::scene::Scene;
 
 /// The most degrees of freedom (movable bodies × dimension) a dense eigenproblem is built for:
@@ -149,9 +149,13 @@ impl<const D: usize> Equilibrium<D> {
         velocity: &[Vector<D>],
     ) -> DVector<f64> {
         let mut force = vec![Vector::<D>::zeros(); scene.len()];
-        scene
-            .forces
-            .accumulate::<false>(&scene.bodies, position, velocity, &mut force);
+        scene.forces.accumulate::<false>(
+            Simd::Baseline,
+            &scene.bodies,
+            position,
+            velocity,
+            &mut force,
+        );
         DVector::from_iterator(
             self.coordinates.len(),
             self.coordinates.iter().map(|&(b, k)| force[b][k]),
@@ -298,11 +302,21 @@ impl<const D: usize> Equilibrium<D> {
                     force,
                     ..
                 } = &mut state;
-                scene
-                    .forces
-                    .accumulate::<false>(&scene.bodies, position, velocity, force);
+                scene.forces.accumulate::<false>(
+                    Simd::Baseline,
+                    &scene.bodies,
+                    position,
+                    velocity,
+                    force,
+                );
             }
-            integrator.step::<D, false>(&scene.bodies, &scene.forces, &mut state, dt);
+            integrator.step::<D, false>(
+                Simd::Baseline,
+                &scene.bodies,
+                &scene.forces,
+                &mut state,
+                dt,
+            );
             DVector::from_iterator(
                 n,
                 carried

@@ -122,29 +122,43 @@ impl<const D: usize> Run<D> {
 
     /// Advances every running lane by one step.
     pub fn step(&mut self) {
-        let (scene, dt, bookkeeping) = (&self.scene, self.dt, self.bookkeeping);
+        self.advance(1);
+    }
+
+    /// Advances every running lane by `steps` steps, or to its divergence: the same as `steps`
+    /// calls of [`Run::step`] (the lanes never interact), but the instruction set, the method and
+    /// the scene's terms are dispatched once for all of them, which is most of a step's cost on a
+    /// scene of a few bodies.
+    pub fn advance(&mut self, steps: u64) {
+        let (scene, dt, bookkeeping, simd) = (&self.scene, self.dt, self.bookkeeping, self.simd);
         let lanes = &mut self.lanes;
         self.simd.run(
             #[inline(always)]
             || {
                 for lane in lanes.iter_mut().filter(|lane| lane.is_running()) {
-                    let finite = if bookkeeping {
-                        lane.integrator.step::<D, true>(
-                            &scene.bodies,
-                            &scene.forces,
-                            &mut lane.state,
-                            dt,
-                        )
-                    } else {
-                        lane.integrator.step::<D, false>(
-                            &scene.bodies,
-                            &scene.forces,
-                            &mut lane.state,
-                            dt,
-                        )
-                    };
-                    if !finite {
-                        lane.diverged_at = Some(lane.state.step);
+                    // A plain loop, so that the step is inlined into the instruction set's copy.
+                    for _ in 0..steps {
+                        let tame = if bookkeeping {
+                            lane.integrator.step::<D, true>(
+                                simd,
+                                &scene.bodies,
+                                &scene.forces,
+                                &mut lane.state,
+                                dt,
+                            )
+                        } else {
+                            lane.integrator.step::<D, false>(
+                                simd,
+                                &scene.bodies,
+                                &scene.forces,
+                                &mut lane.state,
+                                dt,
+                            )
+                        };
+                        if !tame {
+                            lane.diverged_at = Some(lane.state.step);
+                            break;
+                        }
                     }
                 }
             },
@@ -213,5 +227,33 @@ impl<const D: usize> Run<D> {
 
     pub fn all_diverged(&self) -> bool {
         self.lanes.iter().all(|lane| !lane.is_running())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::VerletStart;
+
+    /// A batch of steps is the same steps one by one, to the bit, with every lane stopped at the
+    /// same step: here Euler, Euler-Cromer and Verlet all diverge (ω·dt = 2.5), at different steps.
+    #[test]
+    fn a_batch_of_steps_is_the_steps_one_by_one() {
+        let lesson = crate::lesson::builtin("oscillator").unwrap();
+        let methods = Integrator::with_references(VerletStart::Taylor);
+        let new = || Run::new(lesson.scene::<1>(), &methods, 1.25);
+        let (mut one_by_one, mut batched) = (new(), new());
+        for _ in 0..1000 {
+            one_by_one.step();
+        }
+        batched.advance(1);
+        batched.advance(999);
+        assert!(one_by_one.lanes[..3].iter().all(|lane| !lane.is_running()));
+        for (a, b) in one_by_one.lanes.iter().zip(&batched.lanes) {
+            assert_eq!(a.diverged_at, b.diverged_at, "{}", a.integrator);
+            assert_eq!(a.state.step, b.state.step, "{}", a.integrator);
+            assert_eq!(a.state.position, b.state.position, "{}", a.integrator);
+            assert_eq!(a.state.velocity, b.state.velocity, "{}", a.integrator);
+        }
     }
 }

@@ -6,7 +6,7 @@ use crate::core::{Bodies, Exact, Forces, Vector};
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene<const D: usize> {
     pub names: Vec<String>,
-    pub bodies: Bodies,
+    pub bodies: Bodies<D>,
     pub position: Vec<Vector<D>>,
     pub velocity: Vec<Vector<D>>,
     pub forces: Forces<D>,

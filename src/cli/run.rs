@@ -54,29 +54,29 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         let mut exporter = Exporter::begin(out, args.format.into(), &header)?;
         let mut flushed = Instant::now();
         let mut interrupted = None;
-        // Steps to the next sampled row: a count down, not a division per step.
-        let mut until_row = 0;
-        for n in 0..=steps {
-            if until_row == 0 || n == steps {
-                until_row = args.every;
-                run.stop_overflowing();
-                exporter.write_step(&run)?;
-                // Sparse samples and slow runs reach the reader as they are written.
-                if args.every > 1 || flushed.elapsed() > FLUSH_AFTER {
-                    exporter.flush()?;
-                    flushed = Instant::now();
-                }
+        let mut n = 0;
+        'rows: loop {
+            run.stop_overflowing();
+            exporter.write_step(&run)?;
+            // Sparse samples and slow runs reach the reader as they are written.
+            if args.every > 1 || flushed.elapsed() > FLUSH_AFTER {
+                exporter.flush()?;
+                flushed = Instant::now();
             }
             if n == steps || run.all_diverged() {
                 break;
             }
-            // Between steps, so the output ends on a whole row and the document is closed.
-            if let Some(signal) = interrupt.received() {
-                interrupted = Some((signal, n));
-                break;
+            let row = steps.min(n.saturating_add(args.every));
+            while n < row {
+                // Between batches, so the output ends on a whole row and the document is closed.
+                if let Some(signal) = interrupt.received() {
+                    interrupted = Some((signal, n));
+                    break 'rows;
+                }
+                let batch = (row - n).min(BATCH);
+                run.advance(batch);
+                n += batch;
             }
-            run.step();
-            until_row -= 1;
         }
         exporter.finish(&run)?;
         let diverged = run
@@ -97,3 +97,7 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
 
 /// The longest a written row waits in the buffer when samples are dense.
 const FLUSH_AFTER: Duration = Duration::from_millis(100);
+
+/// The most steps taken between two looks for a signal: [`Run::advance`] dispatches once a batch,
+/// and a batch of the largest scene still ends within a fraction of a second.
+const BATCH: u64 = 1024;

@@ -18,7 +18,7 @@ pub struct EnergySample {
 
 impl EnergySample {
     pub fn of<const D: usize>(
-        bodies: &Bodies,
+        bodies: &Bodies<D>,
         forces: &Forces<D>,
         state: &State<D>,
         t: f64,

@@ -1,7 +1,10 @@
 //! The force terms a scene may declare. A scene holds only the terms it needs, so free fall runs
 //! no spring loop and a chain runs no pair search.
 
-use super::{Bodies, Vector};
+#[cfg(target_arch = "x86_64")]
+mod avx2;
+
+use super::{Bodies, Simd, Vector};
 
 /// How a spring pulls: stiffness k, rest length L, damping c.
 ///
@@ -85,27 +88,30 @@ impl Chain {
     }
 }
 
-/// Links computed together as one block. Each link's force is the scalar formula, applied lane by
-/// lane to arrays of the block's components, which the compiler turns into vector instructions
-/// (4 links per instruction with AVX2, 2 with SSE2; see [`Simd`](super::Simd)); the operations
-/// and their order per link are the scalar ones, so every force has the same bits either way.
+/// Links computed together as one block. Each link's force is the scalar formula, applied to
+/// several links per vector instruction (see [`lane_by_lane`] and, for plane chains on AVX2,
+/// [`avx2`]); the operations and their order per link are the scalar ones, so every force has
+/// the same bits on every path.
 const LANES: usize = 8;
+
+/// One block's links: the force of each on its body `a`, and the power each one's damper dissipates.
+type Block<const D: usize> = ([Vector<D>; LANES], [f64; LANES]);
 
 /// Adds the forces of the links of a chain (bodies `r[i]` and `r[i + 1]`) into `f`; returns the
 /// power their dampers dissipate.
 ///
 /// Body i feels link i minus link i − 1, so each force is read and written once. A block of
-/// [`LANES`] links is computed first (stretches and forces transposed to one array per
-/// component, on the stack), then added into its bodies; the links after the last whole block
-/// one by one. The power is summed in one running sum per lane, added up at the end: a single sum
-/// would chain every link's addition to the one before and stall the loop. Its rounding differs
-/// from the link-by-link sum, in the last bits only.
+/// [`LANES`] links is computed first by `block`, then added into its bodies; the links after the
+/// last whole block one by one by `force`. The power is summed in one running sum per lane, added
+/// up at the end: a single sum would chain every link's addition to the one before and stall the
+/// loop. Its rounding differs from the link-by-link sum, in the last bits only.
 #[inline(always)]
 fn links<const D: usize, const DISSIPATION: bool>(
     r: &[Vector<D>],
     v: &[Vector<D>],
     f: &mut [Vector<D>],
     force: impl Fn(Vector<D>, Vector<D>) -> (Vector<D>, f64),
+    block: impl Fn(&[Vector<D>; LANES + 1], &[Vector<D>; LANES + 1]) -> Block<D>,
 ) -> f64 {
     let (mut lane_power, mut previous) = ([0.0; LANES], Vector::zeros());
     let mut start = 0;
@@ -114,31 +120,15 @@ fn links<const D: usize, const DISSIPATION: bool>(
         v[start..].first_chunk::<{ LANES + 1 }>(),
         f[start..].first_chunk_mut::<LANES>(),
     ) {
-        let mut d = [[0.0; LANES]; D];
-        let mut dv = [[0.0; LANES]; D];
-        for j in 0..LANES {
-            for k in 0..D {
-                d[k][j] = r[j + 1][k] - r[j][k];
-                dv[k][j] = v[j + 1][k] - v[j][k];
-            }
-        }
-        let mut on_a = [[0.0; LANES]; D];
-        for j in 0..LANES {
-            let (link, dissipated) = force(
-                Vector::from_fn(|k, _| d[k][j]),
-                Vector::from_fn(|k, _| dv[k][j]),
-            );
-            for k in 0..D {
-                on_a[k][j] = link[k];
-            }
-            if DISSIPATION {
-                lane_power[j] += dissipated;
-            }
-        }
-        for (j, f) in f.iter_mut().enumerate() {
-            let link = Vector::from_fn(|k, _| on_a[k][j]);
+        let (on_a, dissipated) = block(r, v);
+        for (f, link) in f.iter_mut().zip(on_a) {
             *f += link - previous;
             previous = link;
+        }
+        if DISSIPATION {
+            for (sum, p) in lane_power.iter_mut().zip(dissipated) {
+                *sum += p;
+            }
         }
         start += LANES;
     }
@@ -157,6 +147,33 @@ fn links<const D: usize, const DISSIPATION: bool>(
         *last -= previous;
     }
     lane_power.iter().sum::<f64>() + power
+}
+
+/// A block of links by the scalar law `force`, applied lane by lane to arrays of the block's
+/// components (stretches transposed to one array per component, on the stack), which the
+/// compiler turns into vector instructions.
+#[inline(always)]
+fn lane_by_lane<const D: usize>(
+    r: &[Vector<D>; LANES + 1],
+    v: &[Vector<D>; LANES + 1],
+    force: impl Fn(Vector<D>, Vector<D>) -> (Vector<D>, f64),
+) -> Block<D> {
+    let mut d = [[0.0; LANES]; D];
+    let mut dv = [[0.0; LANES]; D];
+    for j in 0..LANES {
+        for k in 0..D {
+            d[k][j] = r[j + 1][k] - r[j][k];
+            dv[k][j] = v[j + 1][k] - v[j][k];
+        }
+    }
+    let mut block: Block<D> = ([Vector::zeros(); LANES], [0.0; LANES]);
+    for j in 0..LANES {
+        (block.0[j], block.1[j]) = force(
+            Vector::from_fn(|k, _| d[k][j]),
+            Vector::from_fn(|k, _| dv[k][j]),
+        );
+    }
+    block
 }
 
 /// Splits springs into chains (runs of at least two consecutive links of one law) and the rest.
@@ -306,11 +323,12 @@ impl<const D: usize> Forces<D> {
     /// the method alone, as a game would run it, without the bookkeeping that checks it.
     ///
     /// Always inlined, so that it is compiled for the instruction set of the step that calls it
-    /// (see [`Simd::run`](super::Simd::run)).
+    /// (see [`Simd::run`]); `simd` names that instruction set, for the loops written for one.
     #[inline(always)]
     pub fn accumulate<const DISSIPATION: bool>(
         &self,
-        bodies: &Bodies,
+        simd: Simd,
+        bodies: &Bodies<D>,
         position: &[Vector<D>],
         velocity: &[Vector<D>],
         force: &mut [Vector<D>],
@@ -360,11 +378,24 @@ impl<const D: usize> Forces<D> {
                     let (r, v) = (&position[bodies.clone()], &velocity[bodies.clone()]);
                     let f = &mut force[bodies];
                     let law = c.law; // a local, so the loop keeps k, L and c in registers
+                    let linear = |d, dv| law.linear_force(d, dv);
+                    let elastic = |d, dv| law.elastic_force(d, dv);
                     // The kind of spring is decided once per chain, not once per link.
-                    power += if law.rest_length == 0.0 {
-                        links::<D, DISSIPATION>(r, v, f, |d, dv| law.linear_force(d, dv))
-                    } else {
-                        links::<D, DISSIPATION>(r, v, f, |d, dv| law.elastic_force(d, dv))
+                    power += match simd {
+                        _ if law.rest_length == 0.0 => {
+                            links::<D, DISSIPATION>(r, v, f, linear, |r, v| {
+                                lane_by_lane(r, v, linear)
+                            })
+                        }
+                        #[cfg(target_arch = "x86_64")]
+                        Simd::Avx2(proof) if D == 2 => {
+                            links::<D, DISSIPATION>(r, v, f, elastic, |r, v| {
+                                avx2::elastic_block(proof, &law, r, v)
+                            })
+                        }
+                        _ => links::<D, DISSIPATION>(r, v, f, elastic, |r, v| {
+                            lane_by_lane(r, v, elastic)
+                        }),
                     };
                 }
             }
@@ -380,7 +411,7 @@ impl<const D: usize> Forces<D> {
 
     /// The potential energy: −Σ m·g·r over movable bodies plus Σ ½k(|d| − L)² over springs,
     /// and the tether's spring while the mouse holds a body.
-    pub fn potential(&self, bodies: &Bodies, position: &[Vector<D>]) -> f64 {
+    pub fn potential(&self, bodies: &Bodies<D>, position: &[Vector<D>]) -> f64 {
         let tether = self.tether.as_ref().map_or(0.0, |t| t.potential(position));
         let terms: f64 = self
             .terms
@@ -454,8 +485,13 @@ mod tests {
         let forces = Forces::<1>::new([ForceTerm::Drag(0.5)]);
         let bodies = Bodies::new([Some(2.0)]);
         let mut f = [Vector::zeros()];
-        let power =
-            forces.accumulate::<true>(&bodies, &[Vector::zeros()], &[Vector1::new(4.0)], &mut f);
+        let power = forces.accumulate::<true>(
+            Simd::Baseline,
+            &bodies,
+            &[Vector::zeros()],
+            &[Vector1::new(4.0)],
+            &mut f,
+        );
         assert_eq!((f[0].x, power), (-2.0, 8.0));
     }
 
@@ -481,6 +517,39 @@ mod tests {
 #[cfg(test)]
 mod chain_tests {
     use super::*;
+    use nalgebra::Vector2;
+
+    /// The AVX2 block gives the lane-by-lane block's bits, also where the law has to be careful:
+    /// coincident bodies (no direction), a NaN and an infinity.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx2_block_gives_the_bits_of_the_scalar_law() {
+        let Some(Simd::Avx2(proof)) = Simd::avx2() else {
+            eprintln!("this CPU has no AVX2: only the baseline path runs here");
+            return;
+        };
+        let law = LAW;
+        let mut r: [Vector<2>; LANES + 1] = std::array::from_fn(|i| match i {
+            6 => Vector2::new(f64::NAN, 1.0),
+            8 => Vector2::new(f64::INFINITY, 0.0),
+            _ => Vector2::new(0.7 * i as f64, 0.3 * (i * i) as f64 - 1.0),
+        });
+        r[3] = r[2]; // link 2 has no direction
+        let v: [Vector<2>; LANES + 1] =
+            std::array::from_fn(|i| Vector2::new(0.1 * i as f64 - 0.3, 0.05 * (i % 3) as f64));
+        // Bits, but any NaN as any other: which of two NaN operands an instruction passes on is
+        // not the law's business.
+        let bits = |x: f64| (!x.is_nan()).then_some(x.to_bits());
+        let bits = |(forces, power): Block<2>| {
+            let forces: Vec<[Option<u64>; 2]> =
+                forces.iter().map(|f| [bits(f.x), bits(f.y)]).collect();
+            (forces, power.map(bits))
+        };
+        assert_eq!(
+            bits(avx2::elastic_block(proof, &law, &r, &v)),
+            bits(lane_by_lane(&r, &v, |d, dv| law.elastic_force(d, dv)))
+        );
+    }
 
     const LAW: SpringLaw = SpringLaw {
         stiffness: 2.0,
@@ -538,8 +607,8 @@ mod chain_tests {
             .map(|i| Vector::<2>::new(0.2 * i as f64, -0.1))
             .collect();
         let (mut f1, mut f2) = (vec![Vector::zeros(); 6], vec![Vector::zeros(); 6]);
-        let p1 = chained.accumulate::<true>(&bodies, &r, &v, &mut f1);
-        let p2 = listed.accumulate::<true>(&bodies, &r, &v, &mut f2);
+        let p1 = chained.accumulate::<true>(Simd::Baseline, &bodies, &r, &v, &mut f1);
+        let p2 = listed.accumulate::<true>(Simd::Baseline, &bodies, &r, &v, &mut f2);
         assert_eq!((f1, p1), (f2, p2));
         assert_eq!(
             chained.potential(&bodies, &r),

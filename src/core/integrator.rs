@@ -11,7 +11,7 @@ use std::fmt;
 
 pub(crate) use runge_kutta::Stages;
 
-use super::{Bodies, Forces, State, Vector};
+use super::{Bodies, Forces, Simd, State, Vector};
 
 /// A method for m·r̈ = F(r, ṙ): an integrator with its options, one value per pane, lane and
 /// report row, with one contract name and one colour. Write a = F/m for the acceleration at step n.
@@ -241,17 +241,23 @@ impl Integrator {
     /// stages.
     pub fn start<const D: usize>(
         self,
-        bodies: &Bodies,
+        bodies: &Bodies<D>,
         forces: &Forces<D>,
         position: Vec<Vector<D>>,
         velocity: Vec<Vector<D>>,
         dt: f64,
     ) -> State<D> {
         let mut state = State::new(position, velocity);
-        state.dissipated_power =
-            forces.accumulate::<true>(bodies, &state.position, &state.velocity, &mut state.force);
+        // One evaluation: not worth a vector path, and every path gives the same bits.
+        state.dissipated_power = forces.accumulate::<true>(
+            Simd::Baseline,
+            bodies,
+            &state.position,
+            &state.velocity,
+            &mut state.force,
+        );
         match self {
-            Self::RungeKutta4 => state.stages = vec![Stages::default(); state.position.len()],
+            Self::RungeKutta4 => state.stages = Stages::new(state.position.len()),
             Self::Yoshida4 => state.half_step_velocity = state.velocity.clone(),
             _ => {}
         }
@@ -288,13 +294,18 @@ impl Integrator {
     /// Verlet's reported velocity v_n = u_{n−1/2} + a_n·dt/2 follows its new acceleration.
     pub fn refresh<const D: usize>(
         self,
-        bodies: &Bodies,
+        bodies: &Bodies<D>,
         forces: &Forces<D>,
         state: &mut State<D>,
         dt: f64,
     ) {
-        state.dissipated_power =
-            forces.accumulate::<true>(bodies, &state.position, &state.velocity, &mut state.force);
+        state.dissipated_power = forces.accumulate::<true>(
+            Simd::Baseline,
+            bodies,
+            &state.position,
+            &state.velocity,
+            &mut state.force,
+        );
         if let Self::Verlet(_) = self {
             for (((v, u), f), w) in state
                 .velocity
@@ -315,7 +326,8 @@ impl Integrator {
     #[inline(always)]
     pub fn step<const D: usize, const DISSIPATION: bool>(
         self,
-        bodies: &Bodies,
+        simd: Simd,
+        bodies: &Bodies<D>,
         forces: &Forces<D>,
         state: &mut State<D>,
         dt: f64,
@@ -329,30 +341,31 @@ impl Integrator {
             carry,
             ..
         } = state;
-        let w = &bodies.inverse_mass;
+        let w = &bodies.inverse_mass_per_axis;
         // Checked in the same loops, as an AND that vectorises, instead of in a pass of its own.
         let mut finite = true;
         match self {
             Self::RungeKutta4 => {
-                let (tame, work) = runge_kutta::step::<D, DISSIPATION>(bodies, forces, state, dt);
+                let (tame, work) =
+                    runge_kutta::step::<D, DISSIPATION>(simd, bodies, forces, state, dt);
                 return finish::<D, DISSIPATION>(state, tame, work);
             }
             Self::Yoshida4 => {
-                let (tame, work) = yoshida::step::<D, DISSIPATION>(bodies, forces, state, dt);
+                let (tame, work) = yoshida::step::<D, DISSIPATION>(simd, bodies, forces, state, dt);
                 return finish::<D, DISSIPATION>(state, tame, work);
             }
             Self::Euler => {
-                for (r, v, f, w) in zipped(r, v, f, w) {
+                for (r, v, f, w) in coordinates(r, v, f, w) {
                     *r += *v * dt;
                     *v += f * (w * dt);
-                    finite &= is_tame(r) & is_tame(v);
+                    finite &= is_tame(*r) & is_tame(*v);
                 }
             }
             Self::EulerCromer => {
-                for (r, v, f, w) in zipped(r, v, f, w) {
+                for (r, v, f, w) in coordinates(r, v, f, w) {
                     *v += f * (w * dt);
                     *r += *v * dt;
-                    finite &= is_tame(r) & is_tame(v);
+                    finite &= is_tame(*r) & is_tame(*v);
                 }
             }
             Self::Verlet(Verlet {
@@ -360,15 +373,15 @@ impl Integrator {
                 prediction: VelocityPrediction::TwoPoint,
                 ..
             }) => {
-                for (((r, v, f, w), u), p) in zipped(r, v, f, w)
-                    .zip(u.iter_mut())
-                    .zip(previous_force.iter_mut())
+                for (((r, v, f, w), u), p) in coordinates(r, v, f, w)
+                    .zip(flat_mut(u))
+                    .zip(flat_mut(previous_force))
                 {
                     let a = f * w;
                     *u += a * dt;
                     *r += *u * dt;
                     *v = *u + (a + *p * w) * (dt / 4.0); // v̂_{n+1}, the prediction the forces see
-                    *p = *f;
+                    *p = f;
                 }
             }
             Self::Verlet(Verlet {
@@ -376,7 +389,7 @@ impl Integrator {
                 prediction: VelocityPrediction::OnePoint,
                 ..
             }) => {
-                for ((r, v, f, w), u) in zipped(r, v, f, w).zip(u.iter_mut()) {
+                for ((r, v, f, w), u) in coordinates(r, v, f, w).zip(flat_mut(u)) {
                     let a = f * w;
                     *u += a * dt;
                     *r += *u * dt;
@@ -392,7 +405,7 @@ impl Integrator {
                 for (((r, v, f, w), u), (cu, cr)) in
                     zipped(r, v, f, w).zip(u.iter_mut()).zip(carry.iter_mut())
                 {
-                    let a = f * w;
+                    let a = f.component_mul(w);
                     compensated_add(u, a * dt, cu);
                     compensated_add(r, *u * dt, cr);
                     *v = *u + a * (dt / 2.0);
@@ -403,23 +416,17 @@ impl Integrator {
                         .zip(previous_force.iter_mut())
                         .zip(f.iter().zip(w))
                     {
-                        *v += (*p - f) * (w * dt / 4.0);
+                        *v += (*p - f).component_mul(&(w * dt / 4.0));
                         *p = *f;
                     }
                 }
             }
         }
-        let power = forces.accumulate::<DISSIPATION>(bodies, r, v, f);
+        let power = forces.accumulate::<DISSIPATION>(simd, bodies, r, v, f);
         if let Self::Verlet(_) = self {
-            for ((((v, u), f), w), r) in v
-                .iter_mut()
-                .zip(u.iter())
-                .zip(f.iter())
-                .zip(w)
-                .zip(r.iter())
-            {
+            for ((r, v, f, w), u) in coordinates(r, v, f, w).zip(flat(u)) {
                 *v = u + f * (w * dt / 2.0); // v_{n+1} = u_{n+1/2} + a_{n+1}·dt/2
-                finite &= is_tame(r) & is_tame(v);
+                finite &= is_tame(*r) & is_tame(*v);
             }
         }
         // The trapezoidal rule on the dissipated power, second order like the methods themselves.
@@ -451,12 +458,51 @@ fn zipped<'a, const D: usize>(
     r: &'a mut [Vector<D>],
     v: &'a mut [Vector<D>],
     f: &'a [Vector<D>],
-    w: &'a [f64],
-) -> impl Iterator<Item = (&'a mut Vector<D>, &'a mut Vector<D>, &'a Vector<D>, f64)> {
+    w: &'a [Vector<D>],
+) -> impl Iterator<
+    Item = (
+        &'a mut Vector<D>,
+        &'a mut Vector<D>,
+        &'a Vector<D>,
+        &'a Vector<D>,
+    ),
+> {
     r.iter_mut()
         .zip(v.iter_mut())
         .zip(f.iter().zip(w))
-        .map(|((r, v), (f, w))| (r, v, f, *w))
+        .map(|((r, v), (f, w))| (r, v, f, w))
+}
+
+/// Each coordinate of every body's position, velocity, force and inverse mass: the update of
+/// every method treats the axes alike, so its loops run over flat arrays of numbers, which the
+/// compiler vectorises without regrouping a body's components.
+pub(super) fn coordinates<'a, const D: usize>(
+    r: &'a mut [Vector<D>],
+    v: &'a mut [Vector<D>],
+    f: &'a [Vector<D>],
+    w: &'a [Vector<D>],
+) -> impl Iterator<Item = (&'a mut f64, &'a mut f64, f64, f64)> {
+    flat_mut(r)
+        .zip(flat_mut(v))
+        .zip(flat(f).zip(flat(w)))
+        .map(|((r, v), (f, w))| (r, v, f, w))
+}
+
+/// The coordinates of `x`, one number after another.
+pub(super) fn flat<const D: usize>(x: &[Vector<D>]) -> impl Iterator<Item = f64> + '_ {
+    bytemuck::cast_slice::<Vector<D>, f64>(x).iter().copied()
+}
+
+/// The coordinates of `x`, to be written.
+pub(super) fn flat_mut<const D: usize>(x: &mut [Vector<D>]) -> impl Iterator<Item = &mut f64> {
+    bytemuck::cast_slice_mut::<Vector<D>, f64>(x).iter_mut()
+}
+
+/// Whether a coordinate is a number of magnitude below [`DIVERGED_BEYOND`] (NaN fails the
+/// comparison).
+#[inline]
+pub(super) fn is_tame(x: f64) -> bool {
+    x.abs() < DIVERGED_BEYOND
 }
 
 /// x += dx by Kahan's compensated summation: `carry` holds what earlier sums rounded away.
@@ -471,14 +517,6 @@ fn compensated_add<const D: usize>(x: &mut Vector<D>, dx: Vector<D>, carry: &mut
 /// The largest position or velocity component a state may have: beyond it the energy, a sum of
 /// squares, would overflow, and the run has diverged in all but name.
 pub const DIVERGED_BEYOND: f64 = 1e150;
-
-/// Whether every component is a number of magnitude below [`DIVERGED_BEYOND`] (NaN fails the
-/// comparison). No early exit, so the loops around it vectorise.
-#[inline]
-fn is_tame<const D: usize>(x: &Vector<D>) -> bool {
-    x.iter()
-        .fold(true, |ok, c| ok & (c.abs() < DIVERGED_BEYOND))
-}
 
 impl fmt::Display for Integrator {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

@@ -9,7 +9,7 @@ use super::{Bodies, Spring, Vector};
 /// `None` when no spring holds a movable body. The Rayleigh quotient converges from below, to
 /// about 1e-4 relative for a chain of twenty beads.
 pub fn highest_frequency<const D: usize>(
-    bodies: &Bodies,
+    bodies: &Bodies<D>,
     springs: &[Spring],
     position: &[Vector<D>],
 ) -> Option<f64> {

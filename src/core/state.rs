@@ -9,19 +9,27 @@ use super::integrator::Stages;
 ///
 /// A fixed body has inverse mass 0, so no force ever moves it: fixity costs no branch in the loop.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Bodies {
+pub struct Bodies<const D: usize> {
     pub mass: Vec<f64>,
     pub inverse_mass: Vec<f64>,
+    /// The inverse masses again, once per axis: the step loops multiply them into arrays of
+    /// coordinates number by number, with no shuffle to spread a body's one number over its
+    /// components.
+    pub(crate) inverse_mass_per_axis: Vec<Vector<D>>,
 }
 
-impl Bodies {
+impl<const D: usize> Bodies<D> {
     /// `mass[i]` for movable bodies; `None` marks a fixed one.
     pub fn new(mass: impl IntoIterator<Item = Option<f64>>) -> Self {
-        let (mass, inverse_mass) = mass
+        let (mass, inverse_mass): (Vec<f64>, Vec<f64>) = mass
             .into_iter()
             .map(|m| m.map_or((0.0, 0.0), |m| (m, 1.0 / m)))
             .unzip();
-        Self { mass, inverse_mass }
+        Self {
+            inverse_mass_per_axis: inverse_mass.iter().map(|&w| Vector::repeat(w)).collect(),
+            mass,
+            inverse_mass,
+        }
     }
 
     pub fn len(&self) -> usize {
@@ -48,7 +56,7 @@ pub struct State<const D: usize> {
     /// empty for the other integrators.
     pub(crate) half_step_velocity: Vec<Vector<D>>,
     /// RK4's start of the step and sums of slopes, per body; empty for the other integrators.
-    pub(crate) stages: Vec<Stages<D>>,
+    pub(crate) stages: Stages<D>,
     /// Kahan's compensation terms of Verlet's two sums (u and r), when it runs compensated
     /// (see [`Verlet::compensated`](super::integrator::Verlet)); empty otherwise.
     pub(crate) carry: Vec<(Vector<D>, Vector<D>)>,
@@ -74,7 +82,7 @@ impl<const D: usize> State<D> {
             position,
             velocity,
             half_step_velocity: Vec::new(),
-            stages: Vec::new(),
+            stages: Stages::default(),
             carry: Vec::new(),
             force,
             previous_force: Vec::new(),

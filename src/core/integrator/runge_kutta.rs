@@ -5,28 +5,30 @@
 //! previous step ended with). Velocity-dependent forces need nothing special: each stage has its
 //! own r and v, so the method stays fourth order with damping.
 
-use super::{is_tame, zipped};
-use crate::core::{Bodies, Forces, State, Vector};
+use super::{coordinates, flat, flat_mut, is_tame};
+use crate::core::{Bodies, Forces, Simd, State, Vector};
 
-/// What one body carries through the stages of a step: y_n, and the weighted sum of the
-/// slopes so far.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// What the bodies carry through the stages of a step: y_n, and the weighted sums of the slopes
+/// so far; an array of each, so that the stages' loops run over flat coordinates like the state's.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Stages<const D: usize> {
-    start_position: Vector<D>,
-    start_velocity: Vector<D>,
+    start_position: Vec<Vector<D>>,
+    start_velocity: Vec<Vector<D>>,
     /// k1 + 2k2 + 2k3 (position part: velocities).
-    position_slopes: Vector<D>,
+    position_slopes: Vec<Vector<D>>,
     /// The same for the velocity (accelerations).
-    velocity_slopes: Vector<D>,
+    velocity_slopes: Vec<Vector<D>>,
 }
 
-impl<const D: usize> Default for Stages<D> {
-    fn default() -> Self {
+impl<const D: usize> Stages<D> {
+    /// Room for `bodies` bodies, written afresh at the start of every step.
+    pub fn new(bodies: usize) -> Self {
+        let room = || vec![Vector::zeros(); bodies];
         Self {
-            start_position: Vector::zeros(),
-            start_velocity: Vector::zeros(),
-            position_slopes: Vector::zeros(),
-            velocity_slopes: Vector::zeros(),
+            start_position: room(),
+            start_velocity: room(),
+            position_slopes: room(),
+            velocity_slopes: room(),
         }
     }
 }
@@ -36,7 +38,8 @@ impl<const D: usize> Default for Stages<D> {
 /// the method's own weights h/6·(P1 + 2P2 + 2P3 + P4) (0 without `DISSIPATION`).
 #[inline(always)] // compiled into each instruction set's copy of the step (see `Simd`)
 pub(super) fn step<const D: usize, const DISSIPATION: bool>(
-    bodies: &Bodies,
+    simd: Simd,
+    bodies: &Bodies<D>,
     forces: &Forces<D>,
     state: &mut State<D>,
     dt: f64,
@@ -48,42 +51,50 @@ pub(super) fn step<const D: usize, const DISSIPATION: bool>(
         stages,
         ..
     } = state;
-    let w = &bodies.inverse_mass;
+    let Stages {
+        start_position,
+        start_velocity,
+        position_slopes,
+        velocity_slopes,
+    } = stages;
+    let w = &bodies.inverse_mass_per_axis;
     let half = dt / 2.0;
     // Stage 1: k1 = (v_n, a_n); the state moves to y_n + h/2·k1.
-    for ((r, v, f, w), s) in zipped(r, v, f, w).zip(stages.iter_mut()) {
+    let starts = flat_mut(start_position).zip(flat_mut(start_velocity));
+    let slopes = flat_mut(position_slopes).zip(flat_mut(velocity_slopes));
+    for ((r, v, f, w), ((r0, v0), (pr, pv))) in coordinates(r, v, f, w).zip(starts.zip(slopes)) {
         let a = f * w;
-        *s = Stages {
-            start_position: *r,
-            start_velocity: *v,
-            position_slopes: *v,
-            velocity_slopes: a,
-        };
+        (*r0, *v0, *pr, *pv) = (*r, *v, *v, a);
         *r += *v * half;
         *v += a * half;
     }
     let mut power = [state.dissipated_power, 0.0, 0.0, 0.0];
     // Stages 2 and 3: k = f(y), summed twice; the state moves to y_n + c·k with c = h/2, then h.
     for (stage, reach) in [(1, half), (2, dt)] {
-        power[stage] = forces.accumulate::<DISSIPATION>(bodies, r, v, f);
-        for ((r, v, f, w), s) in zipped(r, v, f, w).zip(stages.iter_mut()) {
+        power[stage] = forces.accumulate::<DISSIPATION>(simd, bodies, r, v, f);
+        let starts = flat(start_position).zip(flat(start_velocity));
+        let slopes = flat_mut(position_slopes).zip(flat_mut(velocity_slopes));
+        for ((r, v, f, w), ((r0, v0), (pr, pv))) in coordinates(r, v, f, w).zip(starts.zip(slopes))
+        {
             let a = f * w;
-            s.position_slopes += *v * 2.0;
-            s.velocity_slopes += a * 2.0;
-            *r = s.start_position + *v * reach;
-            *v = s.start_velocity + a * reach;
+            *pr += *v * 2.0;
+            *pv += a * 2.0;
+            *r = r0 + *v * reach;
+            *v = v0 + a * reach;
         }
     }
-    power[3] = forces.accumulate::<DISSIPATION>(bodies, r, v, f);
+    power[3] = forces.accumulate::<DISSIPATION>(simd, bodies, r, v, f);
     // y_{n+1} = y_n + h/6·(k1 + 2k2 + 2k3 + k4).
     let mut tame = true;
-    for ((r, v, f, w), s) in zipped(r, v, f, w).zip(stages.iter()) {
+    let starts = flat(start_position).zip(flat(start_velocity));
+    let slopes = flat(position_slopes).zip(flat(velocity_slopes));
+    for ((r, v, f, w), ((r0, v0), (pr, pv))) in coordinates(r, v, f, w).zip(starts.zip(slopes)) {
         let a = f * w;
-        *r = s.start_position + (s.position_slopes + *v) * (dt / 6.0);
-        *v = s.start_velocity + (s.velocity_slopes + a) * (dt / 6.0);
-        tame &= is_tame(r) & is_tame(v);
+        *r = r0 + (pr + *v) * (dt / 6.0);
+        *v = v0 + (pv + a) * (dt / 6.0);
+        tame &= is_tame(*r) & is_tame(*v);
     }
-    let end = forces.accumulate::<DISSIPATION>(bodies, r, v, f);
+    let end = forces.accumulate::<DISSIPATION>(simd, bodies, r, v, f);
     let work = (power[0] + 2.0 * (power[1] + power[2]) + power[3]) * (dt / 6.0);
     if DISSIPATION {
         state.dissipated_power = end;

@@ -5,8 +5,8 @@
 //! step. Velocity-dependent forces see the prediction v̂ = u + a·h/2, which breaks the substep's
 //! time symmetry that the composition needs: with damping the method is second order.
 
-use super::{is_tame, zipped};
-use crate::core::{Bodies, Forces, State};
+use super::{coordinates, flat, flat_mut, is_tame};
+use crate::core::{Bodies, Forces, Simd, State};
 
 /// w1 = 1/(2 − 2^{1/3}), correctly rounded (a `const` cannot take a cube root).
 const OUTER: f64 = 1.351_207_191_959_657_8;
@@ -18,7 +18,8 @@ const INNER: f64 = 1.0 - 2.0 * OUTER;
 /// trapezoidal rule on each substep (0 without `DISSIPATION`).
 #[inline(always)] // compiled into each instruction set's copy of the step (see `Simd`)
 pub(super) fn step<const D: usize, const DISSIPATION: bool>(
-    bodies: &Bodies,
+    simd: Simd,
+    bodies: &Bodies<D>,
     forces: &Forces<D>,
     state: &mut State<D>,
     dt: f64,
@@ -30,20 +31,20 @@ pub(super) fn step<const D: usize, const DISSIPATION: bool>(
         force: f,
         ..
     } = state;
-    let w = &bodies.inverse_mass;
+    let w = &bodies.inverse_mass_per_axis;
     let (mut work, mut power) = (0.0, state.dissipated_power);
     let mut tame = true;
     for h in [OUTER * dt, INNER * dt, OUTER * dt] {
-        for ((r, v, f, w), u) in zipped(r, v, f, w).zip(u.iter_mut()) {
+        for ((r, v, f, w), u) in coordinates(r, v, f, w).zip(flat_mut(u)) {
             let a = f * w;
             *u = *v + a * (h / 2.0);
             *r += *u * h;
             *v = *u + a * (h / 2.0); // v̂, the velocity the forces see
         }
-        let end = forces.accumulate::<DISSIPATION>(bodies, r, v, f);
-        for ((r, v, f, w), u) in zipped(r, v, f, w).zip(u.iter()) {
+        let end = forces.accumulate::<DISSIPATION>(simd, bodies, r, v, f);
+        for ((r, v, f, w), u) in coordinates(r, v, f, w).zip(flat(u)) {
             *v = u + f * (w * h / 2.0);
-            tame &= is_tame(r) & is_tame(v);
+            tame &= is_tame(*r) & is_tame(*v);
         }
         work += (power + end) * (h / 2.0);
         power = end;
