@@ -59,6 +59,9 @@ pub struct Settings {
     /// Threads the chain is cut over (see [`Segments`]).
     pub threads: usize,
     pub simd: Simd,
+    /// Whether the dampers' work is summed, as the app and `ruch run` step (see
+    /// [`Run::without_bookkeeping`]).
+    pub bookkeeping: bool,
 }
 
 impl Settings {
@@ -167,10 +170,13 @@ impl Segments {
                 let owned = n * t / threads..n * (t + 1) / threads;
                 let range = owned.start.saturating_sub(GHOSTS)..(owned.end + GHOSTS).min(n);
                 let scene = chain_part(n, range.clone(), settings.damping);
+                let run = Run::new(scene, &[integrator], DT).on(settings.simd);
                 Segment {
-                    run: Run::new(scene, &[integrator], DT)
-                        .without_bookkeeping()
-                        .on(settings.simd),
+                    run: if settings.bookkeeping {
+                        run
+                    } else {
+                        run.without_bookkeeping()
+                    },
                     first: range.start,
                     owned,
                 }

@@ -247,6 +247,9 @@ pub struct BenchArgs {
     /// Vector instructions: the widest this CPU has, or the baseline ones (SSE2 on x86-64), for comparison.
     #[arg(long, value_enum, default_value_t = SimdArg::Auto)]
     pub simd: SimdArg,
+    /// Sum the work of the dampers as the app and `ruch run` step, instead of timing the method alone.
+    #[arg(long)]
+    pub bookkeeping: bool,
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]
     pub format: TableFormat,

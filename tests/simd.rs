@@ -97,10 +97,12 @@ fn bench(settings: Settings, integrator: Integrator) -> f64 {
 
 /// The checksums of `ruch bench` (N = 1000, 10⁴ steps) as the step loop gave them before it was
 /// vectorised: the physics has not changed by a bit. Verlet was then run with the two-point
-/// prediction; its default, the one-point one, gives 38615.3906007076 on every path.
+/// prediction; its default, the one-point one, gives 38615.3906007076 on every path. Summing the
+/// dampers' work (`--bookkeeping`) changes no position.
 #[test]
 fn the_bench_checksums_are_those_of_the_scalar_loop() {
-    for simd in [Simd::best(), Simd::Baseline] {
+    let paths = [Simd::best(), Simd::Baseline].map(|simd| [(simd, false), (simd, true)]);
+    for (simd, bookkeeping) in paths.into_iter().flatten() {
         let settings = Settings {
             bodies: 1000,
             steps: 10_000,
@@ -108,6 +110,7 @@ fn the_bench_checksums_are_those_of_the_scalar_loop() {
             runs: 1,
             threads: 1,
             simd,
+            bookkeeping,
         };
         let sums: Vec<f64> = Integrator::all(VerletStart::Taylor)
             .into_iter()
@@ -122,7 +125,7 @@ fn the_bench_checksums_are_those_of_the_scalar_loop() {
                 38615.3906007076,
                 38615.39059017962
             ],
-            "{simd:?}"
+            "{simd:?}, bookkeeping {bookkeeping}"
         );
     }
 }
@@ -137,6 +140,7 @@ fn threads_and_instruction_sets_give_the_checksum_of_one_thread() {
         runs: 1,
         threads: 1,
         simd: Simd::Baseline,
+        bookkeeping: false,
     };
     for integrator in methods() {
         let expected = bench(one, integrator);

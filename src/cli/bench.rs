@@ -17,6 +17,7 @@ struct Report {
     runs: u32,
     threads: usize,
     simd: &'static str,
+    bookkeeping: bool,
     results: Vec<Timing>,
     diverged: Vec<Divergence>,
 }
@@ -48,6 +49,7 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
             SimdArg::Auto => Simd::best(),
             SimdArg::Baseline => Simd::Baseline,
         },
+        bookkeeping: args.bookkeeping,
     };
     let integrators = MethodChoice::integrators(&args.integrator, VerletStart::Taylor);
     // A progress bar only for a person watching; pipes and CI get silence.
@@ -96,6 +98,7 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
                 runs: args.runs,
                 threads: settings.segments(),
                 simd: settings.simd.name(),
+                bookkeeping: settings.bookkeeping,
                 results,
                 diverged,
             };
@@ -117,10 +120,15 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
             let threads = settings.segments();
             writeln!(
                 out,
-                "{} on {threads} thread{}, {} instructions",
+                "{} on {threads} thread{}, {} instructions{}",
                 runs(args.runs),
                 if threads == 1 { "" } else { "s" },
-                settings.simd.name()
+                settings.simd.name(),
+                if settings.bookkeeping {
+                    ", the dampers' work summed"
+                } else {
+                    ""
+                }
             )?;
             writeln!(
                 out,
