@@ -248,14 +248,7 @@ impl Integrator {
         dt: f64,
     ) -> State<D> {
         let mut state = State::new(position, velocity);
-        // One evaluation: not worth a vector path, and every path gives the same bits.
-        state.dissipated_power = forces.accumulate::<true>(
-            Simd::Baseline,
-            bodies,
-            &state.position,
-            &state.velocity,
-            &mut state.force,
-        );
+        evaluate_forces(bodies, forces, &mut state);
         match self {
             Self::RungeKutta4 => state.stages = Stages::new(state.position.len()),
             Self::Yoshida4 => state.half_step_velocity = state.velocity.clone(),
@@ -299,13 +292,7 @@ impl Integrator {
         state: &mut State<D>,
         dt: f64,
     ) {
-        state.dissipated_power = forces.accumulate::<true>(
-            Simd::Baseline,
-            bodies,
-            &state.position,
-            &state.velocity,
-            &mut state.force,
-        );
+        evaluate_forces(bodies, forces, state);
         if let Self::Verlet(_) = self {
             for (((v, u), f), w) in state
                 .velocity
@@ -436,6 +423,18 @@ impl Integrator {
         }
         finish::<D, DISSIPATION>(state, finite, work)
     }
+}
+
+/// F(r_n, v_n) into the state's forces, and the dissipated power at step n, outside the step loop:
+/// one evaluation is not worth the vector path, and every path gives the same bits.
+fn evaluate_forces<const D: usize>(bodies: &Bodies<D>, forces: &Forces<D>, state: &mut State<D>) {
+    state.dissipated_power = forces.accumulate::<true>(
+        Simd::Baseline,
+        bodies,
+        &state.position,
+        &state.velocity,
+        &mut state.force,
+    );
 }
 
 /// Ends a step: the dissipated work over it is booked and the step counted; returns `tame`.
