@@ -25,9 +25,11 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
             out,
             "{} s simulated; position error at the end against {}; energy error = max |E − E₀|/|E₀| of \
              total + dissipated; time = minimum and median of the timed runs (after one warm-up, at least \
-             three, at least 0.02 s in all, one run at a time) without energy bookkeeping.\n",
+             {} runs and {} s in all, one run at a time, alone on a core) without energy bookkeeping.\n",
             number(report.duration),
-            report.reference
+            report.reference,
+            crate::report::sweep::MIN_TIMED_RUNS,
+            number(crate::report::Timing::default().min_seconds),
         )?;
         writeln!(
             out,

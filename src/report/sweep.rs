@@ -1,13 +1,15 @@
 //! Measuring: each integrator over a halving sweep of dt, once with the energy checked at every
-//! step, then timed alone.
+//! step, then timed alone on a core.
 //!
 //! The checked runs, the reference runs and linear theory do not depend on each other: they share
-//! every core (rayon), across lessons, methods and dts. The timing runs come after all of them,
-//! one at a time on one thread, so that no run is timed while another run of ruch competes with
-//! it for the caches, the memory bus or (on a machine with SMT) the same core.
+//! every core (rayon), across lessons, methods and dts. A lesson's timing runs can start as soon
+//! as its checked runs have decided its rows (the reference may still be running): one timing run
+//! at a time, on whichever core is free, with at most one other run of ruch beside it on the
+//! other core (rayon's pool has one thread per core) and none after the last check.
 
+use std::collections::VecDeque;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Mutex, PoisonError};
+use std::sync::{Mutex, PoisonError, TryLockError};
 use std::time::Instant;
 
 use rayon::prelude::*;
@@ -25,8 +27,12 @@ use crate::with_dimension;
 /// Rows of the sweep per integrator: dt, dt/2, … dt/128 (and finer ones for the verdicts, see
 /// [`VERDICT_BUDGET`](super::VERDICT_BUDGET)).
 pub const SWEEP_ROWS: u32 = 8;
-/// Timed runs per row, at least (after one warm-up).
-const MIN_TIMED_RUNS: u32 = 3;
+/// Timed runs per row, at least (after one warm-up): two, so that every row has a spread
+/// (median against fastest); the big rows, which are most of a report's time, get no more.
+pub const MIN_TIMED_RUNS: u32 = 2;
+
+/// A run this long is warm after its first milliseconds: it needs no warm-up before it.
+const WARM_WITHIN: f64 = 0.02;
 
 /// How long each row is timed: the fastest of runs that add up to at least `min_seconds`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -35,10 +41,10 @@ pub struct Timing {
 }
 
 impl Default for Timing {
-    /// At least 0.02 s of work per row: the minimum of hundreds of runs for the small rows, of
-    /// three for the big ones, and a report of every built-in lesson is timed in seconds.
+    /// At least 0.005 s of work per row: the minimum of hundreds of runs for the rows of
+    /// microseconds, of two for those of 5 ms and more.
     fn default() -> Self {
-        Self { min_seconds: 0.02 }
+        Self { min_seconds: 0.005 }
     }
 }
 
@@ -167,9 +173,77 @@ pub fn planned_runs(methods: &[Integrator]) -> usize {
     1 + 2 * methods.len() * SWEEP_ROWS as usize
 }
 
+/// The times of a lesson's rows, in their order.
+type LessonTimes = Result<Vec<Times>, SweepError>;
+
+/// A lesson's timing runs.
+type TimingJob<'s> = Box<dyn FnOnce() -> LessonTimes + Send + 's>;
+
+/// The lessons' timing runs, queued by the thread that decided the rows for whichever thread is
+/// free, one lesson at a time, so that no two timing runs share the machine.
+struct TimingLane<'s> {
+    queue: Mutex<VecDeque<(usize, TimingJob<'s>)>>,
+    /// Held while a job runs.
+    busy: Mutex<()>,
+    /// Per lesson, its times once its job has run.
+    times: Vec<Mutex<Option<LessonTimes>>>,
+}
+
+impl<'s> TimingLane<'s> {
+    fn new(lessons: usize) -> Self {
+        Self {
+            queue: Mutex::new(VecDeque::new()),
+            busy: Mutex::new(()),
+            times: (0..lessons).map(|_| Mutex::new(None)).collect(),
+        }
+    }
+
+    /// Queues the timing of lesson `lesson` and runs the queue on this thread unless another
+    /// thread is running it.
+    fn submit(&self, lesson: usize, job: TimingJob<'s>) {
+        self.lock_queue().push_back((lesson, job));
+        self.drain();
+    }
+
+    /// Runs the queued jobs on this thread, unless another thread is running them (it will run
+    /// those queued meanwhile); returns when the queue is empty or in other hands.
+    fn drain(&self) {
+        loop {
+            let busy = match self.busy.try_lock() {
+                Ok(guard) => guard,
+                Err(TryLockError::Poisoned(poisoned)) => poisoned.into_inner(),
+                Err(TryLockError::WouldBlock) => return,
+            };
+            // The queue is not held while a job runs, so that others can queue.
+            while let Some((lesson, job)) = self.lock_queue().pop_front() {
+                let times = job();
+                *self.times[lesson]
+                    .lock()
+                    .unwrap_or_else(PoisonError::into_inner) = Some(times);
+            }
+            drop(busy);
+            // A job queued after the last look and before the release has nobody else to run it.
+            if self.lock_queue().is_empty() {
+                return;
+            }
+        }
+    }
+
+    fn lock_queue(&self) -> std::sync::MutexGuard<'_, VecDeque<(usize, TimingJob<'s>)>> {
+        self.queue.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    /// Per lesson, its times (`None` if its rows were never decided).
+    fn into_times(self) -> impl Iterator<Item = Option<LessonTimes>> {
+        self.times
+            .into_iter()
+            .map(|t| t.into_inner().unwrap_or_else(PoisonError::into_inner))
+    }
+}
+
 /// The reports of several lessons (each with its changes), in their order. The checked runs, the
-/// reference runs and linear theory of all of them share every core; the timing runs come after
-/// them all, one at a time, with no other run of ruch beside them.
+/// reference runs and linear theory of all of them share every core; each lesson's timing runs
+/// start once its rows are known, one at a time on whichever core is free (see [`TimingLane`]).
 pub fn sweeps(
     lessons: &[(&Lesson, SceneOverride)],
     methods: &[Integrator],
@@ -178,38 +252,54 @@ pub fn sweeps(
     progress: &mut (dyn FnMut(Progress) -> bool + Send),
 ) -> Result<Vec<LessonReport>, SweepError> {
     let tracker = Tracker::new(lessons.len() * planned_runs(methods), progress)?;
+    let lane = TimingLane::new(lessons.len());
     let checked = lessons
         .par_iter()
-        .map(|&(lesson, changes)| {
+        .enumerate()
+        .map(|(index, &(lesson, changes))| {
             let duration = duration.unwrap_or(lesson.duration);
             with_dimension!(lesson.dimensions, D => {
-                check_lesson(lesson, lesson.scene_with::<D>(changes), duration, methods, &tracker)
+                let scene = lesson.scene_with::<D>(changes);
+                let bodies = scene.len();
+                let timed = Timed { timing, lane: &lane, lesson: index };
+                Ok((check_lesson(lesson, scene, duration, methods, &tracker, timed)?, bodies))
             })
         })
-        .collect::<Result<Vec<_>, _>>()?;
-    lessons
-        .iter()
-        .zip(checked)
-        .map(|(&(lesson, changes), mut report)| {
-            let bodies = with_dimension!(lesson.dimensions, D => {
-                let scene = lesson.scene_with::<D>(changes);
-                time_rows(&scene, &mut report.rows, timing, &tracker)?;
-                scene.len()
-            });
+        .collect::<Result<Vec<_>, SweepError>>()?;
+    // What no free core took up is timed here, after the last check.
+    lane.drain();
+    checked
+        .into_iter()
+        .zip(lane.into_times())
+        .map(|((mut report, bodies), times)| {
+            let times = times.ok_or(SweepError::Cancelled)??;
+            for (row, times) in report.rows.iter_mut().zip(&times) {
+                times.write(row);
+            }
             report.verdicts = verdicts(report.duration, bodies, &report.rows);
             Ok(report)
         })
         .collect()
 }
 
+/// How a lesson's rows are timed, and where.
+struct Timed<'l, 's> {
+    timing: Timing,
+    lane: &'l TimingLane<'s>,
+    /// The lesson's place in the lane's times.
+    lesson: usize,
+}
+
 /// One lesson's rows with their errors (timing still zero), its orders and stable limits; the
-/// verdicts, which need the timings, are left empty.
-fn check_lesson<const D: usize>(
+/// verdicts, which need the timings, are left empty. Its timing runs go to `timed.lane` as soon
+/// as the rows are known, with their times in the order of the rows.
+fn check_lesson<'s, const D: usize>(
     lesson: &Lesson,
     scene: Scene<D>,
     duration: f64,
     methods: &[Integrator],
-    tracker: &Tracker,
+    tracker: &'s Tracker,
+    timed: Timed<'_, 's>,
 ) -> Result<LessonReport, SweepError> {
     // From twice the lesson's dt if that is still well inside the symplectic limit ω·dt < 2.
     let top = match scene.highest_frequency() {
@@ -239,7 +329,7 @@ fn check_lesson<const D: usize>(
         .iter()
         .flat_map(|&integrator| (0..SWEEP_ROWS).rev().map(move |k| (integrator, k)))
         .collect();
-    let (reference, (ends, theory)) = rayon::join(
+    let (reference, (checked, theory)) = rayon::join(
         || {
             reference_run(
                 &scene,
@@ -252,14 +342,21 @@ fn check_lesson<const D: usize>(
         || {
             rayon::join(
                 || {
-                    runs.par_iter()
-                        .map(|&(integrator, k)| {
-                            let dt = top / f64::powi(2.0, k as i32);
-                            let end = check(&scene, integrator, dt, base_steps << k, tracker)?;
-                            tracker.advance(1)?;
-                            Ok(end)
-                        })
-                        .collect::<Result<Vec<_>, SweepError>>()
+                    let rows = checked_rows(&scene, methods, top, base_steps, &runs, tracker)?;
+                    // The rows are known: their timing need not wait for the reference.
+                    let timed_rows: Vec<_> =
+                        rows.iter().map(|r| (r.integrator, r.dt, r.steps)).collect();
+                    let timing_scene = scene.clone();
+                    let Timed {
+                        timing,
+                        lane,
+                        lesson: index,
+                    } = timed;
+                    lane.submit(
+                        index,
+                        Box::new(move || time_rows(&timing_scene, &timed_rows, timing, tracker)),
+                    );
+                    Ok::<_, SweepError>(rows)
                 },
                 // The stability column is linear theory, the same numbers `ruch stability` prints.
                 || {
@@ -277,57 +374,13 @@ fn check_lesson<const D: usize>(
         },
     );
     let (reference, target) = reference?;
-    let mut rows = Vec::new();
-    for (&(integrator, k), end) in runs.iter().zip(ends?) {
-        let past_overflow = rows
-            .last()
-            .is_some_and(|r: &Row| r.integrator == integrator && r.overflowed);
-        if !past_overflow {
-            let dt = top / f64::powi(2.0, k as i32);
-            rows.push(end.into_row(&lesson.id, integrator, dt, base_steps << k, &target));
-        }
-    }
-    // The rows a method did not reach (it overflowed first) are not timed either.
-    tracker.advance(runs.len() - rows.len())?;
-    // Finer steps, for the verdicts, until the tightest target is met or the budget is spent:
-    // each method's halvings one after another, the methods side by side.
-    let tightest = VERDICT_TARGETS
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, f64::min);
-    let finer = methods
-        .par_iter()
-        .map(|&integrator| {
-            let mut finer: Vec<Row> = Vec::new();
-            let mut k = SWEEP_ROWS;
-            loop {
-                let finest_row = finer.last().or_else(|| {
-                    rows.iter()
-                        .filter(|r| r.integrator == integrator)
-                        .min_by(|a, b| a.dt.total_cmp(&b.dt))
-                });
-                let met = finest_row.is_some_and(|r| {
-                    !r.overflowed && r.energy_error.is_some_and(|e| e <= tightest)
-                });
-                let steps = 1u64
-                    .checked_shl(k)
-                    .and_then(|halvings| base_steps.checked_mul(halvings))
-                    .unwrap_or(u64::MAX);
-                if met || !within_budget(steps, scene.len()) {
-                    return Ok(finer);
-                }
-                tracker.plan(2)?; // its checked run and its timed run
-                let dt = top / f64::powi(2.0, k as i32);
-                let end = check(&scene, integrator, dt, steps, tracker)?;
-                tracker.advance(1)?;
-                finer.push(end.into_row(&lesson.id, integrator, dt, steps, &target));
-                k += 1;
-            }
+    let rows: Vec<Row> = checked?
+        .into_iter()
+        .map(|r| {
+            r.checked
+                .into_row(&lesson.id, r.integrator, r.dt, r.steps, &target)
         })
-        .collect::<Result<Vec<Vec<Row>>, SweepError>>()?;
-    rows.extend(finer.into_iter().flatten());
-    let rank = |r: &Row| methods.iter().position(|&i| i == r.integrator);
-    rows.sort_by(|a, b| rank(a).cmp(&rank(b)).then(b.dt.total_cmp(&a.dt)));
+        .collect();
     Ok(LessonReport {
         lesson: lesson.id.clone(),
         title: lesson.title.clone(),
@@ -343,6 +396,104 @@ fn check_lesson<const D: usize>(
         rows,
         roundoff: Vec::new(),
     })
+}
+
+/// A row as its checked run left it, before the reference is known.
+struct CheckedRow<const D: usize> {
+    integrator: Integrator,
+    dt: f64,
+    steps: u64,
+    checked: Checked<D>,
+}
+
+impl<const D: usize> CheckedRow<D> {
+    fn overflowed(&self) -> bool {
+        self.checked.end.is_none()
+    }
+}
+
+/// The checked runs of every method at every dt of `runs`, then the verdicts' finer halvings:
+/// the rows of the lesson in their order (by method, coarse to fine), their errors still to be
+/// measured against the reference.
+fn checked_rows<const D: usize>(
+    scene: &Scene<D>,
+    methods: &[Integrator],
+    top: f64,
+    base_steps: u64,
+    runs: &[(Integrator, u32)],
+    tracker: &Tracker,
+) -> Result<Vec<CheckedRow<D>>, SweepError> {
+    let ends = runs
+        .par_iter()
+        .map(|&(integrator, k)| {
+            let dt = top / f64::powi(2.0, k as i32);
+            let end = check(scene, integrator, dt, base_steps << k, tracker)?;
+            tracker.advance(1)?;
+            Ok(end)
+        })
+        .collect::<Result<Vec<_>, SweepError>>()?;
+    let mut rows: Vec<CheckedRow<D>> = Vec::new();
+    for (&(integrator, k), checked) in runs.iter().zip(ends) {
+        let past_overflow = rows
+            .last()
+            .is_some_and(|r| r.integrator == integrator && r.overflowed());
+        if !past_overflow {
+            let dt = top / f64::powi(2.0, k as i32);
+            let steps = base_steps << k;
+            rows.push(CheckedRow {
+                integrator,
+                dt,
+                steps,
+                checked,
+            });
+        }
+    }
+    // The rows a method did not reach (it overflowed first) are not timed either.
+    tracker.advance(runs.len() - rows.len())?;
+    // Finer steps, for the verdicts, until the tightest target is met or the budget is spent:
+    // each method's halvings one after another, the methods side by side.
+    let tightest = VERDICT_TARGETS
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let finer = methods
+        .par_iter()
+        .map(|&integrator| {
+            let mut finer: Vec<CheckedRow<D>> = Vec::new();
+            let mut k = SWEEP_ROWS;
+            loop {
+                let finest_row = finer.last().or_else(|| {
+                    rows.iter()
+                        .filter(|r| r.integrator == integrator)
+                        .min_by(|a, b| a.dt.total_cmp(&b.dt))
+                });
+                let met = finest_row
+                    .is_some_and(|r| !r.overflowed() && r.checked.energy_error <= tightest);
+                let steps = 1u64
+                    .checked_shl(k)
+                    .and_then(|halvings| base_steps.checked_mul(halvings))
+                    .unwrap_or(u64::MAX);
+                if met || !within_budget(steps, scene.len()) {
+                    return Ok(finer);
+                }
+                tracker.plan(2)?; // its checked run and its timed run
+                let dt = top / f64::powi(2.0, k as i32);
+                let checked = check(scene, integrator, dt, steps, tracker)?;
+                tracker.advance(1)?;
+                finer.push(CheckedRow {
+                    integrator,
+                    dt,
+                    steps,
+                    checked,
+                });
+                k += 1;
+            }
+        })
+        .collect::<Result<Vec<Vec<CheckedRow<D>>>, SweepError>>()?;
+    rows.extend(finer.into_iter().flatten());
+    let rank = |r: &CheckedRow<D>| methods.iter().position(|&i| i == r.integrator);
+    rows.sort_by(|a, b| rank(a).cmp(&rank(b)).then(b.dt.total_cmp(&a.dt)));
+    Ok(rows)
 }
 
 /// What the position errors are measured against at time `end`: the exact solution, or an RK4
@@ -448,23 +599,23 @@ fn check<const D: usize>(
     })
 }
 
-/// Times every row, one run at a time on the calling thread.
+/// Times each row (method, dt, steps), one run at a time on the calling thread.
 fn time_rows<const D: usize>(
     scene: &Scene<D>,
-    rows: &mut [Row],
+    rows: &[(Integrator, f64, u64)],
     timing: Timing,
     tracker: &Tracker,
-) -> Result<(), SweepError> {
-    for row in rows {
-        let new_run = || Run::new(scene.clone(), &[row.integrator], row.dt).without_bookkeeping();
-        let times = timed_runs(new_run, row.steps, timing);
-        row.seconds = times.minimum;
-        row.median_seconds = times.median;
-        row.timed_runs = times.runs;
-        row.ns_per_step = times.minimum * 1e9 / row.steps as f64;
-        tracker.advance(1)?;
-    }
-    Ok(())
+) -> Result<Vec<Times>, SweepError> {
+    rows.iter()
+        .map(|&(integrator, dt, steps)| {
+            // A queued job may start after the sweep was told to stop.
+            tracker.check()?;
+            let new_run = || Run::new(scene.clone(), &[integrator], dt).without_bookkeeping();
+            let times = timed_runs(new_run, steps, timing);
+            tracker.advance(1)?;
+            Ok(times)
+        })
+        .collect()
 }
 
 /// How a row's time was obtained.
@@ -474,9 +625,18 @@ struct Times {
     runs: u32,
 }
 
-/// One warm-up, then runs totalling at least `timing.min_seconds` (three at least): their minimum
-/// and median. A first run that alone takes `min_seconds` is counted, not thrown away: a run that
-/// long is warm after its first milliseconds.
+impl Times {
+    fn write(&self, row: &mut Row) {
+        row.seconds = self.minimum;
+        row.median_seconds = self.median;
+        row.timed_runs = self.runs;
+        row.ns_per_step = self.minimum * 1e9 / row.steps as f64;
+    }
+}
+
+/// One warm-up, then runs totalling at least `timing.min_seconds` ([`MIN_TIMED_RUNS`] at least):
+/// their minimum and median. A first run that alone takes [`WARM_WITHIN`] or more is counted, not
+/// thrown away.
 fn timed_runs<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing: Timing) -> Times {
     let time_one = || {
         let mut run = new_run();
@@ -488,7 +648,7 @@ fn timed_runs<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing: 
         start.elapsed().as_secs_f64()
     };
     let first = time_one();
-    let (mut times, mut spent) = if first >= timing.min_seconds {
+    let (mut times, mut spent) = if first >= WARM_WITHIN {
         (vec![first], first)
     } else {
         (Vec::new(), 0.0)
@@ -538,7 +698,10 @@ pub fn roundoff(
                 Ok(checked.into_row(&lesson.id, verlet, dt, steps, &target))
             })
             .collect::<Result<Vec<_>, SweepError>>()?;
-        time_rows(&scene, &mut rows, timing, &tracker)?;
+        let timed: Vec<_> = rows.iter().map(|r| (r.integrator, r.dt, r.steps)).collect();
+        for (row, times) in rows.iter_mut().zip(time_rows(&scene, &timed, timing, &tracker)?) {
+            times.write(row);
+        }
         Ok(rows)
     })
 }
