@@ -513,12 +513,13 @@ fn reference_run<const D: usize>(
         None => {
             let mut run =
                 Run::new(scene.clone(), &[Integrator::RungeKutta4], dt).without_bookkeeping();
-            for n in 0..steps {
-                run.step();
+            let mut done = 0;
+            while done < steps {
+                let batch = (steps - done).min(POLL_EVERY);
+                run.advance(batch);
+                done += batch;
                 // The reference can be long: it asks whether to go on as it goes.
-                if n % POLL_EVERY == POLL_EVERY - 1 {
-                    tracker.advance(0)?;
-                }
+                tracker.advance(0)?;
             }
             (
                 Reference::RungeKutta4 { dt },
@@ -641,9 +642,7 @@ fn timed_runs<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing: 
     let time_one = || {
         let mut run = new_run();
         let start = Instant::now();
-        for _ in 0..steps {
-            run.step();
-        }
+        run.advance(steps);
         std::hint::black_box(&run.lanes[0].state.position);
         start.elapsed().as_secs_f64()
     };
