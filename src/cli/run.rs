@@ -54,6 +54,7 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         let mut exporter = Exporter::begin(out, args.format.into(), &header)?;
         let mut flushed = Instant::now();
         let mut interrupted = None;
+        let batch = (BATCH_WORK / (run.scene.len() * integrators.len()).max(1) as u64).max(1);
         let mut n = 0;
         'rows: loop {
             run.stop_overflowing();
@@ -73,9 +74,12 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
                     interrupted = Some((signal, n));
                     break 'rows;
                 }
-                let batch = (row - n).min(BATCH);
+                let batch = (row - n).min(batch);
                 run.advance(batch);
                 n += batch;
+                if run.all_diverged() {
+                    break 'rows; // as before batches: the run ends at once, with no further row
+                }
             }
         }
         exporter.finish(&run)?;
@@ -98,6 +102,6 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
 /// The longest a written row waits in the buffer when samples are dense.
 const FLUSH_AFTER: Duration = Duration::from_millis(100);
 
-/// The most steps taken between two looks for a signal: [`Run::advance`] dispatches once a batch,
-/// and a batch of the largest scene still ends within a fraction of a second.
-const BATCH: u64 = 1024;
+/// The most body-steps (steps × bodies × methods) taken between two looks for a signal:
+/// [`Run::advance`] dispatches once a batch, and a batch ends within about 10 ms.
+const BATCH_WORK: u64 = 1 << 20;

@@ -1,9 +1,10 @@
 //! Which vector instructions the step loop is compiled for, chosen at run time, so that one
 //! portable binary runs the widest this CPU has.
 
-/// An instruction set the step loop can run on. The loops are the same source either way, and
-/// no fused multiply-add is ever formed (Rust does not contract `a * b + c`), so every path gives
-/// the same bits; only the width of the vector instructions differs.
+/// An instruction set the step loop can run on. The loops are the same source compiled for each
+/// (and a plane chain's links have an AVX2 block of their own, with the scalar law's operations in
+/// its order); no fused multiply-add is ever formed (Rust does not contract `a * b + c`), so every
+/// path gives the same bits; only the width of the vector instructions differs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Simd {
     /// What the target guarantees (SSE2 on x86-64): two f64 per instruction.

@@ -25,7 +25,8 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
             out,
             "{} s simulated; position error at the end against {}; energy error = max |E − E₀|/|E₀| of \
              total + dissipated; time = minimum and median of the timed runs (after one warm-up, at least \
-             {} runs and {} s in all, one run at a time, alone on a core) without energy bookkeeping.\n",
+             {} runs and {} s in all, one timing run at a time, each on a core of its own) without energy \
+             bookkeeping.\n",
             number(report.duration),
             report.reference,
             crate::report::sweep::MIN_TIMED_RUNS,

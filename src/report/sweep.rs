@@ -1,11 +1,11 @@
 //! Measuring: each integrator over a halving sweep of dt, once with the energy checked at every
-//! step, then timed alone on a core.
+//! step, then timed one run at a time.
 //!
 //! The checked runs, the reference runs and linear theory do not depend on each other: they share
 //! every core (rayon), across lessons, methods and dts. A lesson's timing runs can start as soon
 //! as its checked runs have decided its rows (the reference may still be running): one timing run
-//! at a time, on whichever core is free, with at most one other run of ruch beside it on the
-//! other core (rayon's pool has one thread per core) and none after the last check.
+//! at a time, on whichever core is free, beside the checks on the other cores (one on a machine of
+//! two) and alone after the last check.
 
 use std::collections::VecDeque;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -674,7 +674,7 @@ fn timed_runs<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing: 
 /// Verlet at dt = 1e-3 … 1e-7 s over 1 s, with and without compensated sums, against the exact
 /// solution: plain sums lose digits to roundoff once the steps are tiny, and the error curve
 /// leaves the dt² line; compensated sums stay on it. Empty for lessons without an exact
-/// solution. Checked on every core, then timed one run at a time, as [`sweeps`] does.
+/// solution. Checked on every core, then timed one run at a time.
 pub fn roundoff(
     lesson: &Lesson,
     timing: Timing,
