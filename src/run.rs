@@ -236,7 +236,7 @@ mod tests {
     use crate::core::VerletStart;
 
     /// A batch of steps is the same steps one by one, to the bit, with every lane stopped at the
-    /// same step: here Euler, Euler-Cromer and Verlet all diverge (ω·dt = 2.5), at different steps.
+    /// same step: here Euler, Euler-Cromer and Verlet all diverge (ω·dt = 2.5).
     #[test]
     fn a_batch_of_steps_is_the_steps_one_by_one() {
         let lesson = crate::lesson::builtin("oscillator").unwrap();

@@ -294,15 +294,14 @@ impl Integrator {
     ) {
         evaluate_forces(bodies, forces, state);
         if let Self::Verlet(_) = self {
-            for (((v, u), f), w) in state
-                .velocity
-                .iter_mut()
-                .zip(&state.half_step_velocity)
-                .zip(&state.force)
-                .zip(&bodies.inverse_mass)
-            {
-                *v = u + f * (w * dt / 2.0);
-            }
+            let State {
+                position: r,
+                velocity: v,
+                half_step_velocity: u,
+                force: f,
+                ..
+            } = state;
+            verlet_velocity(r, v, f, &bodies.inverse_mass_per_axis, u, dt);
         }
     }
 
@@ -411,10 +410,7 @@ impl Integrator {
         }
         let power = forces.accumulate::<DISSIPATION>(simd, bodies, r, v, f);
         if let Self::Verlet(_) = self {
-            for ((r, v, f, w), u) in coordinates(r, v, f, w).zip(flat(u)) {
-                *v = u + f * (w * dt / 2.0); // v_{n+1} = u_{n+1/2} + a_{n+1}·dt/2
-                finite &= is_tame(*r) & is_tame(*v);
-            }
+            finite &= verlet_velocity(r, v, f, w, u, dt);
         }
         // The trapezoidal rule on the dissipated power, second order like the methods themselves.
         let work = (state.dissipated_power + power) * (dt / 2.0);
@@ -423,6 +419,25 @@ impl Integrator {
         }
         finish::<D, DISSIPATION>(state, finite, work)
     }
+}
+
+/// Verlet's reported velocity v_n = u_{n−1/2} + a_n·dt/2, at the instant of r_n; returns whether
+/// positions and velocities are all tame (see [`is_tame`]).
+#[inline(always)]
+fn verlet_velocity<const D: usize>(
+    r: &mut [Vector<D>],
+    v: &mut [Vector<D>],
+    f: &[Vector<D>],
+    w: &[Vector<D>],
+    u: &[Vector<D>],
+    dt: f64,
+) -> bool {
+    let mut tame = true;
+    for ((r, v, f, w), u) in coordinates(r, v, f, w).zip(flat(u)) {
+        *v = u + f * (w * dt / 2.0);
+        tame &= is_tame(*r) & is_tame(*v);
+    }
+    tame
 }
 
 /// F(r_n, v_n) into the state's forces, and the dissipated power at step n, outside the step loop:
