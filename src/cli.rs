@@ -35,6 +35,25 @@ pub struct Cli {
 }
 
 impl Cli {
+    /// Parses `args` (the program's name first) as [`Parser::try_parse_from`] does, and takes
+    /// `ruch LESSON` for `ruch tui LESSON` where LESSON is no subcommand but a built-in lesson's
+    /// id or a file: a mistyped subcommand still gets clap's error and its suggestion.
+    pub fn parse_with_lesson(args: Vec<std::ffi::OsString>) -> Result<Self, clap::Error> {
+        Self::try_parse_from(&args).or_else(|e| {
+            use clap::error::{ContextKind, ContextValue};
+            let lesson = match e.get(ContextKind::InvalidSubcommand) {
+                Some(ContextValue::String(name)) => name,
+                _ => return Err(e),
+            };
+            if crate::lesson::builtin(lesson).is_none() && !std::path::Path::new(lesson).is_file() {
+                return Err(e);
+            }
+            let mut app = args.clone();
+            app.insert(1.min(app.len()), "tui".into());
+            Self::try_parse_from(app)
+        })
+    }
+
     /// The subcommand to carry out: the app when none is given (`ruch --ascii` included).
     pub fn into_command(self) -> Command {
         self.command.unwrap_or(Command::Tui(TuiArgs {

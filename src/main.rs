@@ -2,12 +2,11 @@ use std::io::{self, IsTerminal, Write};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use clap::Parser;
 use clap::error::ErrorKind;
 use ruch::cli::{self, Cli};
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let cli = match Cli::parse_with_lesson(std::env::args_os().collect()) {
         Ok(cli) => cli,
         Err(e) => return command_line(&e),
     };

@@ -111,6 +111,8 @@ pub struct LessonReport {
     pub title: String,
     pub duration: f64,
     pub reference: Reference,
+    /// How the rows were timed.
+    pub timing: Timing,
     pub rows: Vec<Row>,
     pub orders: Vec<Order>,
     /// One sentence per energy-error target of [`VERDICT_TARGETS`].

@@ -106,6 +106,19 @@ impl<const D: usize> Trial<D> {
     /// last power of two (Brent's cycle detection), which finds any cycle once the copy is at
     /// least its period (rounded up to a multiple of the check) past its start.
     pub fn is_bounded(&self, integrator: Integrator, dt: f64, criterion: Criterion) -> bool {
+        self.is_bounded_unless(integrator, dt, criterion, &|| false)
+            .expect("a trial that is never abandoned ends with a verdict")
+    }
+
+    /// [`Trial::is_bounded`], or `None` as soon as `abandoned()` says the verdict is no longer
+    /// wanted (asked every [`REPEAT_CHECK`] steps).
+    fn is_bounded_unless(
+        &self,
+        integrator: Integrator,
+        dt: f64,
+        criterion: Criterion,
+        abandoned: &dyn Fn() -> bool,
+    ) -> Option<bool> {
         let mut run = Run::new(self.scene.clone(), &[integrator], dt).without_bookkeeping();
         let ceiling = self.rest + criterion.bound * self.start;
         let mut copy = run.lanes[0].state.clone();
@@ -116,18 +129,21 @@ impl<const D: usize> Trial<D> {
             if !lane.is_running()
                 || run.energy(lane).total().partial_cmp(&ceiling) != Some(std::cmp::Ordering::Less)
             {
-                return false;
+                return Some(false);
             }
             if done % REPEAT_CHECK == 0 {
                 if same_future(&lane.state, &copy) {
-                    return true;
+                    return Some(true);
+                }
+                if abandoned() {
+                    return None;
                 }
                 if done.is_power_of_two() {
                     copy.clone_from(&lane.state);
                 }
             }
         }
-        true
+        Some(true)
     }
 }
 
@@ -222,7 +238,8 @@ impl Limit {
 pub const MAX_FORCE_TERMS: usize = 100_000;
 
 /// The limits of `integrators` on `lesson`: linear theory first, then the measured search from it.
-/// Each method's search is sequential (a bisection), the methods share every core.
+/// The methods' searches share every core; each is a bisection whose next trial may start early on
+/// an idle core (see [`bisect`]).
 pub fn limits(lesson: &Lesson, integrators: &[Integrator], criterion: Criterion) -> Vec<Limit> {
     with_dimension!(lesson.dimensions, D => {
         let scene = lesson.scene::<D>();
@@ -241,8 +258,10 @@ pub fn limits(lesson: &Lesson, integrators: &[Integrator], criterion: Criterion)
                 };
                 let theory = equilibrium.theory(&scene, integrator, lesson.dt);
                 let start = theory.dt().filter(|&dt| dt > 0.0).unwrap_or(lesson.dt);
-                let max_stable_dt =
-                    bisect(|dt| trial.is_bounded(integrator, dt, criterion), start, 1e-6);
+                let bounded = |dt, abandoned: &dyn Fn() -> bool| {
+                    trial.is_bounded_unless(integrator, dt, criterion, abandoned)
+                };
+                let max_stable_dt = bisect(bounded, start, 1e-6);
                 let small = !matches!(theory, Theory::TooLarge { .. });
                 let growth_at_measured = max_stable_dt
                     .filter(|&dt| dt > 0.0 && small)

@@ -460,6 +460,40 @@ fn ruch_alone_opens_the_app_and_ascii_reaches_it() {
 }
 
 #[test]
+fn ruch_lesson_opens_the_app_on_it_and_a_mistyped_command_is_still_one() {
+    use ruch::cli::{Cli, Command};
+    let parse = |args: &[&str]| Cli::parse_with_lesson(args.iter().map(Into::into).collect());
+    let opened = |args: &[&str]| match parse(args).map(Cli::into_command) {
+        Ok(Command::Tui(tui)) => Some((tui.lesson, tui.ascii)),
+        _ => None,
+    };
+    let braid = Some("braid".to_owned());
+    assert_eq!(opened(&["ruch", "braid"]), Some((braid.clone(), false)));
+    assert_eq!(
+        opened(&["ruch", "--ascii", "braid"]),
+        Some((braid.clone(), true))
+    );
+    assert_eq!(opened(&["ruch", "braid", "--ascii"]), Some((braid, true)));
+    let file = format!("{}/lessons/jelly-cube.toml", env!("CARGO_MANIFEST_DIR"));
+    assert_eq!(opened(&["ruch", &file]), Some((Some(file.clone()), false)));
+    // Subcommands are still subcommands, and a word that is neither stays clap's error.
+    assert!(matches!(
+        parse(&["ruch", "lessons"]).map(Cli::into_command),
+        Ok(Command::Lessons)
+    ));
+    let mistyped = parse(&["ruch", "stabilty", "jelly-cube"]).unwrap_err();
+    assert_eq!(mistyped.kind(), clap::error::ErrorKind::InvalidSubcommand);
+    assert!(mistyped.to_string().contains("stability"), "{mistyped}");
+    let o = ruch(&["no-such-lesson"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("unrecognized subcommand 'no-such-lesson'"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
 fn stability_finds_the_limits_beside_theory() {
     let o = ruch(&["stability", "stability-limit", "--format", "json"]);
     assert!(o.status.success(), "{}", stderr(&o));

@@ -108,7 +108,7 @@ pub(super) fn report<W: Write>(args: &ReportArgs, out: &mut W) -> Result<(), Err
         if args.compensated {
             for (report, lesson) in reports.iter_mut().zip(&lessons) {
                 bar.set_prefix(format!("{} tiny dt", lesson.id));
-                report.roundoff = report::roundoff(lesson, report::Timing::default(), &mut show)?;
+                report.roundoff = report::roundoff(lesson, report.timing, &mut show)?;
             }
         }
         Ok(reports)

@@ -30,7 +30,7 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
             number(report.duration),
             report.reference,
             crate::report::sweep::MIN_TIMED_RUNS,
-            number(crate::report::Timing::default().min_seconds),
+            number(report.timing.min_seconds),
         )?;
         writeln!(
             out,

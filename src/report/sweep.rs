@@ -301,6 +301,7 @@ fn check_lesson<'s, const D: usize>(
     tracker: &'s Tracker,
     timed: Timed<'_, 's>,
 ) -> Result<LessonReport, SweepError> {
+    let timing = timed.timing;
     // From twice the lesson's dt if that is still well inside the symplectic limit ω·dt < 2.
     let top = match scene.highest_frequency() {
         Some(omega) if 2.0 * lesson.dt * omega < 1.0 => 2.0 * lesson.dt,
@@ -386,6 +387,7 @@ fn check_lesson<'s, const D: usize>(
         title: lesson.title.clone(),
         duration: base_steps as f64 * top,
         reference,
+        timing,
         orders: orders(&lesson.id, &rows, |integrator| {
             methods
                 .iter()

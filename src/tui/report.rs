@@ -19,6 +19,8 @@ pub struct ReportJob {
     pub lesson: usize,
     /// The methods measured.
     pub methods: Vec<Integrator>,
+    /// How each row is timed.
+    pub timing: report::Timing,
     pub progress: Progress,
     pub result: Option<Result<LessonReport, SweepError>>,
     /// Per integrator, log₁₀ of (position error, seconds) of the rows that did not diverge.
@@ -38,10 +40,9 @@ impl ReportJob {
     ) -> Self {
         let (sender, messages) = channel();
         let cancelled = Arc::new(AtomicBool::new(false));
-        let total = report::planned_runs(&methods);
+        let (total, timing) = (report::planned_runs(&methods), report::Timing::default());
         let (lesson, stop, measured) = (lesson.clone(), Arc::clone(&cancelled), methods.clone());
         std::thread::spawn(move || {
-            let timing = report::Timing::default();
             let report = report::sweep(&lesson, changes, &measured, None, timing, &mut |p| {
                 let _ = sender.send(Message::Progress(p));
                 !stop.load(Ordering::Relaxed)
@@ -52,6 +53,7 @@ impl ReportJob {
         Self {
             lesson: index,
             methods,
+            timing,
             progress: Progress { done: 0, total },
             result: None,
             series: Vec::new(),

@@ -137,7 +137,7 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
             "measuring {} integrators × {} time steps, each timed for ≥ {} s: {done}/{total} runs",
             job.methods.len(),
             crate::report::sweep::SWEEP_ROWS,
-            crate::report::Timing::default().min_seconds
+            job.timing.min_seconds
         ))
         .centered()
         .render(line, buf);
