@@ -17,6 +17,11 @@ pub use sweep::{Progress, SweepError, Timing, planned_runs, roundoff, sweep, swe
 /// Position errors below this are roundoff: a method that exact has no order to fit.
 pub const ROUNDOFF: f64 = 1e-11;
 
+/// How many times the scene's size (at least 1 m) a position error may be and still be drawn: a
+/// run that ends farther from the reference has not solved the lesson at all (Euler's blown-up
+/// rows end 10¹²⁰ m off, which would squeeze every other method into a corner of the charts).
+pub const CHARTED_SIZES: f64 = 1e3;
+
 /// The energy errors the verdicts name the cheapest method for, loose to tight.
 pub const VERDICT_TARGETS: [f64; 3] = [1e-3, 1e-6, 1e-9];
 
@@ -113,12 +118,50 @@ pub struct LessonReport {
     pub reference: Reference,
     /// How the rows were timed.
     pub timing: Timing,
+    /// The largest position error the charts draw: [`CHARTED_SIZES`] times the scene's size,
+    /// at least 1 m's worth.
+    pub charted_error: f64,
     pub rows: Vec<Row>,
     pub orders: Vec<Order>,
     /// One sentence per energy-error target of [`VERDICT_TARGETS`].
     pub verdicts: Vec<String>,
     /// The tiny-dt sweep of Verlet with and without compensated sums, when asked for.
     pub roundoff: Vec<Row>,
+}
+
+impl LessonReport {
+    /// The row's position error, where the charts draw it: measured (not overflowed), above
+    /// roundoff and at most [`LessonReport::charted_error`].
+    pub fn charted(&self, row: &Row) -> Option<f64> {
+        row.position_error
+            .filter(|&e| e > ROUNDOFF && e <= self.charted_error && !row.overflowed)
+    }
+
+    /// Which rows end farther off than the charts draw, where any do: "not drawn: Euler's 3
+    /// rows ending beyond 1.0e4 m".
+    pub fn off_chart(&self) -> Option<String> {
+        let counts: Vec<String> = self
+            .orders
+            .iter()
+            .filter_map(|o| {
+                let n = self
+                    .rows
+                    .iter()
+                    .filter(|r| r.integrator == o.integrator && !r.overflowed)
+                    .filter(|r| r.position_error.is_some_and(|e| e > self.charted_error))
+                    .count();
+                let rows = if n == 1 { "row" } else { "rows" };
+                (n > 0).then(|| format!("{}'s {n} {rows}", o.integrator.label()))
+            })
+            .collect();
+        (!counts.is_empty()).then(|| {
+            format!(
+                "not drawn: {} ending beyond {:.1e} m",
+                counts.join(", "),
+                self.charted_error
+            )
+        })
+    }
 }
 
 /// The least-squares slope of log(error) against log(dt): the observed order of a method.

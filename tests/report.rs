@@ -154,6 +154,30 @@ fn the_chain_is_measured_against_a_fine_rk4_run() {
         "{:?}",
         verlet.order
     );
+    // Euler's coarse rows blow up without overflowing (10¹²⁰ m): the charts leave them out, say
+    // so, and draw every other row.
+    let scene = builtin("spring-chain").unwrap().scene::<2>();
+    assert_eq!(r.charted_error, 1e3 * scene.size());
+    let far: Vec<_> = r
+        .rows
+        .iter()
+        .filter(|row| !row.overflowed && row.position_error.unwrap() > r.charted_error)
+        .collect();
+    assert!(!far.is_empty() && far.iter().all(|row| row.integrator.name() == "euler"));
+    assert!(far.iter().all(|row| r.charted(row).is_none()));
+    let note = format!(
+        "not drawn: Euler's {} rows ending beyond {:.1e} m",
+        far.len(),
+        r.charted_error
+    );
+    assert_eq!(r.off_chart(), Some(note.clone()));
+    let svg = report::plot::svg(std::slice::from_ref(&r)).unwrap();
+    assert!(svg.contains(&note.replace('\'', "&apos;")), "{note}");
+    let near = |e: f64| e > ROUNDOFF && e <= r.charted_error;
+    for row in r.rows.iter().filter(|row| !row.overflowed) {
+        let charted = row.position_error.filter(|&e| near(e));
+        assert_eq!(r.charted(row), charted, "{row:?}");
+    }
 }
 
 /// A progress bar shows the whole of the work from its first frame: the first call already
@@ -246,6 +270,8 @@ fn the_plot_is_an_svg_with_a_line_per_integrator() {
     ] {
         assert!(svg.contains(label), "{label}");
     }
+    // Every row is within the chart: no note.
+    assert!(!svg.contains("not drawn"));
 }
 
 #[test]

@@ -3,7 +3,7 @@
 
 use plotters::prelude::*;
 
-use super::{LessonReport, LongReport, ROUNDOFF, Row};
+use super::{LessonReport, LongReport, Row};
 use crate::core::Integrator;
 
 /// The method's print colour: the app's hue, dark enough for white paper.
@@ -46,10 +46,8 @@ enum Axes {
     Convergence,
 }
 
-fn point(axes: Axes, row: &Row) -> Option<(f64, f64)> {
-    let error = row
-        .position_error
-        .filter(|e| *e > ROUNDOFF && !row.overflowed)?;
+fn point(report: &LessonReport, axes: Axes, row: &Row) -> Option<(f64, f64)> {
+    let error = report.charted(row)?;
     Some(match axes {
         Axes::WorkPrecision => (error, row.seconds),
         Axes::Evaluations => (error, row.force_evaluations as f64),
@@ -84,7 +82,7 @@ where
     let points: Vec<(&Row, (f64, f64))> = report
         .rows
         .iter()
-        .filter_map(|r| Some((r, point(axes, r)?)))
+        .filter_map(|r| Some((r, point(report, axes, r)?)))
         .collect();
     let x = range(points.iter().map(|(_, p)| p.0));
     let y = range(points.iter().map(|(_, p)| p.1));
@@ -114,6 +112,11 @@ where
         Axes::WorkPrecision => ("position error at the end", "time of the run (s)"),
         Axes::Evaluations => ("position error at the end", "force evaluations"),
         Axes::Convergence => ("dt (s)", "position error at the end"),
+    };
+    // Under the x axis, which has the room, whichever axis the errors are on.
+    let x_desc = match report.off_chart() {
+        Some(note) => format!("{x_desc}; {note}"),
+        None => x_desc.to_owned(),
     };
     chart
         .configure_mesh()

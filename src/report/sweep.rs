@@ -15,8 +15,8 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::{
-    LessonReport, REFERENCE_REFINEMENT, Reference, Row, VERDICT_TARGETS, orders, verdicts,
-    within_budget,
+    CHARTED_SIZES, LessonReport, REFERENCE_REFINEMENT, Reference, Row, VERDICT_TARGETS, orders,
+    verdicts, within_budget,
 };
 use crate::core::{EnergySample, EnergyTrace, Integrator, Vector};
 use crate::lesson::{Lesson, SceneOverride};
@@ -388,6 +388,7 @@ fn check_lesson<'s, const D: usize>(
         duration: base_steps as f64 * top,
         reference,
         timing,
+        charted_error: CHARTED_SIZES * scene.size().max(1.0),
         orders: orders(&lesson.id, &rows, |integrator| {
             methods
                 .iter()

@@ -96,13 +96,8 @@ fn series(report: &LessonReport) -> Vec<(Integrator, Vec<(f64, f64)>)> {
             let points = report
                 .rows
                 .iter()
-                .filter(|r| r.integrator == order.integrator && !r.overflowed)
-                .filter_map(|r| {
-                    Some((
-                        r.position_error.filter(|e| *e > report::ROUNDOFF)?.log10(),
-                        r.seconds.log10(),
-                    ))
-                })
+                .filter(|r| r.integrator == order.integrator)
+                .filter_map(|r| Some((report.charted(r)?.log10(), r.seconds.log10())))
                 .collect();
             (order.integrator, points)
         })

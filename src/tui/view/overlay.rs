@@ -160,10 +160,12 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
             )
         })
         .collect();
+    let off_chart = report.off_chart().map(|note| format!(" · {note}"));
     let head = Line::from(format!(
-        "largest stable dt: {} · errors against {}",
+        "largest stable dt: {} · errors against {}{}",
         stable.join(", "),
-        report.reference
+        report.reference,
+        off_chart.unwrap_or_default()
     ));
     let verdicts = report
         .verdicts
