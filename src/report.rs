@@ -119,7 +119,7 @@ pub struct LessonReport {
     /// How the rows were timed.
     pub timing: Timing,
     /// The largest position error the charts draw: [`CHARTED_SIZES`] times the scene's size,
-    /// at least 1 m's worth.
+    /// and at least 1 km.
     pub charted_error: f64,
     pub rows: Vec<Row>,
     pub orders: Vec<Order>,

@@ -128,8 +128,16 @@ impl Widget for Plot<'_> {
         }
         // The y title under the y labels, on the row of the x labels.
         put(buf, area.x, labels_row, gutter - 1, &self.y.title, style);
-        // The x axis: labels centred on their columns, the title between them where it fits.
+        // The x axis: its title in the middle, where it fits, then the labels centred on their
+        // columns wherever they leave it room: an axis without its name cannot be read, one
+        // without every label can.
         let mut taken: Vec<(u16, u16)> = Vec::new();
+        let w = width(&self.x.title) as u16;
+        let start = data.x + data.width.saturating_sub(w) / 2;
+        if start + w <= data.right() {
+            put(buf, start, labels_row, w, &self.x.title, style);
+            taken.push((start, start + w));
+        }
         for (value, label) in &self.x.ticks {
             let column = data.x + cell(*value, self.x.bounds, data.width, false);
             let w = width(label) as u16;
@@ -140,15 +148,6 @@ impl Widget for Plot<'_> {
                 put(buf, start, labels_row, area.right() - start, label, style);
                 taken.push((start, start + w));
             }
-        }
-        let w = width(&self.x.title) as u16;
-        let start = data.x + data.width.saturating_sub(w) / 2;
-        if start + w <= data.right()
-            && taken
-                .iter()
-                .all(|&(a, b)| start > b + 1 || start + w + 1 < a)
-        {
-            put(buf, start, labels_row, w, &self.x.title, style);
         }
         self.curves(data, buf);
     }
