@@ -23,7 +23,8 @@ use crate::export::Format;
     name = "ruch",
     version,
     about = "Watch Euler, Euler-Cromer and Störmer-Verlet integrate Newton's equation side by side",
-    after_help = "Without a subcommand ruch opens the terminal app on the oscillator lesson.\n\
+    after_help = "Without a subcommand ruch opens the terminal app on the oscillator lesson, and\n\
+                  `ruch LESSON` on another one, as `ruch tui LESSON` does.\n\
                   Lessons are named by a built-in id (see `ruch lessons`) or by a path to a .toml file."
 )]
 pub struct Cli {
@@ -46,6 +47,12 @@ impl Cli {
                 _ => return Err(e),
             };
             if crate::lesson::builtin(lesson).is_none() && !std::path::Path::new(lesson).is_file() {
+                let mut e = e;
+                let tip = "`ruch LESSON` opens the app on a built-in lesson (see `ruch lessons`) or a lesson file";
+                e.insert(
+                    ContextKind::Suggested,
+                    ContextValue::StyledStrs(vec![tip.into()]),
+                );
                 return Err(e);
             }
             let mut app = args.clone();

@@ -491,6 +491,11 @@ fn ruch_lesson_opens_the_app_on_it_and_a_mistyped_command_is_still_one() {
         "{}",
         stderr(&o)
     );
+    assert!(
+        stderr(&o).contains("`ruch LESSON` opens the app"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
