@@ -19,7 +19,7 @@ pub const ROUNDOFF: f64 = 1e-11;
 
 /// How many times the scene's size (at least 1 m) a position error may be and still be drawn: a
 /// run that ends farther from the reference has not solved the lesson at all (Euler's blown-up
-/// rows end 10¹²⁰ m off, which would squeeze every other method into a corner of the charts).
+/// rows on spring-chain end up to 2·10¹³² m off, which would squeeze every other method into a corner of the charts).
 pub const CHARTED_SIZES: f64 = 1e3;
 
 /// The energy errors the verdicts name the cheapest method for, loose to tight.
@@ -134,7 +134,12 @@ impl LessonReport {
     /// roundoff and at most [`LessonReport::charted_error`].
     pub fn charted(&self, row: &Row) -> Option<f64> {
         row.position_error
-            .filter(|&e| e > ROUNDOFF && e <= self.charted_error && !row.overflowed)
+            .filter(|&e| e > ROUNDOFF && !self.beyond_chart(row))
+    }
+
+    /// Whether a measured row ends farther off than the charts draw.
+    fn beyond_chart(&self, row: &Row) -> bool {
+        !row.overflowed && row.position_error.is_some_and(|e| e > self.charted_error)
     }
 
     /// Which rows end farther off than the charts draw, where any do: "not drawn: Euler's 3
@@ -147,8 +152,7 @@ impl LessonReport {
                 let n = self
                     .rows
                     .iter()
-                    .filter(|r| r.integrator == o.integrator && !r.overflowed)
-                    .filter(|r| r.position_error.is_some_and(|e| e > self.charted_error))
+                    .filter(|r| r.integrator == o.integrator && self.beyond_chart(r))
                     .count();
                 let rows = if n == 1 { "row" } else { "rows" };
                 (n > 0).then(|| format!("{}'s {n} {rows}", o.integrator.label()))

@@ -154,8 +154,8 @@ fn the_chain_is_measured_against_a_fine_rk4_run() {
         "{:?}",
         verlet.order
     );
-    // Euler's coarse rows blow up without overflowing (10¹²⁰ m): the charts leave them out, say
-    // so, and draw every other row.
+    // Euler's coarse rows blow up without overflowing (up to 2·10¹³² m, as the README says): the
+    // charts leave them out, say so, and draw every other row.
     let scene = builtin("spring-chain").unwrap().scene::<2>();
     assert_eq!(r.charted_error, 1e3 * scene.size());
     let far: Vec<_> = r
@@ -164,6 +164,11 @@ fn the_chain_is_measured_against_a_fine_rk4_run() {
         .filter(|row| !row.overflowed && row.position_error.unwrap() > r.charted_error)
         .collect();
     assert!(!far.is_empty() && far.iter().all(|row| row.integrator.name() == "euler"));
+    let farthest = far
+        .iter()
+        .filter_map(|row| row.position_error)
+        .fold(0.0, f64::max);
+    assert!((2e132..3e132).contains(&farthest), "{farthest:e}");
     assert!(far.iter().all(|row| r.charted(row).is_none()));
     let note = format!(
         "not drawn: Euler's {} rows ending beyond {:.1e} m",
