@@ -333,18 +333,17 @@ impl<const D: usize> Forces<D> {
         velocity: &[Vector<D>],
         force: &mut [Vector<D>],
     ) -> f64 {
-        let rest = match self.terms.split_first() {
-            Some((ForceTerm::Gravity(g), rest)) => {
-                for (f, m) in force.iter_mut().zip(&bodies.mass) {
-                    *f = g * *m;
-                }
-                rest
-            }
-            _ => {
-                force.fill(Vector::zeros());
-                &self.terms[..]
-            }
+        // The forces start as m·g, with g = 0 when the scene has no gravity (0·m is +0, masses
+        // being finite). Zeros written by a fill would be a call to memset, whose masked stores
+        // (AVX-512 machines) the loads that follow cannot take their value from until it has
+        // reached the cache: 4 ns a step, a fifth of the oscillator's.
+        let (g, rest) = match self.terms.split_first() {
+            Some((ForceTerm::Gravity(g), rest)) => (*g, rest),
+            _ => (Vector::zeros(), &self.terms[..]),
         };
+        for (f, m) in force.iter_mut().zip(&bodies.mass) {
+            *f = g * *m;
+        }
         let mut power = 0.0;
         for term in rest {
             match term {
@@ -501,6 +500,18 @@ mod tests {
         let bodies = Bodies::new([None, Some(2.0)]);
         let e = forces.potential(&bodies, &[Vector1::new(5.0), Vector1::new(3.0)]);
         assert_eq!(e, 60.0);
+    }
+
+    /// Without gravity the forces start from 0·m, which must be +0 exactly (as a fill with zeros
+    /// was), for fixed and movable bodies alike, whatever was in the array before.
+    #[test]
+    fn without_gravity_the_forces_start_from_positive_zero() {
+        let forces = Forces::<2>::new([ForceTerm::Drag(0.0)]);
+        let bodies = Bodies::new([None, Some(3.0)]);
+        let mut f = [Vector2::new(-1.0, f64::NAN); 2];
+        let zero = [Vector::zeros(); 2];
+        forces.accumulate::<true>(Simd::Baseline, &bodies, &zero, &zero, &mut f);
+        assert!(f.iter().flatten().all(|x| x.to_bits() == 0), "{f:?}");
     }
 
     #[test]

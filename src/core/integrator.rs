@@ -295,13 +295,12 @@ impl Integrator {
         evaluate_forces(bodies, forces, state);
         if let Self::Verlet(_) = self {
             let State {
-                position: r,
                 velocity: v,
                 half_step_velocity: u,
                 force: f,
                 ..
             } = state;
-            verlet_velocity(r, v, f, &bodies.inverse_mass_per_axis, u, dt);
+            verlet_velocity(v, f, &bodies.inverse_mass_per_axis, u, dt);
         }
     }
 
@@ -368,6 +367,7 @@ impl Integrator {
                     *r += *u * dt;
                     *v = *u + (a + *p * w) * (dt / 4.0); // v̂_{n+1}, the prediction the forces see
                     *p = f;
+                    finite &= is_tame(*r);
                 }
             }
             Self::Verlet(Verlet {
@@ -380,6 +380,7 @@ impl Integrator {
                     *u += a * dt;
                     *r += *u * dt;
                     *v = *u + a * (dt / 2.0);
+                    finite &= is_tame(*r);
                 }
             }
             Self::Verlet(Verlet {
@@ -395,6 +396,7 @@ impl Integrator {
                     compensated_add(u, a * dt, cu);
                     compensated_add(r, *u * dt, cr);
                     *v = *u + a * (dt / 2.0);
+                    finite &= r.iter().all(|&x| is_tame(x));
                 }
                 if prediction == VelocityPrediction::TwoPoint {
                     for ((v, p), (f, w)) in v
@@ -410,7 +412,7 @@ impl Integrator {
         }
         let power = forces.accumulate::<DISSIPATION>(simd, bodies, r, v, f);
         if let Self::Verlet(_) = self {
-            finite &= verlet_velocity(r, v, f, w, u, dt);
+            finite &= verlet_velocity(v, f, w, u, dt);
         }
         // The trapezoidal rule on the dissipated power, second order like the methods themselves.
         let work = (state.dissipated_power + power) * (dt / 2.0);
@@ -421,11 +423,12 @@ impl Integrator {
     }
 }
 
-/// Verlet's reported velocity v_n = u_{n−1/2} + a_n·dt/2, at the instant of r_n; returns whether
-/// positions and velocities are all tame (see [`is_tame`]).
+/// Verlet's reported velocity v_n = u_{n−1/2} + a_n·dt/2, at the instant of r_n (with a
+/// substep's length for dt, the velocity at the end of each of Yoshida's substeps); returns
+/// whether the velocities are all tame (see [`is_tame`]). It reads no positions: the steps check
+/// those where they write them, so this pass streams one array less.
 #[inline(always)]
-fn verlet_velocity<const D: usize>(
-    r: &mut [Vector<D>],
+pub(super) fn verlet_velocity<const D: usize>(
     v: &mut [Vector<D>],
     f: &[Vector<D>],
     w: &[Vector<D>],
@@ -433,9 +436,9 @@ fn verlet_velocity<const D: usize>(
     dt: f64,
 ) -> bool {
     let mut tame = true;
-    for ((r, v, f, w), u) in coordinates(r, v, f, w).zip(flat(u)) {
+    for ((v, (f, w)), u) in flat_mut(v).zip(flat(f).zip(flat(w))).zip(flat(u)) {
         *v = u + f * (w * dt / 2.0);
-        tame &= is_tame(*r) & is_tame(*v);
+        tame &= is_tame(*v);
     }
     tame
 }

@@ -19,7 +19,8 @@ pub struct Bodies<const D: usize> {
 }
 
 impl<const D: usize> Bodies<D> {
-    /// `mass[i]` for movable bodies; `None` marks a fixed one.
+    /// `mass[i]` for movable bodies, finite and positive (lessons check it); `None` marks a
+    /// fixed one.
     pub fn new(mass: impl IntoIterator<Item = Option<f64>>) -> Self {
         let (mass, inverse_mass): (Vec<f64>, Vec<f64>) = mass
             .into_iter()

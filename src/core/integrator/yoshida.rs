@@ -5,7 +5,7 @@
 //! step. Velocity-dependent forces see the prediction v̂ = u + a·h/2, which breaks the substep's
 //! time symmetry that the composition needs: with damping the method is second order.
 
-use super::{coordinates, flat, flat_mut, is_tame};
+use super::{coordinates, flat_mut, is_tame, verlet_velocity};
 use crate::core::{Bodies, Forces, Simd, State};
 
 /// w1 = 1/(2 − 2^{1/3}), correctly rounded (a `const` cannot take a cube root).
@@ -40,12 +40,10 @@ pub(super) fn step<const D: usize, const DISSIPATION: bool>(
             *u = *v + a * (h / 2.0);
             *r += *u * h;
             *v = *u + a * (h / 2.0); // v̂, the velocity the forces see
+            tame &= is_tame(*r);
         }
         let end = forces.accumulate::<DISSIPATION>(simd, bodies, r, v, f);
-        for ((r, v, f, w), u) in coordinates(r, v, f, w).zip(flat(u)) {
-            *v = u + f * (w * h / 2.0);
-            tame &= is_tame(*r) & is_tame(*v);
-        }
+        tame &= verlet_velocity(v, f, w, u, h); // the substep's closing kick
         work += (power + end) * (h / 2.0);
         power = end;
     }
