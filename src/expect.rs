@@ -1,6 +1,7 @@
 //! A lesson's `[[expect]]` claims, measured with the code `run`, `report` and `stability` use.
 
 use std::fmt;
+use std::ops::ControlFlow;
 
 use crate::core::{EnergyTrace, Integrator};
 use crate::lesson::{Expectation, Lesson, Quantity};
@@ -95,15 +96,14 @@ fn run_measure<const D: usize>(
     let initial = run.energy(&run.lanes[0]);
     let mut trace = EnergyTrace::new(initial, run.scene.energy_scale(), 2);
     let mut distance = 0.0_f64;
-    for _ in 0..e.steps {
-        run.step();
+    let other_overflowed = run.advance_inspecting(e.steps, |run| {
         if !run.lanes[0].is_running() {
-            break;
+            return ControlFlow::Break(None);
         }
         trace.push(run.energy(&run.lanes[0]));
         if let [lane, other] = &run.lanes[..] {
             if !other.is_running() {
-                return Err(format!("{} overflowed", other.integrator.name()));
+                return ControlFlow::Break(Some(other.integrator));
             }
             let apart = lane
                 .state
@@ -114,6 +114,10 @@ fn run_measure<const D: usize>(
                 .fold(0.0, f64::max);
             distance = distance.max(apart);
         }
+        ControlFlow::Continue(())
+    });
+    if let Some(Some(other)) = other_overflowed {
+        return Err(format!("{} overflowed", other.name()));
     }
     let lane = &run.lanes[0];
     if e.quantity == Quantity::Overflowed {

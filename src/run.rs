@@ -1,6 +1,7 @@
 //! Solving: one scene under several integrators in lockstep, each stopped on its own when it diverges.
 
 use std::fmt;
+use std::ops::ControlFlow;
 
 use crate::core::{EnergySample, Integrator, Simd, State, Tether};
 use crate::scene::Scene;
@@ -39,10 +40,11 @@ pub fn steps_for(duration: f64, dt: f64) -> Result<u64, TooManySteps> {
     }
 }
 
-/// The fewest bodies a run steps on the widest instruction set: below, the call into the vector
-/// code costs a small scene more than it saves (the oscillator's step took half as long again),
-/// and the same bits come from the baseline path.
-const VECTOR_FROM: usize = 64;
+/// The fewest bodies a run steps on the widest instruction set: below, the vector code is
+/// slower, and the same bits come from the baseline path. Measured on `ruch stability` (whole
+/// processes, 2026-12-18): on AVX2, braid (8 bodies) took 1.39 s instead of 1.48 and spring-chain
+/// (22) 2.03 s instead of 2.37, but elastic-pendulum (2) 0.87 s instead of 0.70.
+const VECTOR_FROM: usize = 8;
 
 /// One integrator's share of a run.
 #[derive(Clone, Debug)]
@@ -130,39 +132,70 @@ impl<const D: usize> Run<D> {
     /// the lanes are visited once for all of them, and the step is inlined into one loop per lane:
     /// on a scene of a few bodies that saves a fifth of a step's instructions.
     pub fn advance(&mut self, steps: u64) {
-        let (scene, dt, bookkeeping, simd) = (&self.scene, self.dt, self.bookkeeping, self.simd);
-        let lanes = &mut self.lanes;
-        self.simd.run(
+        let simd = self.simd;
+        simd.run(
+            #[inline(always)]
+            || self.advance_on(simd, steps),
+        )
+    }
+
+    /// Advances every running lane step by step, up to `steps` steps, handing the run to `inspect`
+    /// after each step; stops after the step at which `inspect` breaks, and returns what it broke
+    /// with. The same as [`Run::step`] then `inspect` in a loop, but the instruction set is
+    /// entered once for all the steps, and `inspect` is compiled for it too: a loop that reads
+    /// the state after every step (a stability trial's energy) pays for the call into the vector
+    /// code once, not at every step.
+    pub fn advance_inspecting<B>(
+        &mut self,
+        steps: u64,
+        mut inspect: impl FnMut(&Self) -> ControlFlow<B>,
+    ) -> Option<B> {
+        let simd = self.simd;
+        simd.run(
             #[inline(always)]
             || {
-                for lane in lanes.iter_mut().filter(|lane| lane.is_running()) {
-                    // A plain loop, so that the step is inlined into the instruction set's copy.
-                    for _ in 0..steps {
-                        let tame = if bookkeeping {
-                            lane.integrator.step::<D, true>(
-                                simd,
-                                &scene.bodies,
-                                &scene.forces,
-                                &mut lane.state,
-                                dt,
-                            )
-                        } else {
-                            lane.integrator.step::<D, false>(
-                                simd,
-                                &scene.bodies,
-                                &scene.forces,
-                                &mut lane.state,
-                                dt,
-                            )
-                        };
-                        if !tame {
-                            lane.diverged_at = Some(lane.state.step);
-                            break;
-                        }
+                for _ in 0..steps {
+                    self.advance_on(simd, 1);
+                    if let ControlFlow::Break(value) = inspect(self) {
+                        return Some(value);
                     }
                 }
+                None
             },
         )
+    }
+
+    /// [`Run::advance`] within the instruction set `simd`: always inlined, so that the step is
+    /// compiled into that set's copy of the caller.
+    #[inline(always)]
+    fn advance_on(&mut self, simd: Simd, steps: u64) {
+        let (scene, dt, bookkeeping) = (&self.scene, self.dt, self.bookkeeping);
+        for lane in self.lanes.iter_mut().filter(|lane| lane.is_running()) {
+            // A plain loop, so that the step is inlined into the instruction set's copy.
+            for _ in 0..steps {
+                let tame = if bookkeeping {
+                    lane.integrator.step::<D, true>(
+                        simd,
+                        &scene.bodies,
+                        &scene.forces,
+                        &mut lane.state,
+                        dt,
+                    )
+                } else {
+                    lane.integrator.step::<D, false>(
+                        simd,
+                        &scene.bodies,
+                        &scene.forces,
+                        &mut lane.state,
+                        dt,
+                    )
+                };
+                if !tame {
+                    lane.diverged_at = Some(lane.state.step);
+                    break;
+                }
+            }
+        }
     }
 
     /// Ties a body to a point in every lane, or lets go (`None`); the next step starts from the
@@ -254,6 +287,42 @@ mod tests {
             assert_eq!(a.state.step, b.state.step, "{}", a.integrator);
             assert_eq!(a.state.position, b.state.position, "{}", a.integrator);
             assert_eq!(a.state.velocity, b.state.velocity, "{}", a.integrator);
+        }
+    }
+
+    /// Inspecting after every step sees the states the steps one by one go through, on the widest
+    /// instruction set as on the baseline, and a break stops right after its step.
+    #[test]
+    fn inspecting_sees_every_step_and_stops_where_it_breaks() {
+        let lesson = crate::lesson::builtin("spring-chain").unwrap();
+        let methods = Integrator::with_references(VerletStart::Taylor);
+        for simd in [Simd::Baseline, Simd::best()] {
+            let new = || Run::new(lesson.scene::<2>(), &methods, 0.01).on(simd);
+            let (mut one_by_one, mut inspected) = (new(), new());
+            let mut seen = Vec::new();
+            let stopped = inspected.advance_inspecting(1000, |run| {
+                seen.push(run.lanes[2].state.position.clone());
+                if run.lanes[0].state.step == 300 {
+                    ControlFlow::Break(run.lanes[4].state.step)
+                } else {
+                    ControlFlow::Continue(())
+                }
+            });
+            assert_eq!(stopped, Some(300));
+            assert_eq!(seen.len(), 300);
+            for seen in &seen {
+                one_by_one.step();
+                assert_eq!(&one_by_one.lanes[2].state.position, seen);
+            }
+            for (a, b) in one_by_one.lanes.iter().zip(&inspected.lanes) {
+                assert_eq!(a.state.step, b.state.step, "{}", a.integrator);
+                assert_eq!(a.state.position, b.state.position, "{}", a.integrator);
+                assert_eq!(a.state.velocity, b.state.velocity, "{}", a.integrator);
+            }
+            assert_eq!(
+                new().advance_inspecting(10, |_| ControlFlow::<()>::Continue(())),
+                None
+            );
         }
     }
 }

@@ -4,6 +4,9 @@
 //! Near a limit the growth can be as slow as 1.0001 per step, so "unstable" is judged from the
 //! energy of a small deviation from the equilibrium over many steps, not only from overflow.
 
+use std::cmp::Ordering;
+use std::ops::ControlFlow;
+
 use rayon::prelude::*;
 
 use crate::core::random::Lcg;
@@ -122,28 +125,30 @@ impl<const D: usize> Trial<D> {
         let mut run = Run::new(self.scene.clone(), &[integrator], dt).without_bookkeeping();
         let ceiling = self.rest + criterion.bound * self.start;
         let mut copy = run.lanes[0].state.clone();
-        for done in 1..=criterion.steps {
-            run.step();
+        let mut done = 0_u64;
+        let verdict = run.advance_inspecting(criterion.steps, |run| {
+            done += 1;
             let lane = &run.lanes[0];
             // NaN energy fails too.
             if !lane.is_running()
-                || run.energy(lane).total().partial_cmp(&ceiling) != Some(std::cmp::Ordering::Less)
+                || run.energy(lane).total().partial_cmp(&ceiling) != Some(Ordering::Less)
             {
-                return Some(false);
+                return ControlFlow::Break(Some(false));
             }
-            if done % REPEAT_CHECK == 0 {
+            if done.is_multiple_of(REPEAT_CHECK) {
                 if same_future(&lane.state, &copy) {
-                    return Some(true);
+                    return ControlFlow::Break(Some(true));
                 }
                 if abandoned() {
-                    return None;
+                    return ControlFlow::Break(None);
                 }
                 if done.is_power_of_two() {
                     copy.clone_from(&lane.state);
                 }
             }
-        }
-        Some(true)
+            ControlFlow::Continue(())
+        });
+        verdict.unwrap_or(Some(true))
     }
 }
 

@@ -7,6 +7,7 @@
 //! from negative, which costs a comparison per step, not an arc tangent.
 
 use std::f64::consts::TAU;
+use std::ops::ControlFlow;
 
 use serde::Serialize;
 
@@ -224,16 +225,24 @@ fn run_long<const D: usize>(
     let mut samples = Vec::new();
     let mut measured = None;
     let mut n = 0;
+    let velocity = |run: &Run<D>| phase.map(|p| run.lanes[0].state.velocity[p.body][0]);
+    let mut before = velocity(&run);
     for &checkpoint in checkpoints {
-        while n < checkpoint && run.lanes[0].is_running() {
-            let before = phase.map(|p| run.lanes[0].state.velocity[p.body][0]);
-            run.step();
-            trace.push(run.energy(&run.lanes[0]));
-            if let (Some(p), Some(before)) = (phase, before) {
-                let s = &run.lanes[0].state;
-                turns += u64::from(p.turned(before, &s.position[p.body], &s.velocity[p.body]));
-            }
-            n += 1;
+        if n < checkpoint && run.lanes[0].is_running() {
+            run.advance_inspecting(checkpoint - n, |run| {
+                trace.push(run.energy(&run.lanes[0]));
+                if let (Some(p), Some(before)) = (phase, before) {
+                    let s = &run.lanes[0].state;
+                    turns += u64::from(p.turned(before, &s.position[p.body], &s.velocity[p.body]));
+                }
+                before = velocity(run);
+                n += 1;
+                if run.lanes[0].is_running() {
+                    ControlFlow::Continue(())
+                } else {
+                    ControlFlow::Break(())
+                }
+            });
         }
         let overflowed = !run.lanes[0].is_running();
         let t = run.time(checkpoint);

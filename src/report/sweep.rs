@@ -8,6 +8,7 @@
 //! two) and alone after the last check.
 
 use std::collections::VecDeque;
+use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Mutex, PoisonError, TryLockError};
 use std::time::Instant;
@@ -586,15 +587,22 @@ fn check<const D: usize>(
     let mut run = Run::new(scene.clone(), &[integrator], dt);
     let energy = |run: &Run<D>| -> EnergySample { run.energy(&run.lanes[0]) };
     let mut trace = EnergyTrace::new(energy(&run), scene.energy_scale(), 2);
-    for n in 0..steps {
-        run.step();
+    let mut n = 0;
+    let stopped = run.advance_inspecting(steps, |run| {
         if !run.lanes[0].is_running() {
-            break;
+            return ControlFlow::Break(Ok(()));
         }
-        trace.push(energy(&run));
-        if n % POLL_EVERY == POLL_EVERY - 1 {
-            tracker.check()?;
+        trace.push(energy(run));
+        n += 1;
+        if n % POLL_EVERY == 0
+            && let Err(stop) = tracker.check()
+        {
+            return ControlFlow::Break(Err(stop));
         }
+        ControlFlow::Continue(())
+    });
+    if let Some(Err(stop)) = stopped {
+        return Err(stop);
     }
     let lane = &run.lanes[0];
     Ok(Checked {
