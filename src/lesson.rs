@@ -402,7 +402,7 @@ impl Lesson {
             ExactFit::Harmonic { body, spring } => {
                 let s = &spring_defs[spring];
                 let anchor = if s.a == body { s.b } else { s.a };
-                let mass = bodies.mass[body];
+                let mass = bodies.mass()[body];
                 let equilibrium = position[anchor] + gravity * (mass / s.stiffness);
                 Exact::Harmonic {
                     oscillator: Oscillator {

@@ -89,7 +89,7 @@ impl<const D: usize> Equilibrium<D> {
             .flat_map(|b| (0..D).map(move |k| (b, k)))
             .collect();
         let weight = (0..scene.len())
-            .map(|b| scene.bodies.mass[b] * gravity(scene))
+            .map(|b| scene.bodies.mass()[b] * gravity(scene))
             .fold(0.0, f64::max);
         let tension = springs
             .iter()
@@ -284,7 +284,9 @@ impl<const D: usize> Equilibrium<D> {
                     let scale = match field {
                         Field::Position => h,
                         Field::Velocity | Field::HalfStepVelocity => h / dt,
-                        Field::Force | Field::PreviousForce => h * scene.bodies.mass[b] / (dt * dt),
+                        Field::Force | Field::PreviousForce => {
+                            h * scene.bodies.mass()[b] / (dt * dt)
+                        }
                     };
                     (field, b, k, scale)
                 })

@@ -34,7 +34,7 @@ impl<const D: usize> Scene<D> {
         let bodies: f64 = (0..self.len())
             .filter(|&b| !self.bodies.is_fixed(b))
             .map(|b| {
-                let m = self.bodies.mass[b];
+                let m = self.bodies.mass()[b];
                 0.5 * m * self.velocity[b].norm_squared() + m * gravity.unwrap_or(0.0) * size
             })
             .sum();

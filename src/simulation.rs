@@ -126,7 +126,7 @@ impl<const D: usize> Simulation for Simulated<D> {
         let (bodies, dt) = (&self.run.scene.bodies, self.run.dt);
         let tether = hold.map(|h| {
             let target = Vector::from_fn(|i, _| h.target[i]);
-            Tether::holding(h.body, target, bodies.mass[h.body], dt)
+            Tether::holding(h.body, target, bodies.mass()[h.body], dt)
         });
         self.run.set_tether(tether);
         for (energy, lane) in self.energies.iter_mut().zip(&self.run.lanes) {

@@ -175,7 +175,7 @@ proptest! {
         let lesson = common::lesson(&text);
         let mut run = Run::new(lesson.scene::<2>(), &Integrator::all(VerletStart::Taylor), 0.001);
         let momentum = |run: &Run<2>, lane: usize| -> Vector<2> {
-            run.lanes[lane].state.velocity.iter().zip(&run.scene.bodies.mass).map(|(v, m)| v * *m).sum()
+            run.lanes[lane].state.velocity.iter().zip(run.scene.bodies.mass()).map(|(v, m)| v * *m).sum()
         };
         let p0 = momentum(&run, 0);
         for _ in 0..500 {

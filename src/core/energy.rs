@@ -26,7 +26,7 @@ impl EnergySample {
         let kinetic = state
             .velocity
             .iter()
-            .zip(&bodies.mass)
+            .zip(bodies.mass())
             .enumerate()
             .filter(|&(i, _)| !bodies.is_fixed(i))
             .map(|(_, (v, m))| 0.5 * m * v.norm_squared())

@@ -341,14 +341,14 @@ impl<const D: usize> Forces<D> {
             Some((ForceTerm::Gravity(g), rest)) => (*g, rest),
             _ => (Vector::zeros(), &self.terms[..]),
         };
-        for (f, m) in force.iter_mut().zip(&bodies.mass) {
+        for (f, m) in force.iter_mut().zip(bodies.mass()) {
             *f = g * *m;
         }
         let mut power = 0.0;
         for term in rest {
             match term {
                 ForceTerm::Gravity(g) => {
-                    for (f, m) in force.iter_mut().zip(&bodies.mass) {
+                    for (f, m) in force.iter_mut().zip(bodies.mass()) {
                         *f += g * *m;
                     }
                 }
@@ -420,7 +420,7 @@ impl<const D: usize> Forces<D> {
                     .iter()
                     .enumerate()
                     .filter(|&(i, _)| !bodies.is_fixed(i))
-                    .map(|(i, r)| bodies.mass[i] * g.dot(r))
+                    .map(|(i, r)| bodies.mass()[i] * g.dot(r))
                     .sum::<f64>(),
                 ForceTerm::Drag(_) => 0.0,
                 ForceTerm::Springs(springs) => springs

@@ -269,7 +269,7 @@ impl Integrator {
                 .velocity
                 .iter()
                 .zip(&state.force)
-                .zip(&bodies.inverse_mass)
+                .zip(bodies.inverse_mass())
                 .map(|((v, f), w)| v - f * (w * back))
                 .collect();
             if compensated {

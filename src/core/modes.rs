@@ -13,7 +13,7 @@ pub fn highest_frequency<const D: usize>(
     springs: &[Spring],
     position: &[Vector<D>],
 ) -> Option<f64> {
-    let scale: Vec<f64> = bodies.inverse_mass.iter().map(|w| w.sqrt()).collect();
+    let scale: Vec<f64> = bodies.inverse_mass().iter().map(|w| w.sqrt()).collect();
     // Deterministic, irregular start so no mode is missed by symmetry.
     let mut random = Lcg::new(0x2545_f491_4f6c_dd1d);
     let mut z: Vec<Vector<D>> = (0..bodies.len())

@@ -10,8 +10,8 @@ use super::integrator::Stages;
 /// A fixed body has inverse mass 0, so no force ever moves it: fixity costs no branch in the loop.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bodies<const D: usize> {
-    pub mass: Vec<f64>,
-    pub inverse_mass: Vec<f64>,
+    mass: Vec<f64>,
+    inverse_mass: Vec<f64>,
     /// The inverse masses again, once per axis: the step loops multiply them into arrays of
     /// coordinates number by number, with no shuffle to spread a body's one number over its
     /// components.
@@ -31,6 +31,16 @@ impl<const D: usize> Bodies<D> {
             mass,
             inverse_mass,
         }
+    }
+
+    /// Each body's mass (0 for a fixed one).
+    pub fn mass(&self) -> &[f64] {
+        &self.mass
+    }
+
+    /// Each body's inverse mass (0 for a fixed one).
+    pub fn inverse_mass(&self) -> &[f64] {
+        &self.inverse_mass
     }
 
     pub fn len(&self) -> usize {
