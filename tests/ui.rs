@@ -283,6 +283,22 @@ fn five_panes_at_200x60_and_80x24() {
     }
 }
 
+/// `e` where no pane has room for an energy plot (five panes at 80×24) says so; where the plots
+/// show, it switches them without a word.
+#[test]
+fn e_without_room_for_energy_plots_says_so() {
+    let mut app = app_for("oscillator", Options::default(), (80, 24));
+    press(&mut app, "e");
+    assert_eq!(app.message(), None);
+    press(&mut app, "45e");
+    assert_eq!(
+        app.message(),
+        Some("energy plots: energies; no pane has room for one (fewer panes, or taller)")
+    );
+    let text = frame(&app);
+    assert!(text.contains("no pane has room for one"), "{text}");
+}
+
 #[test]
 fn at_least_one_pane_stays_on() {
     let mut app = app("oscillator");

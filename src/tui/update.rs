@@ -111,7 +111,7 @@ impl App {
                 self.overlay = Some(Overlay::Text);
             }
             Action::ToggleText => self.text = !self.text,
-            Action::ToggleLogEnergy => self.log_energy = !self.log_energy,
+            Action::ToggleLogEnergy => self.toggle_log_energy(),
             Action::ToggleFit => self.toggle_fit(),
             Action::CycleFocus => self.cycle_focus(),
             Action::ScrollWindow(lines) => self.scroll_window(lines),
@@ -139,6 +139,28 @@ impl App {
 
     /// One step of every lane, recorded in the histories; pauses at the end of the lesson's
     /// duration (space runs on).
+    /// `e`: the energy plots switch between the energies and log₁₀ of the error; where no pane
+    /// has room for its plot (five panes at 80×24), a message says so rather than nothing
+    /// happening.
+    fn toggle_log_energy(&mut self) {
+        self.log_energy = !self.log_energy;
+        let screen = self.screen();
+        let plotted = screen
+            .panes
+            .iter()
+            .any(|&(lane, _)| screen.pane(lane).is_some_and(|pane| pane.chart.height > 0));
+        if !screen.too_small && !plotted {
+            let plots = if self.log_energy {
+                "log₁₀|ΔE/E₀|"
+            } else {
+                "energies"
+            };
+            self.message = Some(format!(
+                "energy plots: {plots}; no pane has room for one (fewer panes, or taller)"
+            ));
+        }
+    }
+
     pub fn step(&mut self) {
         self.sim.step();
         self.steps += 1;
