@@ -115,6 +115,7 @@ fn header(app: &App, area: Rect, buf: &mut Buffer) {
     let mut optional = [Some(badge), Some(state), Some(speed), Some(help)];
     let kept = |optional: &[Option<Span<'static>>]| -> usize {
         optional.iter().flatten().map(Span::width).sum::<usize>()
+            + usize::from(optional[1].is_some()) // the "│" before the state
             + clock.width()
             + step.width()
             + damping.as_ref().map_or(0, Span::width)
