@@ -43,7 +43,8 @@ pub fn steps_for(duration: f64, dt: f64) -> Result<u64, TooManySteps> {
 /// The fewest bodies a run steps on the widest instruction set: below, the vector code is
 /// slower, and the same bits come from the baseline path. Measured on `ruch stability` (whole
 /// processes, 2026-12-18): on AVX2, braid (8 bodies) took 1.39 s instead of 1.48 and spring-chain
-/// (22) 2.03 s instead of 2.37, but elastic-pendulum (2) 0.87 s instead of 0.70.
+/// (22) 2.03 s instead of 2.37, but elastic-pendulum (2) 0.87 s instead of 0.70. No lesson has
+/// 3 to 7 bodies: where between 2 and 8 the vector code starts to pay was not measured.
 const VECTOR_FROM: usize = 8;
 
 /// One integrator's share of a run.
@@ -142,9 +143,10 @@ impl<const D: usize> Run<D> {
     /// Advances every running lane step by step, up to `steps` steps, handing the run to `inspect`
     /// after each step; stops after the step at which `inspect` breaks, and returns what it broke
     /// with. The same as [`Run::step`] then `inspect` in a loop, but the instruction set is
-    /// entered once for all the steps, and `inspect` is compiled for it too: a loop that reads
-    /// the state after every step (a stability trial's energy) pays for the call into the vector
-    /// code once, not at every step.
+    /// entered once for all the steps, with `inspect` called from inside: a loop that reads the
+    /// state after every step (a stability trial's energy) pays for the call into the vector
+    /// code once, not at every step. `inspect` is called after every step even once no lane is
+    /// running any more: a caller that should stop then breaks.
     pub fn advance_inspecting<B>(
         &mut self,
         steps: u64,
@@ -291,38 +293,49 @@ mod tests {
     }
 
     /// Inspecting after every step sees the states the steps one by one go through, on the widest
-    /// instruction set as on the baseline, and a break stops right after its step.
+    /// instruction set as on the baseline, with lanes diverging on the way (ω·dt = 2.5: Euler,
+    /// Euler-Cromer and Verlet overflow within the 500 steps, RK4 does not), and a break stops
+    /// right after its step.
     #[test]
     fn inspecting_sees_every_step_and_stops_where_it_breaks() {
-        let lesson = crate::lesson::builtin("spring-chain").unwrap();
+        let lesson = crate::lesson::builtin("oscillator").unwrap();
         let methods = Integrator::with_references(VerletStart::Taylor);
         for simd in [Simd::Baseline, Simd::best()] {
-            let new = || Run::new(lesson.scene::<2>(), &methods, 0.01).on(simd);
+            let new = || Run::new(lesson.scene::<1>(), &methods, 1.25).on(simd);
             let (mut one_by_one, mut inspected) = (new(), new());
             let mut seen = Vec::new();
             let stopped = inspected.advance_inspecting(1000, |run| {
-                seen.push(run.lanes[2].state.position.clone());
-                if run.lanes[0].state.step == 300 {
-                    ControlFlow::Break(run.lanes[4].state.step)
+                seen.push(
+                    run.lanes
+                        .iter()
+                        .map(|l| l.state.position.clone())
+                        .collect::<Vec<_>>(),
+                );
+                if seen.len() == 500 {
+                    ControlFlow::Break(run.lanes[3].state.step)
                 } else {
                     ControlFlow::Continue(())
                 }
             });
-            assert_eq!(stopped, Some(300));
-            assert_eq!(seen.len(), 300);
+            assert_eq!(stopped, Some(500));
             for seen in &seen {
                 one_by_one.step();
-                assert_eq!(&one_by_one.lanes[2].state.position, seen);
+                let positions: Vec<_> =
+                    one_by_one.lanes.iter().map(|l| &l.state.position).collect();
+                assert!(positions.iter().zip(seen).all(|(a, b)| *a == b));
             }
+            let running: Vec<bool> = inspected.lanes.iter().map(Lane::is_running).collect();
+            assert_eq!(running[..4], [false, false, false, true]);
             for (a, b) in one_by_one.lanes.iter().zip(&inspected.lanes) {
+                assert_eq!(a.diverged_at, b.diverged_at, "{}", a.integrator);
                 assert_eq!(a.state.step, b.state.step, "{}", a.integrator);
                 assert_eq!(a.state.position, b.state.position, "{}", a.integrator);
                 assert_eq!(a.state.velocity, b.state.velocity, "{}", a.integrator);
             }
-            assert_eq!(
-                new().advance_inspecting(10, |_| ControlFlow::<()>::Continue(())),
-                None
-            );
+            let mut all_the_way = new();
+            let none = all_the_way.advance_inspecting(10, |_| ControlFlow::<()>::Continue(()));
+            assert_eq!(none, None);
+            assert!(all_the_way.lanes.iter().all(|l| l.state.step == 10));
         }
     }
 }

@@ -431,6 +431,47 @@ fn a_diverged_lane_stops_and_the_others_go_on() {
     assert_eq!((cromer.state.step, verlet.state.step), (5000, 5000));
 }
 
+/// A run whose position leaves the tame range while its velocity stays in it stops at that very
+/// step under every method: the check is on the positions as well (Verlet and Yoshida check them
+/// in their first pass, where they write them). 1e148 m/s at dt = 10 s crosses 1e150 m at step 10.
+#[test]
+fn a_position_that_diverges_first_stops_the_run_at_that_step() {
+    let lesson = lesson(
+        r#"
+[lesson]
+id = "flung"
+title = "flung"
+summary = "test"
+[sim]
+dimensions = 2
+dt = 10.0
+gravity = [0.0, -9.81]
+[[body]]
+name = "stone"
+mass = 1.0
+position = [0.0, 0.0]
+velocity = [1e148, 3e147]
+"#,
+    );
+    let methods = [
+        EULER,
+        CROMER,
+        VERLET,
+        VERLET.predicting(VelocityPrediction::TwoPoint),
+        VERLET.compensated(),
+        VERLET_EULER_START,
+        Integrator::RungeKutta4,
+        Integrator::Yoshida4,
+    ];
+    let mut run = Run::new(lesson.scene::<2>(), &methods, 10.0);
+    run.advance(100);
+    for lane in &run.lanes {
+        let stone = &lane.state;
+        assert_eq!(lane.diverged_at, Some(10), "{}", lane.integrator);
+        assert!(stone.velocity[0].x.abs() < 1e150, "{}", lane.integrator);
+    }
+}
+
 /// Kahan's compensated sums carry the dt² line down to dt = 1e-7, where plain sums leave it.
 #[test]
 fn compensated_verlet_keeps_the_order_at_tiny_dt() {

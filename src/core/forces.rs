@@ -334,7 +334,7 @@ impl<const D: usize> Forces<D> {
         force: &mut [Vector<D>],
     ) -> f64 {
         // The forces start as m·g, with g = 0 when the scene has no gravity (0·m is +0, masses
-        // being finite). Zeros written by a fill would be a call to memset, whose masked stores
+        // being finite and not negative). Zeros written by a fill would be a call to memset, whose masked stores
         // (AVX-512 machines) the loads that follow cannot take their value from until it has
         // reached the cache: 4 ns a step, a fifth of the oscillator's.
         let (g, rest) = match self.terms.split_first() {
@@ -506,7 +506,7 @@ mod tests {
     /// was), for fixed and movable bodies alike, whatever was in the array before.
     #[test]
     fn without_gravity_the_forces_start_from_positive_zero() {
-        let forces = Forces::<2>::new([ForceTerm::Drag(0.0)]);
+        let forces = Forces::<2>::new([]);
         let bodies = Bodies::new([None, Some(3.0)]);
         let mut f = [Vector2::new(-1.0, f64::NAN); 2];
         let zero = [Vector::zeros(); 2];

@@ -396,7 +396,7 @@ impl Integrator {
                     compensated_add(u, a * dt, cu);
                     compensated_add(r, *u * dt, cr);
                     *v = *u + a * (dt / 2.0);
-                    finite &= r.iter().all(|&x| is_tame(x));
+                    finite &= r.iter().fold(true, |tame, &x| tame & is_tame(x));
                 }
                 if prediction == VelocityPrediction::TwoPoint {
                     for ((v, p), (f, w)) in v

@@ -19,12 +19,17 @@ pub struct Bodies<const D: usize> {
 }
 
 impl<const D: usize> Bodies<D> {
-    /// `mass[i]` for movable bodies, finite and positive (lessons check it); `None` marks a
-    /// fixed one.
+    /// `mass[i]` for movable bodies, finite and positive (lessons check it: the forces start
+    /// from 0·m, which is +0 only so); `None` marks a fixed one.
     pub fn new(mass: impl IntoIterator<Item = Option<f64>>) -> Self {
         let (mass, inverse_mass): (Vec<f64>, Vec<f64>) = mass
             .into_iter()
-            .map(|m| m.map_or((0.0, 0.0), |m| (m, 1.0 / m)))
+            .map(|m| {
+                m.map_or((0.0, 0.0), |m| {
+                    debug_assert!(m.is_finite() && m > 0.0, "a mass of {m}");
+                    (m, 1.0 / m)
+                })
+            })
             .unzip();
         Self {
             inverse_mass_per_axis: inverse_mass.iter().map(|&w| Vector::repeat(w)).collect(),

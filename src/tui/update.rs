@@ -11,7 +11,7 @@ use crate::units::short;
 use super::app::{App, Grab, Overlay, fresh_run};
 use super::camera::point_at;
 use super::input::{Action, action_for, help_rows};
-use super::layout::{has_room_for_text, scroll_limit};
+use super::layout::{PaneRects, has_room_for_text, scroll_limit};
 use super::report::ReportJob;
 
 /// The longest wall-clock interval one tick may simulate: after a stall the simulation resumes
@@ -137,8 +137,6 @@ impl App {
         }
     }
 
-    /// One step of every lane, recorded in the histories; pauses at the end of the lesson's
-    /// duration (space runs on).
     /// `e`: the energy plots switch between the energies and log₁₀ of the error; where no pane
     /// has room for its plot (five panes at 80×24), a message says so rather than nothing
     /// happening.
@@ -148,7 +146,7 @@ impl App {
         let plotted = screen
             .panes
             .iter()
-            .any(|&(lane, _)| screen.pane(lane).is_some_and(|pane| pane.chart.height > 0));
+            .any(|&(_, outer)| PaneRects::new(outer).chart.height > 0);
         if !screen.too_small && !plotted {
             let plots = if self.log_energy {
                 "log₁₀|ΔE/E₀|"
@@ -161,6 +159,8 @@ impl App {
         }
     }
 
+    /// One step of every lane, recorded in the histories; pauses at the end of the lesson's
+    /// duration (space runs on).
     pub fn step(&mut self) {
         self.sim.step();
         self.steps += 1;
