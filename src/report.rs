@@ -19,7 +19,8 @@ pub const ROUNDOFF: f64 = 1e-11;
 
 /// How many times the scene's size (at least 1 m) a position error may be and still be drawn: a
 /// run that ends farther from the reference has not solved the lesson at all (Euler's blown-up
-/// rows on spring-chain end up to 2·10¹³² m off, which would squeeze every other method into a corner of the charts).
+/// rows on spring-chain end up to 2·10¹³² m off, which would squeeze every other method into a
+/// corner of the charts).
 pub const CHARTED_SIZES: f64 = 1e3;
 
 /// The energy errors the verdicts name the cheapest method for, loose to tight.

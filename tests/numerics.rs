@@ -16,8 +16,9 @@ const VERLET_EULER_START: Integrator = Integrator::Verlet(Verlet {
     prediction: VelocityPrediction::OnePoint,
 });
 
-fn free_fall_run(integrators: &[Integrator], dt: f64, steps: u64) -> Run<2> {
-    let lesson = lesson(
+/// A ball of 3 kg thrown from (1, 2) m at `velocity` under g = (0.3, −9.81) m/s².
+fn free_fall(velocity: [f64; 2]) -> ruch::lesson::Lesson {
+    lesson(&format!(
         r#"
 [lesson]
 id = "ff"
@@ -32,10 +33,14 @@ exact = "free-fall"
 name = "ball"
 mass = 3.0
 position = [1.0, 2.0]
-velocity = [4.0, 7.0]
+velocity = [{:e}, {:e}]
 "#,
-    );
-    let mut run = Run::new(lesson.scene::<2>(), integrators, dt);
+        velocity[0], velocity[1]
+    ))
+}
+
+fn free_fall_run(integrators: &[Integrator], dt: f64, steps: u64) -> Run<2> {
+    let mut run = Run::new(free_fall([4.0, 7.0]).scene::<2>(), integrators, dt);
     for _ in 0..steps {
         run.step();
     }
@@ -436,23 +441,6 @@ fn a_diverged_lane_stops_and_the_others_go_on() {
 /// in their first pass, where they write them). 1e148 m/s at dt = 10 s crosses 1e150 m at step 10.
 #[test]
 fn a_position_that_diverges_first_stops_the_run_at_that_step() {
-    let lesson = lesson(
-        r#"
-[lesson]
-id = "flung"
-title = "flung"
-summary = "test"
-[sim]
-dimensions = 2
-dt = 10.0
-gravity = [0.0, -9.81]
-[[body]]
-name = "stone"
-mass = 1.0
-position = [0.0, 0.0]
-velocity = [1e148, 3e147]
-"#,
-    );
     let methods = [
         EULER,
         CROMER,
@@ -463,7 +451,7 @@ velocity = [1e148, 3e147]
         Integrator::RungeKutta4,
         Integrator::Yoshida4,
     ];
-    let mut run = Run::new(lesson.scene::<2>(), &methods, 10.0);
+    let mut run = Run::new(free_fall([1e148, 3e147]).scene::<2>(), &methods, 10.0);
     run.advance(100);
     for lane in &run.lanes {
         let stone = &lane.state;

@@ -334,9 +334,9 @@ impl<const D: usize> Forces<D> {
         force: &mut [Vector<D>],
     ) -> f64 {
         // The forces start as m·g, with g = 0 when the scene has no gravity (0·m is +0, masses
-        // being finite and not negative). Zeros written by a fill would be a call to memset, whose masked stores
-        // (AVX-512 machines) the loads that follow cannot take their value from until it has
-        // reached the cache: 4 ns a step, a fifth of the oscillator's.
+        // being finite and not negative). Zeros written by a fill would be a call to memset,
+        // whose masked stores (AVX-512 machines) the loads that follow cannot take their value
+        // from until it has reached the cache: 4 ns a step, a fifth of the oscillator's.
         let (g, rest) = match self.terms.split_first() {
             Some((ForceTerm::Gravity(g), rest)) => (*g, rest),
             _ => (Vector::zeros(), &self.terms[..]),

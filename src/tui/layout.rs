@@ -157,6 +157,11 @@ pub struct PaneRects {
 const CHART_MIN_HEIGHT: u16 = 10;
 
 impl PaneRects {
+    /// Whether the pane has room for its energy plot.
+    pub fn has_chart(&self) -> bool {
+        self.chart.height > 0
+    }
+
     pub fn new(outer: Rect) -> Self {
         let inner = Block::bordered().inner(outer);
         let chart_height = if inner.height >= CHART_MIN_HEIGHT {

@@ -146,7 +146,7 @@ impl App {
         let plotted = screen
             .panes
             .iter()
-            .any(|&(_, outer)| PaneRects::new(outer).chart.height > 0);
+            .any(|&(_, outer)| PaneRects::new(outer).has_chart());
         if !screen.too_small && !plotted {
             let plots = if self.log_energy {
                 "log₁₀|ΔE/E₀|"

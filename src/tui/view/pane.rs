@@ -70,7 +70,7 @@ impl Widget for Pane<'_> {
             }
             None => {
                 self.canvas(rects, buf);
-                if rects.chart.height > 0 {
+                if rects.has_chart() {
                     EnergyPlot {
                         app: self.app,
                         lane: self.lane,
