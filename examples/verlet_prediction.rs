@@ -9,9 +9,9 @@
 
 use ruch::core::{EnergyTrace, Integrator, Vector, VelocityPrediction};
 use ruch::lesson::{Lesson, builtin};
-use ruch::linear::Equilibrium;
 use ruch::run::Run;
 use ruch::scene::Scene;
+use ruch::stability::Equilibrium;
 use ruch::stability::{Criterion, limits};
 
 /// Rows of each dt sweep: dt, dt/2, … dt/128, as the report.

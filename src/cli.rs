@@ -295,7 +295,7 @@ pub enum TableFormat {
     Json,
 }
 
-pub use crate::run::MAX_STEPS;
+pub use crate::scene::MAX_STEPS;
 /// The most steps before a snapshot: the app records every step, so this bounds its time.
 pub const MAX_SNAPSHOT_STEPS: u64 = 100_000_000;
 

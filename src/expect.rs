@@ -5,10 +5,9 @@ use std::ops::ControlFlow;
 
 use crate::core::{EnergyTrace, Integrator};
 use crate::lesson::{Expectation, Lesson, Quantity};
-use crate::linear::Equilibrium;
 use crate::run::Run;
 use crate::scene::Scene;
-use crate::stability::{Criterion, limits};
+use crate::stability::{Analysis, Criterion, limits};
 use crate::with_dimension;
 
 /// An expectation that did not hold, for one of its methods.
@@ -74,9 +73,7 @@ pub fn measure(lesson: &Lesson, e: &Expectation, integrator: Integrator) -> Resu
             }),
         Quantity::TheoryDt => with_dimension!(lesson.dimensions, D => {
             let scene = lesson.scene::<D>();
-            let theory = Equilibrium::of(&scene)
-                .map(|eq| eq.theory(&scene, integrator, lesson.dt))
-                .ok_or("no static equilibrium to linearise about")?;
+            let theory = Analysis::of(&scene).theory(integrator, lesson.dt);
             theory.dt().ok_or_else(|| theory.explain())
         }),
         _ => {

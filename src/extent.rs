@@ -2,7 +2,8 @@
 //! comparable and a method that leaves the box is seen to leave.
 
 use crate::core::Integrator;
-use crate::lesson::{Lesson, SceneOverride, simulate};
+use crate::lesson::{Lesson, SceneOverride};
+use crate::simulation::simulate;
 
 /// Work allowed for the reference run.
 const BODY_STEPS: u64 = 2_000_000;

@@ -15,9 +15,7 @@ use serde::Deserialize;
 use crate::core::{
     Bodies, Exact, ForceTerm, Forces, Integrator, Oscillator, Spring, SpringLaw, Vector,
 };
-use crate::run::Run;
 use crate::scene::Scene;
-use crate::simulation::{Simulated, Simulation};
 
 pub use builtin::{BUILTIN, builtin};
 pub use source::escape_controls;
@@ -312,7 +310,7 @@ impl Lesson {
 
     pub fn steps(&self) -> u64 {
         // Validation keeps duration/dt within MAX_STEPS.
-        crate::run::steps_for(self.duration, self.dt).unwrap_or(crate::run::MAX_STEPS)
+        crate::scene::steps_for(self.duration, self.dt).unwrap_or(crate::scene::MAX_STEPS)
     }
 
     /// ζ = (c + drag)/(2√(k·m)) of a single oscillator, with `changes` applied; `None` for other
@@ -426,41 +424,4 @@ impl Lesson {
             exact,
         }
     }
-}
-
-/// Runs `$body` with `const $d: usize` bound to the lesson's dimension: where the dimension stops
-/// being data and becomes a type (each caller that needs a typed scene says so here).
-#[macro_export]
-macro_rules! with_dimension {
-    ($dimensions:expr, $d:ident => $body:expr) => {
-        match $dimensions {
-            1 => {
-                const $d: usize = 1;
-                $body
-            }
-            2 => {
-                const $d: usize = 2;
-                $body
-            }
-            _ => {
-                const $d: usize = 3;
-                $body
-            }
-        }
-    };
-}
-
-/// The lesson's scene, with `changes`, under `integrators` at `dt`, its dimension hidden behind
-/// [`Simulation`].
-pub fn simulate(
-    lesson: &Lesson,
-    changes: SceneOverride,
-    integrators: &[Integrator],
-    dt: f64,
-) -> Box<dyn Simulation> {
-    with_dimension!(lesson.dimensions, D => Box::new(Simulated::new(Run::new(
-        lesson.scene_with::<D>(changes),
-        integrators,
-        dt
-    ))))
 }

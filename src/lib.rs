@@ -12,7 +12,6 @@ pub mod expect;
 pub mod export;
 pub mod extent;
 pub mod lesson;
-pub mod linear;
 pub mod report;
 pub mod run;
 pub mod scene;

@@ -1,44 +1,9 @@
 //! Solving: one scene under several integrators in lockstep, each stopped on its own when it diverges.
 
-use std::fmt;
 use std::ops::ControlFlow;
 
 use crate::core::{EnergySample, Integrator, Simd, State, Tether};
 use crate::scene::Scene;
-
-/// The most steps one run may take.
-pub const MAX_STEPS: u64 = 1_000_000_000_000;
-
-/// A duration that would take more than [`MAX_STEPS`] steps (or a number of steps that is not one).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TooManySteps {
-    pub duration: f64,
-    pub dt: f64,
-}
-
-impl fmt::Display for TooManySteps {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{} s at dt = {} s would take {:e} steps; at most {MAX_STEPS} are allowed",
-            crate::units::precise(self.duration),
-            crate::units::precise(self.dt),
-            (self.duration / self.dt).round()
-        )
-    }
-}
-
-impl std::error::Error for TooManySteps {}
-
-/// The steps of a run of `duration` seconds at `dt`: round(duration/dt), at most [`MAX_STEPS`].
-pub fn steps_for(duration: f64, dt: f64) -> Result<u64, TooManySteps> {
-    let steps = (duration / dt).round();
-    if steps.is_finite() && steps <= MAX_STEPS as f64 {
-        Ok(steps as u64)
-    } else {
-        Err(TooManySteps { duration, dt })
-    }
-}
 
 /// The fewest bodies a run steps on the widest instruction set: below, the vector code is
 /// slower, and the same bits come from the baseline path. Measured on `ruch stability` (whole

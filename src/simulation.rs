@@ -2,7 +2,9 @@
 //! components. One virtual call per query, never inside the step loop.
 
 use crate::core::{EnergySample, Integrator, Tether, Vector};
+use crate::lesson::{Lesson, SceneOverride};
 use crate::run::Run;
+use crate::with_dimension;
 
 /// A body held by the mouse at a point of the scene.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -133,4 +135,19 @@ impl<const D: usize> Simulation for Simulated<D> {
             *energy = self.run.energy(lane);
         }
     }
+}
+
+/// The lesson's scene, with `changes`, under `integrators` at `dt`, its dimension hidden behind
+/// [`Simulation`].
+pub fn simulate(
+    lesson: &Lesson,
+    changes: SceneOverride,
+    integrators: &[Integrator],
+    dt: f64,
+) -> Box<dyn Simulation> {
+    with_dimension!(lesson.dimensions, D => Box::new(Simulated::new(Run::new(
+        lesson.scene_with::<D>(changes),
+        integrators,
+        dt
+    ))))
 }

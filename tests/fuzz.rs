@@ -8,7 +8,8 @@
 use proptest::prelude::*;
 use ruch::core::{Integrator, VerletStart};
 use ruch::lesson::Lesson;
-use ruch::lesson::{SceneOverride, simulate};
+use ruch::lesson::SceneOverride;
+use ruch::simulation::simulate;
 use ruch::tui::{App, Options, lessons_with, render_text};
 
 /// Whatever the lesson, nothing panics: it is refused with a located error, or it runs and draws.

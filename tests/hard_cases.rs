@@ -7,9 +7,9 @@ use common::{lesson, oscillator, run_1d};
 use ruch::core::VelocityPrediction;
 use ruch::core::integrator::DIVERGED_BEYOND;
 use ruch::core::{Integrator, VerletStart};
-use ruch::linear::{Equilibrium, Theory};
 use ruch::run::Run;
 use ruch::stability::{Criterion, Trial, limits, oscillator_limit};
+use ruch::stability::{Equilibrium, Theory};
 
 const EULER: Integrator = Integrator::Euler;
 const CROMER: Integrator = Integrator::EulerCromer;

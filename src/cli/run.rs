@@ -18,7 +18,7 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         (Some(steps), _) => steps,
         (None, duration) => {
             let duration = duration.unwrap_or(lesson.duration);
-            match crate::run::steps_for(duration, dt) {
+            match crate::scene::steps_for(duration, dt) {
                 Ok(0) => {
                     return Err(Error::Invalid(format!(
                         "a duration of {} s at dt = {} s is 0 steps: the run would take no step",

@@ -49,7 +49,7 @@ pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), 
     );
     let steps = match (args.steps, args.time) {
         (Some(steps), _) => steps,
-        (None, time) => crate::run::steps_for(time.unwrap_or(0.0), app.dt())
+        (None, time) => crate::scene::steps_for(time.unwrap_or(0.0), app.dt())
             .map_err(|e| Error::Invalid(e.to_string()))?,
     };
     if steps > super::MAX_SNAPSHOT_STEPS {

@@ -6,8 +6,7 @@ use serde::Serialize;
 
 use super::{Error, MethodChoice, StabilityArgs, TableFormat};
 use crate::core::{Integrator, VerletStart};
-use crate::linear::Theory;
-use crate::stability::{Criterion, limits};
+use crate::stability::{Criterion, Theory, limits};
 use crate::units::significant;
 
 #[derive(Serialize)]

@@ -305,6 +305,17 @@ impl<const D: usize> Forces<D> {
         &self.terms
     }
 
+    /// The uniform gravity g, zero where the scene declared none.
+    pub fn gravity(&self) -> Vector<D> {
+        self.terms
+            .iter()
+            .find_map(|term| match term {
+                ForceTerm::Gravity(g) => Some(*g),
+                _ => None,
+            })
+            .unwrap_or_else(Vector::zeros)
+    }
+
     /// Every spring, chains unrolled.
     pub fn springs(&self) -> Vec<Spring> {
         self.terms

@@ -4,6 +4,7 @@ use std::ops::Range;
 
 use super::Vector;
 use super::integrator::Stages;
+use super::{Integrator, VelocityPrediction, Verlet};
 
 /// The bodies' constant properties: masses, and the inverse masses the step loop multiplies by.
 ///
@@ -129,6 +130,62 @@ impl<const D: usize> State<D> {
         }
         if !other.carry.is_empty() {
             self.carry[to].copy_from_slice(&other.carry[bodies]);
+        }
+    }
+}
+
+/// The per-body vectors a step carries from one step to the next.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Carried {
+    Position,
+    Velocity,
+    HalfStepVelocity,
+    Force,
+    PreviousForce,
+}
+
+impl Carried {
+    /// What one step of `integrator` reads and is not recomputed from the rest: r and v for
+    /// Euler, Euler-Cromer and RK4 (their forces are F(r, v)); r, v and F for Yoshida's method and
+    /// r, u_{n−1/2} and F_n for Verlet (F saw a predicted velocity, not v), and F_{n−1} for
+    /// Verlet's two-point prediction.
+    pub fn by(integrator: Integrator) -> &'static [Carried] {
+        match integrator {
+            Integrator::Euler | Integrator::EulerCromer | Integrator::RungeKutta4 => {
+                &[Self::Position, Self::Velocity]
+            }
+            // The forces of the last substep saw a predicted velocity, as Verlet's do.
+            Integrator::Yoshida4 => &[Self::Position, Self::Velocity, Self::Force],
+            Integrator::Verlet(Verlet {
+                prediction: VelocityPrediction::TwoPoint,
+                ..
+            }) => &[
+                Self::Position,
+                Self::HalfStepVelocity,
+                Self::Force,
+                Self::PreviousForce,
+            ],
+            Integrator::Verlet(_) => &[Self::Position, Self::HalfStepVelocity, Self::Force],
+        }
+    }
+
+    pub fn of<const D: usize>(self, state: &State<D>) -> &[Vector<D>] {
+        match self {
+            Self::Position => &state.position,
+            Self::Velocity => &state.velocity,
+            Self::HalfStepVelocity => &state.half_step_velocity,
+            Self::Force => &state.force,
+            Self::PreviousForce => &state.previous_force,
+        }
+    }
+
+    pub fn of_mut<const D: usize>(self, state: &mut State<D>) -> &mut [Vector<D>] {
+        match self {
+            Self::Position => &mut state.position,
+            Self::Velocity => &mut state.velocity,
+            Self::HalfStepVelocity => &mut state.half_step_velocity,
+            Self::Force => &mut state.force,
+            Self::PreviousForce => &mut state.previous_force,
         }
     }
 }

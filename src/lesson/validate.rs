@@ -131,7 +131,7 @@ fn sim(src: &Source, sim: &schema::Sim) -> Result<Sim, LessonError> {
         Some(d) => src.positive(d, "duration")?,
         None => 10.0,
     };
-    match crate::run::steps_for(duration, dt) {
+    match crate::scene::steps_for(duration, dt) {
         Err(_) => {
             return Err(src.at(
                 &sim.dt,
@@ -547,14 +547,14 @@ fn expectation(
         }
         (Some(at), None) => {
             let at = src.number(at, "expectation: at", ">= 0", |x| x >= 0.0)?;
-            crate::run::steps_for(at, dt).map_err(|why| fail(why.to_string()))?
+            crate::scene::steps_for(at, dt).map_err(|why| fail(why.to_string()))?
         }
         (None, Some(steps)) => u64::try_from(*steps.get_ref())
             .ok()
-            .filter(|&n| n <= crate::run::MAX_STEPS)
+            .filter(|&n| n <= crate::scene::MAX_STEPS)
             .ok_or_else(|| src.at(steps, "expectation: steps must be between 0 and 1e12"))?,
         (None, None) => {
-            crate::run::steps_for(sim.duration, dt).map_err(|why| fail(why.to_string()))?
+            crate::scene::steps_for(sim.duration, dt).map_err(|why| fail(why.to_string()))?
         }
     };
     let positive = |x: &Option<Spanned<f64>>, what: &str| {

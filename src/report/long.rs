@@ -14,9 +14,10 @@ use serde::Serialize;
 use super::SweepError;
 use crate::core::{EnergyTrace, Integrator, Vector};
 use crate::lesson::Lesson;
-use crate::linear::{Equilibrium, eigenvalues};
-use crate::run::{Run, steps_for};
+use crate::run::Run;
 use crate::scene::Scene;
+use crate::scene::steps_for;
+use crate::stability::{Analysis, Equilibrium};
 use crate::with_dimension;
 
 /// Periods sampled: 10², 10^2.5, 10³, … below the run's length, and the run's length.
@@ -117,10 +118,10 @@ fn long_run_in<const D: usize>(
         .map(|periods| steps_for(periods * period, dt).map(|steps| steps.max(1)))
         .collect::<Result<Vec<u64>, _>>()
         .map_err(|e| LongError::Sweep(e.into()))?;
-    let equilibrium = Equilibrium::of(&scene);
+    let analysis = Analysis::of(&scene);
     // The exact phase of a damped oscillator does not advance at ω_max: no phase there.
-    let phase = equilibrium
-        .as_ref()
+    let phase = analysis
+        .equilibrium()
         .filter(|_| scene.exact.is_some() && !lesson.is_damped())
         .and_then(|e| Phase::of(&scene, e, omega));
     let results: Vec<(Vec<LongSample>, Frequency)> = std::thread::scope(|threads| {
@@ -141,9 +142,7 @@ fn long_run_in<const D: usize>(
     let (samples, mut frequencies): (Vec<Vec<LongSample>>, Vec<Frequency>) =
         results.into_iter().unzip();
     for frequency in &mut frequencies {
-        frequency.theory = equilibrium
-            .as_ref()
-            .and_then(|e| step_frequency(e, &scene, frequency.integrator, dt));
+        frequency.theory = step_frequency(&analysis, frequency.integrator, dt);
     }
     Ok(LongReport {
         lesson: lesson.id.clone(),
@@ -159,12 +158,11 @@ fn long_run_in<const D: usize>(
 /// forces Verlet and Yoshida carry, which are roundoff-sized without damping (any argument) and
 /// about a tenth with it, far from the unit circle.
 fn step_frequency<const D: usize>(
-    equilibrium: &Equilibrium<D>,
-    scene: &Scene<D>,
+    analysis: &Analysis<'_, D>,
     integrator: Integrator,
     dt: f64,
 ) -> Option<f64> {
-    let lambda = eigenvalues(equilibrium.step_jacobian(scene, integrator, dt))?;
+    let lambda = analysis.step_eigenvalues(integrator, dt)?;
     let radius = lambda.iter().map(|l| l.norm()).fold(0.0, f64::max);
     let fastest = lambda
         .iter()

@@ -21,8 +21,10 @@ use super::{
 };
 use crate::core::{EnergySample, EnergyTrace, Integrator, Vector};
 use crate::lesson::{Lesson, SceneOverride};
-use crate::run::{MAX_STEPS, Run, TooManySteps, steps_for};
+use crate::run::Run;
 use crate::scene::Scene;
+use crate::scene::{MAX_STEPS, TooManySteps, steps_for};
+use crate::stability::Analysis;
 use crate::with_dimension;
 
 /// Rows of the sweep per integrator: dt, dt/2, … dt/128 (and finer ones for the verdicts, see
@@ -362,14 +364,10 @@ fn check_lesson<'s, const D: usize>(
                 },
                 // The stability column is linear theory, the same numbers `ruch stability` prints.
                 || {
-                    let equilibrium = crate::linear::Equilibrium::of(&scene);
+                    let analysis = Analysis::of(&scene);
                     methods
                         .par_iter()
-                        .map(|&integrator| {
-                            equilibrium
-                                .as_ref()
-                                .and_then(|e| e.theory(&scene, integrator, lesson.dt).dt())
-                        })
+                        .map(|&integrator| analysis.theory(integrator, lesson.dt).dt())
                         .collect::<Vec<_>>()
                 },
             )

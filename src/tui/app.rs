@@ -3,8 +3,9 @@
 
 use crate::core::{Integrator, VerletStart};
 use crate::extent::Extent;
-use crate::lesson::{Lesson, SceneOverride, simulate};
+use crate::lesson::{Lesson, SceneOverride};
 use crate::simulation::Simulation;
+use crate::simulation::simulate;
 use crate::units::short;
 
 use super::camera::Camera;
@@ -386,8 +387,8 @@ pub(super) fn fresh_run(
     dt: f64,
 ) -> (Box<dyn Simulation>, Vec<LaneHistory>, u64) {
     let sim = simulate(lesson, changes, &methods(), dt);
-    let steps_per_run = crate::run::steps_for(lesson.duration, dt)
-        .unwrap_or(crate::run::MAX_STEPS)
+    let steps_per_run = crate::scene::steps_for(lesson.duration, dt)
+        .unwrap_or(crate::scene::MAX_STEPS)
         .max(1);
     let histories = (0..sim.lane_count())
         .map(|lane| LaneHistory::new(sim.as_ref(), lane, steps_per_run))

@@ -1,0 +1,59 @@
+//! Dense linear algebra for the theory: eigenvalues, singular values and null spaces, each with
+//! an iteration limit, so that a matrix that does not converge is an answer, not a hang.
+
+use nalgebra::{DMatrix, DVector};
+
+/// A singular value of the stiffness (or of the damping on the stiffness' null space) below this
+/// share of the largest is roundoff: its direction is free. Finite-difference noise in the
+/// stiffness is about 10⁻¹¹ of it; a real mode this soft would have ω below 3·10⁻⁵ ω_max.
+const FREE_SINGULAR_VALUE: f64 = 1e-9;
+/// not converge (nalgebra's plain `complex_eigenvalues` would loop for ever).
+pub fn eigenvalues(matrix: DMatrix<f64>) -> Option<Vec<nalgebra::Complex<f64>>> {
+    let n = matrix.nrows();
+    nalgebra::linalg::Schur::try_new(matrix, f64::EPSILON, 1000 * n.max(1))
+        .map(|schur| schur.complex_eigenvalues().iter().copied().collect())
+}
+
+/// The largest singular value of a matrix; its largest entry if the decomposition does not
+/// converge (a scale is all it is used for).
+pub(super) fn largest_singular_value(matrix: &DMatrix<f64>) -> f64 {
+    svd(matrix, false).map_or(matrix.amax(), |svd| svd.singular_values.max())
+}
+
+/// The singular value decomposition, with the right singular vectors if `vectors`; `None` if the
+/// iteration does not converge (as for [`eigenvalues`]).
+fn svd(
+    matrix: &DMatrix<f64>,
+    vectors: bool,
+) -> Option<nalgebra::linalg::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> {
+    let iterations = 1000 * matrix.nrows().max(matrix.ncols()).max(1);
+    nalgebra::linalg::SVD::try_new(matrix.clone(), false, vectors, f64::EPSILON, iterations)
+}
+
+/// An orthonormal basis (columns) of the vectors x with |matrix·x| at roundoff level, for a matrix
+/// with at least as many rows as columns: the right singular vectors whose singular value is at
+/// most [`FREE_SINGULAR_VALUE`] × `scale`; none if the decomposition does not converge.
+pub(super) fn null_space(matrix: &DMatrix<f64>, scale: f64) -> DMatrix<f64> {
+    let columns = matrix.ncols();
+    let Some((singular_values, Some(v_t))) =
+        svd(matrix, true).map(|svd| (svd.singular_values, svd.v_t))
+    else {
+        return DMatrix::zeros(columns, 0);
+    };
+    let free: Vec<DVector<f64>> = (0..singular_values.len())
+        .filter(|&i| singular_values[i] <= FREE_SINGULAR_VALUE * scale)
+        .map(|i| v_t.row(i).transpose())
+        .collect();
+    if free.is_empty() {
+        DMatrix::zeros(columns, 0)
+    } else {
+        DMatrix::from_columns(&free)
+    }
+}
+
+/// The largest |λ| of a square matrix; infinite if its eigenvalues cannot be found.
+pub fn spectral_radius(matrix: DMatrix<f64>) -> f64 {
+    eigenvalues(matrix).map_or(f64::INFINITY, |lambda| {
+        lambda.iter().map(|l| l.norm()).fold(0.0, f64::max)
+    })
+}
