@@ -61,6 +61,6 @@ fn oscillator_1000_periods(bencher: Bencher) {
             for _ in 0..steps {
                 run.step();
             }
-            run.lanes[0].state.position[1].x
+            run.lanes[0].state.position()[1].x
         });
 }

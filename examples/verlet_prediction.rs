@@ -79,7 +79,7 @@ fn timed<const D: usize>(run: Run<D>, steps: u64) {
         run.step();
     }
     let seconds = start.elapsed().as_secs_f64();
-    let checksum: f64 = run.lanes[0].state.position.iter().map(|r| r.sum()).sum();
+    let checksum: f64 = run.lanes[0].state.position().iter().map(|r| r.sum()).sum();
     println!(
         "{:.3e} s per step, checksum {checksum:e}",
         seconds / steps as f64
@@ -168,7 +168,7 @@ fn reference<const D: usize>(scene: &Scene<D>, lesson: &Lesson) -> Vec<Vector<D>
     for _ in 0..steps * fine {
         run.step();
     }
-    run.lanes[0].state.position.clone()
+    run.lanes[0].state.position().to_vec()
 }
 
 /// (position error at the end, max |ΔE|/E₀ over the run, ΔE/E₀ at the end) at `dt`.
@@ -191,12 +191,6 @@ fn measure<const D: usize>(
     let drift = trace
         .error(&last)
         .copysign(last.conserved() - trace.initial().conserved());
-    let position = run.lanes[0]
-        .state
-        .position
-        .iter()
-        .zip(reference)
-        .map(|(r, e)| (r - e).norm())
-        .fold(0.0, f64::max);
+    let position = run.lanes[0].state.largest_distance(reference);
     (position, worst, drift)
 }

@@ -231,7 +231,7 @@ impl Segments {
     fn checksum(&self) -> f64 {
         let mut sum = 0.0;
         for part in &self.parts {
-            let position = &part.run.lanes[0].state.position;
+            let position = &part.run.lanes[0].state.position();
             for r in &position[part.owned.start - part.first..part.owned.end - part.first] {
                 sum += r.x + r.y;
             }

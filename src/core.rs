@@ -19,7 +19,7 @@ pub use integrator::{
     DIVERGED_BEYOND, Integrator, Swatch, VelocityPrediction, Verlet, VerletStart,
 };
 pub use simd::Simd;
-pub use state::{Bodies, Carried, State};
+pub use state::{Bodies, Carried, State, largest_distance};
 
 /// A position, velocity or force in `D` dimensions.
 pub type Vector<const D: usize> = nalgebra::SVector<f64, D>;

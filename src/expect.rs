@@ -102,14 +102,7 @@ fn run_measure<const D: usize>(
             if !other.is_running() {
                 return ControlFlow::Break(Some(other.integrator));
             }
-            let apart = lane
-                .state
-                .position
-                .iter()
-                .zip(&other.state.position)
-                .map(|(a, b)| (a - b).norm())
-                .fold(0.0, f64::max);
-            distance = distance.max(apart);
+            distance = distance.max(lane.state.largest_distance(other.state.position()));
         }
         ControlFlow::Continue(())
     });
@@ -131,9 +124,9 @@ fn run_measure<const D: usize>(
         Quantity::Distance => distance,
         Quantity::PositionError => {
             let exact = run.scene.exact.as_ref().ok_or("no exact solution")?;
-            let t = run.time(lane.state.step);
+            let t = run.time(lane.state.step());
             lane.state
-                .position
+                .position()
                 .iter()
                 .enumerate()
                 .map(|(b, r)| (r - exact.state(b, t).0).norm())

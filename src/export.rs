@@ -86,10 +86,10 @@ impl<W: Write> Exporter<W> {
             let energy = run.energy(lane);
             let state = &lane.state;
             for (i, body) in run.scene.names.iter().enumerate() {
-                let (r, v) = (&state.position[i], &state.velocity[i]);
+                let (r, v) = (&state.position()[i], &state.velocity()[i]);
                 self.row(&Row {
                     integrator: lane.integrator,
-                    step: state.step,
+                    step: state.step(),
                     t: energy.t,
                     body,
                     x: component(r, 0),

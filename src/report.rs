@@ -4,7 +4,9 @@
 pub mod format;
 pub mod long;
 pub mod plot;
+mod progress;
 pub mod sweep;
+mod timing;
 
 use serde::Serialize;
 
@@ -12,7 +14,9 @@ use crate::core::Integrator;
 use crate::units;
 
 pub use long::{LongError, LongReport, long_run};
-pub use sweep::{Progress, SweepError, Timing, planned_runs, roundoff, sweep, sweeps};
+pub use progress::{Progress, SweepError};
+pub use sweep::{planned_runs, roundoff, sweep, sweeps};
+pub use timing::{MIN_TIMED_RUNS, Timing};
 
 /// Position errors below this are roundoff: a method that exact has no order to fit.
 pub const ROUNDOFF: f64 = 1e-11;

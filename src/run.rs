@@ -158,7 +158,7 @@ impl<const D: usize> Run<D> {
                     )
                 };
                 if !tame {
-                    lane.diverged_at = Some(lane.state.step);
+                    lane.diverged_at = Some(lane.state.step());
                     break;
                 }
             }
@@ -183,7 +183,8 @@ impl<const D: usize> Run<D> {
         for (lane, before) in self.lanes.iter_mut().zip(before) {
             lane.integrator
                 .refresh(&scene.bodies, &scene.forces, &mut lane.state, self.dt);
-            lane.state.external_work += total(&scene.forces, &lane.state) - before;
+            lane.state
+                .add_external_work(total(&scene.forces, &lane.state) - before);
         }
     }
 
@@ -197,7 +198,7 @@ impl<const D: usize> Run<D> {
             &self.scene.bodies,
             &self.scene.forces,
             &lane.state,
-            self.time(lane.state.step),
+            self.time(lane.state.step()),
         )
     }
 
@@ -215,7 +216,7 @@ impl<const D: usize> Run<D> {
             let energy = self.energy(lane);
             read(i, energy);
             if !energy.total().is_finite() {
-                self.lanes[i].diverged_at = Some(self.lanes[i].state.step);
+                self.lanes[i].diverged_at = Some(self.lanes[i].state.step());
             }
         }
     }
@@ -251,9 +252,9 @@ mod tests {
         assert!(one_by_one.lanes[..3].iter().all(|lane| !lane.is_running()));
         for (a, b) in one_by_one.lanes.iter().zip(&batched.lanes) {
             assert_eq!(a.diverged_at, b.diverged_at, "{}", a.integrator);
-            assert_eq!(a.state.step, b.state.step, "{}", a.integrator);
-            assert_eq!(a.state.position, b.state.position, "{}", a.integrator);
-            assert_eq!(a.state.velocity, b.state.velocity, "{}", a.integrator);
+            assert_eq!(a.state.step(), b.state.step(), "{}", a.integrator);
+            assert_eq!(a.state.position(), b.state.position(), "{}", a.integrator);
+            assert_eq!(a.state.velocity(), b.state.velocity(), "{}", a.integrator);
         }
     }
 
@@ -273,11 +274,11 @@ mod tests {
                 seen.push(
                     run.lanes
                         .iter()
-                        .map(|l| l.state.position.clone())
+                        .map(|l| l.state.position().to_vec())
                         .collect::<Vec<_>>(),
                 );
                 if seen.len() == 500 {
-                    ControlFlow::Break(run.lanes[3].state.step)
+                    ControlFlow::Break(run.lanes[3].state.step())
                 } else {
                     ControlFlow::Continue(())
                 }
@@ -285,22 +286,25 @@ mod tests {
             assert_eq!(stopped, Some(500));
             for seen in &seen {
                 one_by_one.step();
-                let positions: Vec<_> =
-                    one_by_one.lanes.iter().map(|l| &l.state.position).collect();
+                let positions: Vec<_> = one_by_one
+                    .lanes
+                    .iter()
+                    .map(|l| l.state.position())
+                    .collect();
                 assert!(positions.iter().zip(seen).all(|(a, b)| *a == b));
             }
             let running: Vec<bool> = inspected.lanes.iter().map(Lane::is_running).collect();
             assert_eq!(running[..4], [false, false, false, true]);
             for (a, b) in one_by_one.lanes.iter().zip(&inspected.lanes) {
                 assert_eq!(a.diverged_at, b.diverged_at, "{}", a.integrator);
-                assert_eq!(a.state.step, b.state.step, "{}", a.integrator);
-                assert_eq!(a.state.position, b.state.position, "{}", a.integrator);
-                assert_eq!(a.state.velocity, b.state.velocity, "{}", a.integrator);
+                assert_eq!(a.state.step(), b.state.step(), "{}", a.integrator);
+                assert_eq!(a.state.position(), b.state.position(), "{}", a.integrator);
+                assert_eq!(a.state.velocity(), b.state.velocity(), "{}", a.integrator);
             }
             let mut all_the_way = new();
             let none = all_the_way.advance_inspecting(10, |_| ControlFlow::<()>::Continue(()));
             assert_eq!(none, None);
-            assert!(all_the_way.lanes.iter().all(|l| l.state.step == 10));
+            assert!(all_the_way.lanes.iter().all(|l| l.state.step() == 10));
         }
     }
 }

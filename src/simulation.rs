@@ -109,7 +109,10 @@ impl<const D: usize> Simulation for Simulated<D> {
     }
     fn body(&self, lane: usize, body: usize) -> ([f64; 3], [f64; 3]) {
         let state = &self.run.lanes[lane].state;
-        (padded(&state.position[body]), padded(&state.velocity[body]))
+        (
+            padded(&state.position()[body]),
+            padded(&state.velocity()[body]),
+        )
     }
     fn exact(&self, body: usize, t: f64) -> Option<([f64; 3], [f64; 3])> {
         let (r, v) = self.run.scene.exact.as_ref()?.state(body, t);

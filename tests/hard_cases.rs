@@ -167,7 +167,7 @@ fn verlet_on_either_side_of_omega_dt_2() {
     let mut largest: f64 = 0.0;
     for _ in 0..100_000 {
         run.step();
-        largest = largest.max(run.lanes[0].state.position[1].x.abs());
+        largest = largest.max(run.lanes[0].state.position()[1].x.abs());
     }
     assert!(
         largest <= 1.0 + 1e-9,
@@ -178,7 +178,7 @@ fn verlet_on_either_side_of_omega_dt_2() {
     let half_trace = (2.0 - p * p) / 2.0;
     let growth = -half_trace + (half_trace * half_trace - 1.0).sqrt(); // |λ| of the growing root
     let mut run = run_1d(&lesson, &[VERLET], p / omega, 0);
-    let log_x = |run: &Run<1>| run.lanes[0].state.position[1].x.abs().ln();
+    let log_x = |run: &Run<1>| run.lanes[0].state.position()[1].x.abs().ln();
     for _ in 0..2_000 {
         run.step();
     }
@@ -263,12 +263,12 @@ fn finite_or_diverged<const D: usize>(run: &Run<D>, steps: u64) {
         let (name, state) = (lane.integrator.name(), &lane.state);
         match lane.diverged_at {
             None => {
-                assert_eq!(state.step, steps, "{name} took every step");
+                assert_eq!(state.step(), steps, "{name} took every step");
                 assert!(
                     state
-                        .position
+                        .position()
                         .iter()
-                        .chain(&state.velocity)
+                        .chain(state.velocity())
                         .all(|x| x.iter().all(|c| c.is_finite() && c.abs() < DIVERGED_BEYOND)),
                     "{name} is running, so its state is tame"
                 );
@@ -276,7 +276,7 @@ fn finite_or_diverged<const D: usize>(run: &Run<D>, steps: u64) {
                 assert!(energy.is_finite(), "{name}: energy {energy}");
             }
             Some(at) => {
-                assert_eq!(at, state.step, "{name} stops at the step it diverged");
+                assert_eq!(at, state.step(), "{name} stops at the step it diverged");
                 assert!(
                     (1..=steps).contains(&at),
                     "{name} diverged at {at} of {steps}"

@@ -62,13 +62,13 @@ fn a_fixed_body_never_moves() {
     }
     for lane in &run.lanes {
         assert_eq!(
-            lane.state.position[0],
+            lane.state.position()[0],
             Vector::<2>::new(-5.0, 5.0),
             "{}",
             lane.integrator.name()
         );
-        assert_eq!(lane.state.position[1], Vector::<2>::new(5.0, 5.0));
-        assert_eq!(lane.state.velocity[0], Vector::<2>::zeros());
+        assert_eq!(lane.state.position()[1], Vector::<2>::new(5.0, 5.0));
+        assert_eq!(lane.state.velocity()[0], Vector::<2>::zeros());
     }
 }
 
@@ -175,7 +175,7 @@ proptest! {
         let lesson = common::lesson(&text);
         let mut run = Run::new(lesson.scene::<2>(), &Integrator::all(VerletStart::Taylor), 0.001);
         let momentum = |run: &Run<2>, lane: usize| -> Vector<2> {
-            run.lanes[lane].state.velocity.iter().zip(run.scene.bodies.mass()).map(|(v, m)| v * *m).sum()
+            run.lanes[lane].state.velocity().iter().zip(run.scene.bodies.mass()).map(|(v, m)| v * *m).sum()
         };
         let p0 = momentum(&run, 0);
         for _ in 0..500 {

@@ -60,11 +60,11 @@ fn verlet_reproduces_free_fall() {
         let (exact_r, exact_v) = run.scene.exact.as_ref().unwrap().state(0, run.time(n));
         let state = &run.lanes[0].state;
         assert!(
-            relative(state.position[0], exact_r) <= 1e-12,
+            relative(state.position()[0], exact_r) <= 1e-12,
             "position at step {n}"
         );
         assert!(
-            relative(state.velocity[0], exact_v) <= 1e-12,
+            relative(state.velocity()[0], exact_v) <= 1e-12,
             "velocity at step {n}"
         );
     }
@@ -79,7 +79,7 @@ fn first_order_methods_miss_free_fall_by_half_g_dt_t() {
     let exact = run.scene.exact.as_ref().unwrap().state(0, t).0;
     let shift = Vector::<2>::new(0.3, -9.81) * (dt * t / 2.0);
     for (lane, sign) in run.lanes.iter().zip([-1.0, 1.0, 1.0]) {
-        let error = lane.state.position[0] - exact;
+        let error = lane.state.position()[0] - exact;
         assert!(
             relative(error, shift * sign) < 1e-9,
             "{}: error {error:?}",
@@ -108,7 +108,7 @@ fn order_from(integrator: Integrator, damping: f64, coarsest: f64, rows: i32) ->
                 .unwrap()
                 .state(1, run.time(steps))
                 .0;
-            (dt, (run.lanes[0].state.position[1] - exact).norm())
+            (dt, (run.lanes[0].state.position()[1] - exact).norm())
         })
         .collect();
     observed_order(&points).unwrap()
@@ -282,7 +282,7 @@ fn symplectic_methods_are_stable_exactly_up_to_omega_dt_2() {
     let lesson = oscillator(1.0, omega * omega, 0.0, 1.0, 0.0);
     for integrator in [CROMER, VERLET] {
         let stable = run_1d(&lesson, &[integrator], 1.99 / omega, 100_000);
-        let largest = stable.lanes[0].state.position[1].x.abs();
+        let largest = stable.lanes[0].state.position()[1].x.abs();
         assert!(
             stable.lanes[0].is_running() && largest < 100.0,
             "{integrator:?} at ω·dt = 1.99: |x| = {largest}"
@@ -307,7 +307,7 @@ fn verlet_conserves_its_modified_energy() {
     );
     let invariant = |run: &Run<1>| {
         let s = &run.lanes[0].state;
-        let (x, v) = (s.position[1].x, s.velocity[1].x);
+        let (x, v) = (s.position()[1].x, s.velocity()[1].x);
         v * v + omega * omega * (1.0 - q) * x * x
     };
     let (c0, e0) = (invariant(&run), run.energy(&run.lanes[0]).total());
@@ -336,7 +336,7 @@ fn verlet_keeps_its_digits_at_tiny_dt() {
     let lesson = oscillator(1.0, omega * omega, 0.0, 1.0, 0.0);
     let run = run_1d(&lesson, &[VERLET], dt, steps);
     let exact = (omega * run.time(steps)).cos();
-    let ruch_error = (run.lanes[0].state.position[1].x - exact).abs();
+    let ruch_error = (run.lanes[0].state.position()[1].x - exact).abs();
 
     let (mut previous, mut x) = (1.0_f64, 1.0 - omega * omega * dt * dt / 2.0);
     for _ in 1..steps {
@@ -383,7 +383,7 @@ fn damped_limit(integrator: Integrator, omega: f64, zeta: f64) -> f64 {
         let dt = (stable + unstable) / 2.0;
         let run = run_1d(&lesson, &[integrator], dt, 20_000);
         let lane = &run.lanes[0];
-        if lane.is_running() && lane.state.position[1].x.abs() <= 1.0 {
+        if lane.is_running() && lane.state.position()[1].x.abs() <= 1.0 {
             stable = dt;
         } else {
             unstable = dt;
@@ -431,9 +431,9 @@ fn a_diverged_lane_stops_and_the_others_go_on() {
     let diverged = euler
         .diverged_at
         .expect("Euler grows by 1.8 per step and overflows");
-    assert!(euler.state.step == diverged && diverged < 5000);
+    assert!(euler.state.step() == diverged && diverged < 5000);
     assert!(cromer.is_running() && verlet.is_running());
-    assert_eq!((cromer.state.step, verlet.state.step), (5000, 5000));
+    assert_eq!((cromer.state.step(), verlet.state.step()), (5000, 5000));
 }
 
 /// A run whose position leaves the tame range while its velocity stays in it stops at that very
@@ -456,7 +456,7 @@ fn a_position_that_diverges_first_stops_the_run_at_that_step() {
     for lane in &run.lanes {
         let stone = &lane.state;
         assert_eq!(lane.diverged_at, Some(10), "{}", lane.integrator);
-        assert!(stone.velocity[0].x.abs() < 1e150, "{}", lane.integrator);
+        assert!(stone.velocity()[0].x.abs() < 1e150, "{}", lane.integrator);
     }
 }
 
@@ -475,7 +475,7 @@ fn compensated_verlet_keeps_the_order_at_tiny_dt() {
         for _ in 0..steps {
             run.step();
         }
-        (run.lanes[0].state.position[1].x - (omega * run.time(steps)).cos()).abs()
+        (run.lanes[0].state.position()[1].x - (omega * run.time(steps)).cos()).abs()
     };
     let (plain, compensated) = (error(false), error(true));
     // The truncation error of Verlet here is ω³·dt²·t/24·… ≈ 3e-15.

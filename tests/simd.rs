@@ -68,9 +68,9 @@ fn assert_same_bits(lesson: &Lesson, steps: usize) {
         }
         for (b, v) in baseline.lanes.iter().zip(&vector.lanes) {
             let what = format!("{} under {}", lesson.id, b.integrator.name());
-            assert_eq!(b.state.position, v.state.position, "{what}");
-            assert_eq!(b.state.velocity, v.state.velocity, "{what}");
-            assert_eq!(b.state.dissipated.to_bits(), v.state.dissipated.to_bits(), "{what}");
+            assert_eq!(b.state.position(), v.state.position(), "{what}");
+            assert_eq!(b.state.velocity(), v.state.velocity(), "{what}");
+            assert_eq!(b.state.dissipated().to_bits(), v.state.dissipated().to_bits(), "{what}");
             assert_eq!(b.diverged_at, v.diverged_at, "{what}");
         }
     });

@@ -4,7 +4,7 @@ use std::ops::Range;
 
 use super::Vector;
 use super::integrator::Stages;
-use super::{Integrator, VelocityPrediction, Verlet};
+use super::{Forces, Integrator, Simd, VelocityPrediction, Verlet};
 
 /// The bodies' constant properties: masses, and the inverse masses the step loop multiplies by.
 ///
@@ -66,9 +66,9 @@ impl<const D: usize> Bodies<D> {
 #[derive(Clone, Debug)]
 pub struct State<const D: usize> {
     /// r_n.
-    pub position: Vec<Vector<D>>,
+    pub(super) position: Vec<Vector<D>>,
     /// v_n, at the same instant as the position (for Verlet, the central difference).
-    pub velocity: Vec<Vector<D>>,
+    pub(super) velocity: Vec<Vector<D>>,
     /// Verlet's u_{n−1/2} = (r_n − r_{n−1})/dt, Yoshida's velocity between a substep's kicks;
     /// empty for the other integrators.
     pub(crate) half_step_velocity: Vec<Vector<D>>,
@@ -82,14 +82,14 @@ pub struct State<const D: usize> {
     /// F_{n−1}, for Verlet's two-point velocity prediction; empty otherwise.
     pub(crate) previous_force: Vec<Vector<D>>,
     /// n.
-    pub step: u64,
+    pub(super) step: u64,
     /// Work done so far by the dissipative forces (trapezoidal rule on their power).
-    pub dissipated: f64,
+    pub(super) dissipated: f64,
     /// Power of the dissipative forces at step n, kept for the trapezoidal rule.
     pub(crate) dissipated_power: f64,
     /// Work done on the system so far from outside: the energy the mouse's tether gained or lost
     /// when it was tied, moved or let go (see `Run::set_tether`).
-    pub external_work: f64,
+    pub(super) external_work: f64,
 }
 
 impl<const D: usize> State<D> {
@@ -111,7 +111,95 @@ impl<const D: usize> State<D> {
     }
 }
 
+/// What the rest of ruch reads of a state: the layout of the arrays stays the core's own.
 impl<const D: usize> State<D> {
+    /// r_n, body by body.
+    pub fn position(&self) -> &[Vector<D>] {
+        &self.position
+    }
+
+    /// v_n, body by body, at the same instant as the position.
+    pub fn velocity(&self) -> &[Vector<D>] {
+        &self.velocity
+    }
+
+    /// n, the steps taken.
+    pub fn step(&self) -> u64 {
+        self.step
+    }
+
+    /// Work done so far by the dissipative forces.
+    pub fn dissipated(&self) -> f64 {
+        self.dissipated
+    }
+
+    /// Work done so far on the system from outside (the mouse's tether).
+    pub fn external_work(&self) -> f64 {
+        self.external_work
+    }
+
+    /// Books `work` done on the system from outside.
+    pub fn add_external_work(&mut self, work: f64) {
+        self.external_work += work;
+    }
+
+    /// The largest distance between a body's position here and in `other`.
+    pub fn largest_distance(&self, other: &[Vector<D>]) -> f64 {
+        largest_distance(&self.position, other)
+    }
+
+    /// Whether this state and `b`, of one run without bookkeeping, carry the same bits into the
+    /// next step: then the run goes on from both alike, step for step.
+    pub fn has_the_future_of(&self, b: &State<D>) -> bool {
+        // Every field is named, so that one added to the state has to be placed on one side or the
+        // other.
+        let State {
+            position,
+            velocity,
+            half_step_velocity,
+            carry,
+            force,
+            previous_force,
+            // RK4's stages, written afresh before they are read in every step.
+            stages: _,
+            // Counters and bookkeeping, which no step without bookkeeping reads.
+            step: _,
+            dissipated: _,
+            dissipated_power: _,
+            external_work: _,
+        } = self;
+        let same = |x: &Vector<D>, y: &Vector<D>| {
+            x.iter()
+                .zip(y.iter())
+                .all(|(p, q)| p.to_bits() == q.to_bits())
+        };
+        let all_same = |x: &[Vector<D>], y: &[Vector<D>]| {
+            x.len() == y.len() && x.iter().zip(y).all(|(p, q)| same(p, q))
+        };
+        all_same(position, &b.position)
+            && all_same(velocity, &b.velocity)
+            && all_same(half_step_velocity, &b.half_step_velocity)
+            && all_same(force, &b.force)
+            && all_same(previous_force, &b.previous_force)
+            && carry.len() == b.carry.len()
+            && carry
+                .iter()
+                .zip(&b.carry)
+                .all(|((u, r), (v, s))| same(u, v) && same(r, s))
+    }
+
+    /// F(r_n, v_n) into the forces the next step starts from, and the dissipated power there:
+    /// after a change of r or v from outside the step (a perturbed state of linear theory).
+    pub fn evaluate_forces(&mut self, bodies: &Bodies<D>, forces: &Forces<D>) {
+        self.dissipated_power = forces.accumulate::<true>(
+            Simd::Baseline,
+            bodies,
+            &self.position,
+            &self.velocity,
+            &mut self.force,
+        );
+    }
+
     /// Copies bodies `bodies` of `other` over this state's bodies from `at` on: every array that
     /// carries from one step to the next (a scene cut into segments refreshes the copies of its
     /// neighbours' bodies so; see `bench::Segments`).
@@ -132,6 +220,14 @@ impl<const D: usize> State<D> {
             self.carry[to].copy_from_slice(&other.carry[bodies]);
         }
     }
+}
+
+/// The largest distance between the same body's positions in `a` and in `b`: 0 for no bodies.
+pub fn largest_distance<const D: usize>(a: &[Vector<D>], b: &[Vector<D>]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (p - q).norm())
+        .fold(0.0, f64::max)
 }
 
 /// The per-body vectors a step carries from one step to the next.

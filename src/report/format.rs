@@ -29,7 +29,7 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
              bookkeeping.\n",
             number(report.duration),
             report.reference,
-            crate::report::sweep::MIN_TIMED_RUNS,
+            crate::report::MIN_TIMED_RUNS,
             number(report.timing.min_seconds),
         )?;
         writeln!(

@@ -217,13 +217,13 @@ fn run_long<const D: usize>(
     let exact = scene.exact.as_ref();
     let start = |run: &Run<D>| {
         let s = &run.lanes[0].state;
-        phase.map(|p| p.angle(&s.position[p.body], &s.velocity[p.body]))
+        phase.map(|p| p.angle(&s.position()[p.body], &s.velocity()[p.body]))
     };
     let (theta0, mut turns) = (start(&run), 0u64);
     let mut samples = Vec::new();
     let mut measured = None;
     let mut n = 0;
-    let velocity = |run: &Run<D>| phase.map(|p| run.lanes[0].state.velocity[p.body][0]);
+    let velocity = |run: &Run<D>| phase.map(|p| run.lanes[0].state.velocity()[p.body][0]);
     let mut before = velocity(&run);
     for &checkpoint in checkpoints {
         if n < checkpoint && run.lanes[0].is_running() {
@@ -231,7 +231,8 @@ fn run_long<const D: usize>(
                 trace.push(run.energy(&run.lanes[0]));
                 if let (Some(p), Some(before)) = (phase, before) {
                     let s = &run.lanes[0].state;
-                    turns += u64::from(p.turned(before, &s.position[p.body], &s.velocity[p.body]));
+                    turns +=
+                        u64::from(p.turned(before, &s.position()[p.body], &s.velocity()[p.body]));
                 }
                 before = velocity(run);
                 n += 1;
@@ -247,7 +248,8 @@ fn run_long<const D: usize>(
         let phase_error = match (phase, exact, theta0, overflowed) {
             (Some(p), Some(exact), Some(theta0), false) => {
                 let s = &run.lanes[0].state;
-                let theta = p.angle(&s.position[p.body], &s.velocity[p.body]) + TAU * turns as f64;
+                let theta =
+                    p.angle(&s.position()[p.body], &s.velocity()[p.body]) + TAU * turns as f64;
                 measured = Some((theta - theta0) / t);
                 let (r, v) = exact.state(p.body, t);
                 let exact_wrapped = p.angle(&r, &v);

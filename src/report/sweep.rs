@@ -7,153 +7,27 @@
 //! at a time, on whichever core is free, beside the checks on the other cores (one on a machine of
 //! two) and alone after the last check.
 
-use std::collections::VecDeque;
 use std::ops::ControlFlow;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Mutex, PoisonError, TryLockError};
-use std::time::Instant;
 
 use rayon::prelude::*;
 
+use super::progress::{POLL_EVERY, Progress, SweepError, Tracker};
+use super::timing::{Timed, Timing, TimingLane, time_rows};
 use super::{
     CHARTED_SIZES, LessonReport, REFERENCE_REFINEMENT, Reference, Row, VERDICT_TARGETS, orders,
     verdicts, within_budget,
 };
-use crate::core::{EnergySample, EnergyTrace, Integrator, Vector};
+use crate::core::{EnergySample, EnergyTrace, Integrator, Vector, largest_distance};
 use crate::lesson::{Lesson, SceneOverride};
 use crate::run::Run;
 use crate::scene::Scene;
-use crate::scene::{MAX_STEPS, TooManySteps, steps_for};
+use crate::scene::{MAX_STEPS, steps_for};
 use crate::stability::Analysis;
 use crate::with_dimension;
 
 /// Rows of the sweep per integrator: dt, dt/2, … dt/128 (and finer ones for the verdicts, see
 /// [`VERDICT_BUDGET`](super::VERDICT_BUDGET)).
 pub const SWEEP_ROWS: u32 = 8;
-/// Timed runs per row, at least (after one warm-up): two, so that every row has a spread
-/// (median against fastest); the big rows, which are most of a report's time, get no more.
-pub const MIN_TIMED_RUNS: u32 = 2;
-
-/// A run this long is warm after its first milliseconds: it needs no warm-up before it.
-const WARM_WITHIN: f64 = 0.02;
-
-/// How long each row is timed: the fastest of runs that add up to at least `min_seconds`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Timing {
-    pub min_seconds: f64,
-}
-
-impl Default for Timing {
-    /// At least 0.005 s of work per row: the minimum of hundreds of runs for the rows of
-    /// microseconds, of two for those of 5 ms and more.
-    fn default() -> Self {
-        Self { min_seconds: 0.005 }
-    }
-}
-
-/// Why a sweep produced no report.
-#[derive(Clone, Debug, PartialEq)]
-pub enum SweepError {
-    /// The progress callback asked it to stop.
-    Cancelled,
-    /// The rows themselves would take too many steps.
-    TooManySteps(TooManySteps),
-    /// The reference run, 2^(rows − 1) · [`REFERENCE_REFINEMENT`] times finer than the coarsest
-    /// row, would.
-    ReferenceTooLong {
-        lesson: String,
-        duration: f64,
-        finest_dt: f64,
-    },
-}
-
-impl std::fmt::Display for SweepError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::Cancelled => f.write_str("cancelled"),
-            Self::TooManySteps(e) => e.fmt(f),
-            Self::ReferenceTooLong {
-                lesson,
-                duration,
-                finest_dt,
-            } => write!(
-                f,
-                "{lesson}: {duration} s is too long for a sweep down to dt = {finest_dt} s"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for SweepError {}
-
-impl From<TooManySteps> for SweepError {
-    fn from(e: TooManySteps) -> Self {
-        Self::TooManySteps(e)
-    }
-}
-
-/// Where a sweep is: runs done out of all known so far (per row a checked and a timed run, per
-/// lesson a reference; the verdicts' further halvings add to the total as they are decided on).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Progress {
-    pub done: usize,
-    pub total: usize,
-}
-
-/// How often a long run looks for a request to stop: every 2¹⁶ steps.
-const POLL_EVERY: u64 = 1 << 16;
-
-/// The caller's progress callback, shared by the runs on every core, and whether it asked to stop.
-struct Tracker<'a> {
-    progress: Mutex<(Progress, &'a mut (dyn FnMut(Progress) -> bool + Send))>,
-    cancelled: AtomicBool,
-}
-
-impl<'a> Tracker<'a> {
-    fn new(
-        total: usize,
-        progress: &'a mut (dyn FnMut(Progress) -> bool + Send),
-    ) -> Result<Self, SweepError> {
-        let tracker = Self {
-            progress: Mutex::new((Progress { done: 0, total }, progress)),
-            cancelled: AtomicBool::new(false),
-        };
-        tracker.advance(0)?;
-        Ok(tracker)
-    }
-
-    /// `runs` more runs are done (0: only asks whether to go on); `Cancelled` once the callback
-    /// has said stop.
-    fn advance(&self, runs: usize) -> Result<(), SweepError> {
-        self.update(|p| p.done += runs)
-    }
-
-    /// `runs` more runs to do than planned.
-    fn plan(&self, runs: usize) -> Result<(), SweepError> {
-        self.update(|p| p.total += runs)
-    }
-
-    fn update(&self, change: impl FnOnce(&mut Progress)) -> Result<(), SweepError> {
-        let mut guard = self.progress.lock().unwrap_or_else(PoisonError::into_inner);
-        let (where_, progress) = &mut *guard;
-        change(where_);
-        if !progress(*where_) {
-            self.cancelled.store(true, Ordering::Relaxed);
-        }
-        drop(guard);
-        self.check()
-    }
-
-    /// Whether the callback has said stop, without asking it again.
-    fn check(&self) -> Result<(), SweepError> {
-        if self.cancelled.load(Ordering::Relaxed) {
-            Err(SweepError::Cancelled)
-        } else {
-            Ok(())
-        }
-    }
-}
-
 /// The full report of one lesson's scene with `changes` under `methods`; `duration` overrides
 /// the lesson's, `progress` hears of every run and stops the sweep by returning false.
 pub fn sweep(
@@ -174,74 +48,6 @@ pub fn sweep(
 /// come, and the rows a method does not reach (it overflowed first) count as done.
 pub fn planned_runs(methods: &[Integrator]) -> usize {
     1 + 2 * methods.len() * SWEEP_ROWS as usize
-}
-
-/// The times of a lesson's rows, in their order.
-type LessonTimes = Result<Vec<Times>, SweepError>;
-
-/// A lesson's timing runs.
-type TimingJob<'s> = Box<dyn FnOnce() -> LessonTimes + Send + 's>;
-
-/// The lessons' timing runs, queued by the thread that decided the rows for whichever thread is
-/// free, one lesson at a time, so that no two timing runs share the machine.
-struct TimingLane<'s> {
-    queue: Mutex<VecDeque<(usize, TimingJob<'s>)>>,
-    /// Held while a job runs.
-    busy: Mutex<()>,
-    /// Per lesson, its times once its job has run.
-    times: Vec<Mutex<Option<LessonTimes>>>,
-}
-
-impl<'s> TimingLane<'s> {
-    fn new(lessons: usize) -> Self {
-        Self {
-            queue: Mutex::new(VecDeque::new()),
-            busy: Mutex::new(()),
-            times: (0..lessons).map(|_| Mutex::new(None)).collect(),
-        }
-    }
-
-    /// Queues the timing of lesson `lesson` and runs the queue on this thread unless another
-    /// thread is running it.
-    fn submit(&self, lesson: usize, job: TimingJob<'s>) {
-        self.lock_queue().push_back((lesson, job));
-        self.drain();
-    }
-
-    /// Runs the queued jobs on this thread, unless another thread is running them (it will run
-    /// those queued meanwhile); returns when the queue is empty or in other hands.
-    fn drain(&self) {
-        loop {
-            let busy = match self.busy.try_lock() {
-                Ok(guard) => guard,
-                Err(TryLockError::Poisoned(poisoned)) => poisoned.into_inner(),
-                Err(TryLockError::WouldBlock) => return,
-            };
-            // The queue is not held while a job runs, so that others can queue.
-            while let Some((lesson, job)) = self.lock_queue().pop_front() {
-                let times = job();
-                *self.times[lesson]
-                    .lock()
-                    .unwrap_or_else(PoisonError::into_inner) = Some(times);
-            }
-            drop(busy);
-            // A job queued after the last look and before the release has nobody else to run it.
-            if self.lock_queue().is_empty() {
-                return;
-            }
-        }
-    }
-
-    fn lock_queue(&self) -> std::sync::MutexGuard<'_, VecDeque<(usize, TimingJob<'s>)>> {
-        self.queue.lock().unwrap_or_else(PoisonError::into_inner)
-    }
-
-    /// Per lesson, its times (`None` if its rows were never decided).
-    fn into_times(self) -> impl Iterator<Item = Option<LessonTimes>> {
-        self.times
-            .into_iter()
-            .map(|t| t.into_inner().unwrap_or_else(PoisonError::into_inner))
-    }
 }
 
 /// The reports of several lessons (each with its changes), in their order. The checked runs, the
@@ -283,14 +89,6 @@ pub fn sweeps(
             Ok(report)
         })
         .collect()
-}
-
-/// How a lesson's rows are timed, and where.
-struct Timed<'l, 's> {
-    timing: Timing,
-    lane: &'l TimingLane<'s>,
-    /// The lesson's place in the lane's times.
-    lesson: usize,
 }
 
 /// One lesson's rows with their errors (timing still zero), its orders and stable limits; the
@@ -525,7 +323,7 @@ fn reference_run<const D: usize>(
             }
             (
                 Reference::RungeKutta4 { dt },
-                run.lanes[0].state.position.clone(),
+                run.lanes[0].state.position().to_vec(),
             )
         }
     };
@@ -551,12 +349,7 @@ impl<const D: usize> Checked<D> {
         steps: u64,
         target: &[Vector<D>],
     ) -> Row {
-        let position_error = self.end.as_ref().map(|end| {
-            end.iter()
-                .zip(target)
-                .map(|(r, t)| (r - t).norm())
-                .fold(0.0, f64::max)
-        });
+        let position_error = self.end.as_ref().map(|end| largest_distance(end, target));
         Row {
             lesson: lesson.to_owned(),
             integrator,
@@ -604,80 +397,9 @@ fn check<const D: usize>(
     }
     let lane = &run.lanes[0];
     Ok(Checked {
-        end: lane.is_running().then(|| lane.state.position.clone()),
+        end: lane.is_running().then(|| lane.state.position().to_vec()),
         energy_error: trace.worst_error(),
     })
-}
-
-/// Times each row (method, dt, steps), one run at a time on the calling thread.
-fn time_rows<const D: usize>(
-    scene: &Scene<D>,
-    rows: &[(Integrator, f64, u64)],
-    timing: Timing,
-    tracker: &Tracker,
-) -> Result<Vec<Times>, SweepError> {
-    rows.iter()
-        .map(|&(integrator, dt, steps)| {
-            // A queued job may start after the sweep was told to stop.
-            tracker.check()?;
-            let new_run = || Run::new(scene.clone(), &[integrator], dt).without_bookkeeping();
-            let times = timed_runs(new_run, steps, timing);
-            tracker.advance(1)?;
-            Ok(times)
-        })
-        .collect()
-}
-
-/// How a row's time was obtained.
-struct Times {
-    minimum: f64,
-    median: f64,
-    runs: u32,
-}
-
-impl Times {
-    fn write(&self, row: &mut Row) {
-        row.seconds = self.minimum;
-        row.median_seconds = self.median;
-        row.timed_runs = self.runs;
-        row.ns_per_step = self.minimum * 1e9 / row.steps as f64;
-    }
-}
-
-/// One warm-up, then runs totalling at least `timing.min_seconds` ([`MIN_TIMED_RUNS`] at least):
-/// their minimum and median. A first run that alone takes [`WARM_WITHIN`] or more is counted, not
-/// thrown away.
-fn timed_runs<const D: usize>(new_run: impl Fn() -> Run<D>, steps: u64, timing: Timing) -> Times {
-    let time_one = || {
-        let mut run = new_run();
-        let start = Instant::now();
-        run.advance(steps);
-        std::hint::black_box(&run.lanes[0].state.position);
-        start.elapsed().as_secs_f64()
-    };
-    let first = time_one();
-    let (mut times, mut spent) = if first >= WARM_WITHIN {
-        (vec![first], first)
-    } else {
-        (Vec::new(), 0.0)
-    };
-    while spent < timing.min_seconds || times.len() < MIN_TIMED_RUNS as usize {
-        let t = time_one();
-        times.push(t);
-        spent += t;
-    }
-    times.sort_by(f64::total_cmp);
-    let middle = times.len() / 2;
-    let median = if times.len() % 2 == 1 {
-        times[middle]
-    } else {
-        (times[middle - 1] + times[middle]) / 2.0
-    };
-    Times {
-        minimum: times[0],
-        median,
-        runs: times.len() as u32,
-    }
 }
 
 /// Verlet at dt = 1e-3 … 1e-7 s over 1 s, with and without compensated sums, against the exact

@@ -11,7 +11,7 @@ use nalgebra::{DMatrix, DVector};
 use super::Equilibrium;
 use super::bisection::bisect;
 use super::spectrum::{eigenvalues, spectral_radius};
-use crate::core::{Carried, Integrator, Simd, State, Vector, Verlet};
+use crate::core::{Carried, Integrator, Simd, Vector, Verlet};
 use crate::scene::Scene;
 
 /// The most degrees of freedom (movable bodies × dimension) a dense eigenproblem is built for:
@@ -104,19 +104,7 @@ impl<const D: usize> Equilibrium<D> {
             field.of_mut(&mut state)[b][k] += by * scale;
             if Carried::by(integrator) == [Carried::Position, Carried::Velocity] {
                 // The forces of a method that carries only r and v are F(r, v) of its state.
-                let State {
-                    position,
-                    velocity,
-                    force,
-                    ..
-                } = &mut state;
-                scene.forces.accumulate::<false>(
-                    Simd::Baseline,
-                    &scene.bodies,
-                    position,
-                    velocity,
-                    force,
-                );
+                state.evaluate_forces(&scene.bodies, &scene.forces);
             }
             integrator.step::<D, false>(
                 Simd::Baseline,

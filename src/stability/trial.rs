@@ -6,7 +6,7 @@ use std::ops::ControlFlow;
 
 use super::Equilibrium;
 use crate::core::random::Lcg;
-use crate::core::{Integrator, State, Vector};
+use crate::core::{Integrator, Vector};
 use crate::lesson::Lesson;
 use crate::run::Run;
 use crate::scene::Scene;
@@ -130,7 +130,7 @@ impl<const D: usize> Trial<D> {
                 return ControlFlow::Break(Some(false));
             }
             if done.is_multiple_of(REPEAT_CHECK) {
-                if same_future(&lane.state, &copy) {
+                if lane.state.has_the_future_of(&copy) {
                     return ControlFlow::Break(Some(true));
                 }
                 if abandoned() {
@@ -150,48 +150,6 @@ impl<const D: usize> Trial<D> {
 /// beside a step.
 const REPEAT_CHECK: u64 = 16;
 
-/// Whether two states of one run (without bookkeeping) carry the same bits into the next step:
-/// then the run goes on from both alike, step for step.
-fn same_future<const D: usize>(a: &State<D>, b: &State<D>) -> bool {
-    // Every field is named, so that one added to the state has to be placed on one side or the
-    // other.
-    let State {
-        position,
-        velocity,
-        half_step_velocity,
-        carry,
-        force,
-        previous_force,
-        // RK4's stages, written afresh before they are read in every step.
-        stages: _,
-        // Counters and bookkeeping, which no step without bookkeeping reads.
-        step: _,
-        dissipated: _,
-        dissipated_power: _,
-        external_work: _,
-    } = a;
-    let same = |x: &Vector<D>, y: &Vector<D>| {
-        x.iter()
-            .zip(y.iter())
-            .all(|(p, q)| p.to_bits() == q.to_bits())
-    };
-    let all_same = |x: &[Vector<D>], y: &[Vector<D>]| {
-        x.len() == y.len() && x.iter().zip(y).all(|(p, q)| same(p, q))
-    };
-    all_same(position, &b.position)
-        && all_same(velocity, &b.velocity)
-        && all_same(half_step_velocity, &b.half_step_velocity)
-        && all_same(force, &b.force)
-        && all_same(previous_force, &b.previous_force)
-        && carry.len() == b.carry.len()
-        && carry
-            .iter()
-            .zip(&b.carry)
-            .all(|((u, r), (v, s))| same(u, v) && same(r, s))
-}
-
-/// One integrator's limit, measured and in theory.
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -206,8 +164,8 @@ mod tests {
             Run::new(trial.scene.clone(), &[Integrator::VERLET], 0.5).without_bookkeeping();
         let before = run.lanes[0].state.clone();
         run.step();
-        assert!(!same_future(&run.lanes[0].state, &before));
-        assert!(same_future(&before, &before.clone()));
+        assert!(!run.lanes[0].state.has_the_future_of(&before));
+        assert!(before.has_the_future_of(&before.clone()));
         // Decayed far below the nudge, the state falls into a cycle of a few steps.
         for _ in 0..100_000 {
             run.step();
@@ -215,7 +173,7 @@ mod tests {
         let settled = run.lanes[0].state.clone();
         let period = (1..=64).find(|_| {
             run.step();
-            same_future(&run.lanes[0].state, &settled)
+            run.lanes[0].state.has_the_future_of(&settled)
         });
         assert!(period.is_some(), "no cycle within 64 steps");
     }

@@ -1,0 +1,116 @@
+//! `[[expect]]`'s types: a claim about a quantity measured on the lesson's scene, and its bound.
+
+use std::fmt;
+
+use serde::Deserialize;
+
+use crate::core::Integrator;
+
+/// One `[[expect]]`: a claim about a measured quantity of the lesson's scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expectation {
+    /// The methods it holds for (`all`: every method, each checked alone).
+    pub integrators: Vec<Integrator>,
+    /// The method whose trajectory `distance` is measured from.
+    pub versus: Option<Integrator>,
+    /// The lesson's dt unless given.
+    pub dt: f64,
+    /// The steps run (from `at` seconds, `steps`, or the lesson's duration).
+    pub steps: u64,
+    pub quantity: Quantity,
+    pub bound: Bound,
+    /// 1-based line and column of its `quantity`.
+    pub location: (usize, usize),
+}
+
+/// What an expectation measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantity {
+    /// E/E₀ of the total energy at the end.
+    EnergyRatio,
+    /// max over the run of |E − E₀|/|E₀| of total + dissipated (the report's energy error).
+    EnergyError,
+    /// Largest distance of a body from the exact solution at the end.
+    PositionError,
+    /// Largest distance of a body from the same body under `versus`, over the whole run.
+    Distance,
+    /// Kinetic energy at the end, in joules.
+    KineticEnergy,
+    /// Whether the state overflowed (the run stopped).
+    Overflowed,
+    /// The largest stable dt of linear theory (0: never stable), as `ruch stability` prints it.
+    TheoryDt,
+    /// The largest stable dt the stability search measures, as `ruch stability` prints it.
+    StableDt,
+}
+
+impl Quantity {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::EnergyRatio => "energy_ratio",
+            Self::EnergyError => "energy_error",
+            Self::PositionError => "position_error",
+            Self::Distance => "distance",
+            Self::KineticEnergy => "kinetic_energy",
+            Self::Overflowed => "overflowed",
+            Self::TheoryDt => "theory_dt",
+            Self::StableDt => "stable_dt",
+        }
+    }
+}
+
+/// What the measured value must satisfy.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Bound {
+    /// |measured / value − 1| ≤ tolerance (|measured| ≤ tolerance when value is 0).
+    Near { value: f64, tolerance: f64 },
+    /// Within (above, below); either end may be open.
+    Between {
+        above: Option<f64>,
+        below: Option<f64>,
+    },
+    /// A yes / no.
+    Is(bool),
+}
+
+impl Bound {
+    pub fn holds(self, measured: f64) -> bool {
+        match self {
+            Self::Near {
+                value: 0.0,
+                tolerance,
+            } => measured.abs() <= tolerance,
+            Self::Near { value, tolerance } => (measured / value - 1.0).abs() <= tolerance,
+            Self::Between { above, below } => {
+                above.is_none_or(|a| measured > a) && below.is_none_or(|b| measured < b)
+            }
+            Self::Is(flag) => (measured != 0.0) == flag,
+        }
+    }
+}
+
+impl fmt::Display for Bound {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::Near { value, tolerance } => write!(f, "{value:e} within {tolerance:e} relative"),
+            Self::Between {
+                above: Some(a),
+                below: Some(b),
+            } => write!(f, "between {a:e} and {b:e}"),
+            Self::Between {
+                above: Some(a),
+                below: None,
+            } => write!(f, "above {a:e}"),
+            Self::Between {
+                above: None,
+                below: Some(b),
+            } => write!(f, "below {b:e}"),
+            Self::Between {
+                above: None,
+                below: None,
+            } => f.write_str("anything"),
+            Self::Is(flag) => write!(f, "{flag}"),
+        }
+    }
+}

@@ -1,0 +1,128 @@
+//! A lesson becomes a scene: its bodies and force terms in the lesson's dimension, with what the
+//! app changed applied (critical damping), the lesson itself left as written.
+
+use super::{ExactFit, Lesson};
+use crate::core::{Bodies, Exact, ForceTerm, Forces, Oscillator, Spring, SpringLaw, Vector};
+use crate::scene::Scene;
+
+/// What the app changes in a lesson's scene without changing the lesson: it is applied where the
+/// lesson becomes a scene, so the lesson itself stays as written.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SceneOverride {
+    /// A damper value for one spring: (spring index, damping in N·s/m).
+    pub spring_damping: Option<(usize, f64)>,
+}
+
+/// Why a lesson has no critical damping to switch to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NoCriticalDamping {
+    /// Critical damping is defined here for a single oscillator only.
+    NotAnOscillator,
+    /// The drag alone already damps the oscillator critically or more.
+    DragSuffices,
+}
+
+impl Lesson {
+    /// ζ = (c + drag)/(2√(k·m)) of a single oscillator, with `changes` applied; `None` for other
+    /// scenes.
+    pub fn damping_ratio(&self, changes: SceneOverride) -> Option<f64> {
+        let Some(ExactFit::Harmonic { body, spring }) = self.exact else {
+            return None;
+        };
+        let s = &self.springs[spring];
+        let damping = match changes.spring_damping {
+            Some((changed, c)) if changed == spring => c,
+            _ => s.damping,
+        };
+        let mass = self.bodies[body].mass?;
+        Some((damping + self.drag) / (2.0 * (s.stiffness * mass).sqrt()))
+    }
+
+    /// The override that damps a single oscillator critically (ζ = 1): its spring's damper set to
+    /// c = 2√(k·m) − drag.
+    pub fn critical_damping(&self) -> Result<SceneOverride, NoCriticalDamping> {
+        let Some(ExactFit::Harmonic { body, spring }) = self.exact else {
+            return Err(NoCriticalDamping::NotAnOscillator);
+        };
+        let mass = self.bodies[body].mass.unwrap_or(1.0);
+        let critical = 2.0 * (self.springs[spring].stiffness * mass).sqrt();
+        if self.drag >= critical {
+            return Err(NoCriticalDamping::DragSuffices);
+        }
+        Ok(SceneOverride {
+            spring_damping: Some((spring, critical - self.drag)),
+        })
+    }
+
+    /// The scene in `D` dimensions; `D` must be [`Lesson::dimensions`].
+    pub fn scene<const D: usize>(&self) -> Scene<D> {
+        self.scene_with(SceneOverride::default())
+    }
+
+    /// The scene in `D` dimensions with `changes` applied.
+    pub fn scene_with<const D: usize>(&self, changes: SceneOverride) -> Scene<D> {
+        assert_eq!(
+            D, self.dimensions,
+            "a lesson becomes a scene in its own dimension"
+        );
+        let mut spring_defs = self.springs.clone();
+        if let Some((spring, damping)) = changes.spring_damping {
+            spring_defs[spring].damping = damping;
+        }
+        let vector = |v: &[f64; 3]| Vector::<D>::from_fn(|i, _| v[i]);
+        let bodies = Bodies::new(self.bodies.iter().map(|b| b.mass));
+        let position: Vec<_> = self.bodies.iter().map(|b| vector(&b.position)).collect();
+        let velocity: Vec<_> = self.bodies.iter().map(|b| vector(&b.velocity)).collect();
+        let springs = spring_defs
+            .iter()
+            .map(|s| Spring {
+                a: s.a,
+                b: s.b,
+                law: SpringLaw {
+                    stiffness: s.stiffness,
+                    rest_length: s.rest_length,
+                    damping: s.damping,
+                },
+            })
+            .collect();
+        let gravity = vector(&self.gravity);
+        let forces = Forces::new([
+            ForceTerm::Gravity(gravity),
+            ForceTerm::Drag(self.drag),
+            ForceTerm::Springs(springs),
+        ]);
+        let exact = self.exact.map(|fit| match fit {
+            ExactFit::FreeFall => Exact::FreeFall {
+                gravity,
+                position: position.clone(),
+                velocity: velocity.clone(),
+                fixed: (0..bodies.len()).map(|i| bodies.is_fixed(i)).collect(),
+            },
+            ExactFit::Harmonic { body, spring } => {
+                let s = &spring_defs[spring];
+                let anchor = if s.a == body { s.b } else { s.a };
+                let mass = bodies.mass()[body];
+                let equilibrium = position[anchor] + gravity * (mass / s.stiffness);
+                Exact::Harmonic {
+                    oscillator: Oscillator {
+                        body,
+                        equilibrium,
+                        omega: (s.stiffness / mass).sqrt(),
+                        gamma: (s.damping + self.drag) / mass,
+                        displacement: position[body] - equilibrium,
+                        velocity: velocity[body],
+                    },
+                    position: position.clone(),
+                }
+            }
+        });
+        Scene {
+            names: self.bodies.iter().map(|b| b.name.clone()).collect(),
+            bodies,
+            position,
+            velocity,
+            forces,
+            exact,
+        }
+    }
+}
