@@ -1,0 +1,140 @@
+//! `[[expect]]`: known methods, a dt, a step count, a bound that fits the quantity.
+
+use toml::Spanned;
+
+use super::schema;
+use super::{Bound, Expectation, LessonError, Quantity, Sim, Source};
+use crate::core::{Integrator, VerletStart};
+
+/// A method by its contract name: `euler`, `euler-cromer`, `verlet`, `rk4` or `yoshida4`.
+pub fn method_named(name: &str) -> Option<Integrator> {
+    Integrator::with_references(VerletStart::Taylor)
+        .into_iter()
+        .find(|i| i.name() == name)
+}
+
+/// One `[[expect]]`: known methods, a dt > 0, one of `at` and `steps`, a bound that fits the
+/// quantity, and what the quantity needs (an exact solution, a second method).
+pub(super) fn expectation(
+    src: &Source,
+    spanned: &Spanned<schema::Expect>,
+    sim: &Sim,
+    has_exact: bool,
+) -> Result<Expectation, LessonError> {
+    use schema::ExpectValue;
+    let e = spanned.get_ref();
+    let fail = |message: String| src.at(spanned, format!("expectation: {message}"));
+    let method = |name: &Spanned<String>| {
+        method_named(name.get_ref()).ok_or_else(|| {
+            src.at(
+                name,
+                format!(
+                    "expectation: integrator {:?} must be {} or all",
+                    name.get_ref(),
+                    Integrator::with_references(VerletStart::Taylor)
+                        .map(Integrator::name)
+                        .join(", ")
+                ),
+            )
+        })
+    };
+    let integrators = match e.integrator.get_ref().as_str() {
+        "all" => Integrator::all(VerletStart::Taylor).to_vec(),
+        _ => vec![method(&e.integrator)?],
+    };
+    let quantity = *e.quantity.get_ref();
+    let versus = e.versus.as_ref().map(method).transpose()?;
+    if (quantity == Quantity::Distance) != versus.is_some() {
+        return Err(fail(
+            "`versus` (a second method) goes with quantity \"distance\" and only with it".into(),
+        ));
+    }
+    if quantity == Quantity::PositionError && !has_exact {
+        return Err(fail(
+            "position_error needs a lesson with an exact solution".into(),
+        ));
+    }
+    let dt = match &e.dt {
+        Some(dt) => src.positive(dt, "expectation: dt")?,
+        None => sim.dt,
+    };
+    let steps = match (&e.at, &e.steps) {
+        (Some(_), Some(steps)) => {
+            return Err(src.at(steps, "expectation: give `at` or `steps`, not both"));
+        }
+        (Some(at), None) => {
+            let at = src.number(at, "expectation: at", ">= 0", |x| x >= 0.0)?;
+            crate::scene::steps_for(at, dt).map_err(|why| fail(why.to_string()))?
+        }
+        (None, Some(steps)) => u64::try_from(*steps.get_ref())
+            .ok()
+            .filter(|&n| n <= crate::scene::MAX_STEPS)
+            .ok_or_else(|| src.at(steps, "expectation: steps must be between 0 and 1e12"))?,
+        (None, None) => {
+            crate::scene::steps_for(sim.duration, dt).map_err(|why| fail(why.to_string()))?
+        }
+    };
+    let positive = |x: &Option<Spanned<f64>>, what: &str| {
+        x.as_ref()
+            .map(|x| {
+                src.number(
+                    x,
+                    &format!("expectation: {what}"),
+                    "(finite)",
+                    f64::is_finite,
+                )
+            })
+            .transpose()
+    };
+    let (tolerance, above, below) = (
+        positive(&e.tolerance, "tolerance")?,
+        positive(&e.above, "above")?,
+        positive(&e.below, "below")?,
+    );
+    let bound = match (&e.value, tolerance, above, below) {
+        (Some(v), tolerance, None, None) => match v.get_ref() {
+            ExpectValue::Flag(flag) if quantity == Quantity::Overflowed && tolerance.is_none() => {
+                Bound::Is(*flag)
+            }
+            ExpectValue::Number(value) if quantity != Quantity::Overflowed && value.is_finite() => {
+                Bound::Near {
+                    value: *value,
+                    tolerance: tolerance.filter(|t| *t >= 0.0).ok_or_else(|| {
+                        fail("a `value` needs a `tolerance` >= 0 (relative)".into())
+                    })?,
+                }
+            }
+            _ if quantity == Quantity::Overflowed => {
+                return Err(src.at(v, "expectation: overflowed takes value = true or false"));
+            }
+            _ => return Err(src.at(v, "expectation: value must be a finite number")),
+        },
+        (None, None, above, below)
+            if quantity != Quantity::Overflowed && (above.is_some() || below.is_some()) =>
+        {
+            Bound::Between { above, below }
+        }
+        _ => {
+            return Err(fail(format!(
+                "{} needs {}",
+                quantity.name(),
+                if quantity == Quantity::Overflowed {
+                    "value = true or false"
+                } else {
+                    "value and tolerance, or below and/or above"
+                }
+            )));
+        }
+    };
+    // The claim is named by its quantity, where the reader's eye goes.
+    let span = src.at(&e.quantity, "");
+    Ok(Expectation {
+        integrators,
+        versus,
+        dt,
+        steps,
+        quantity,
+        bound,
+        location: span.location.unwrap_or((0, 0)),
+    })
+}
