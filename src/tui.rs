@@ -1,8 +1,8 @@
 //! The terminal app: one lesson under the three integrators, side by side, live.
 //!
 //! Data flows one way: [`input`] maps a terminal event to an [`Action`](input::Action),
-//! [`update`] applies it to the [`app`] state (and advances time), and [`view`] draws the state,
-//! with [`layout`] and [`camera`] as pure geometry. This module owns the terminal and the frame
+//! [`App::apply`] applies it to the [`app`] state (and [`App::tick`] advances time), and [`view`]
+//! draws the state, with [`layout`] and [`camera`] as pure geometry. This module owns the terminal and the frame
 //! loop.
 
 pub mod app;
@@ -11,7 +11,6 @@ pub mod history;
 pub mod input;
 pub mod layout;
 pub mod report;
-pub mod update;
 pub mod view;
 
 use std::io::{self, Stdout};

@@ -12,11 +12,14 @@ const GRAB_CELLS: f64 = 6.0;
 /// What a canvas shows of the scene.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
-    pub view: View,
-    pub dimensions: usize,
+    view: View,
+    dimensions: usize,
     /// Yaw and pitch of the 3-D view, radians.
-    pub rotation: (f64, f64),
-    pub extent: Extent,
+    rotation: (f64, f64),
+    /// The lesson's extent.
+    extent: Extent,
+    /// The extent fitted to the bodies (`z`), shown instead of the lesson's while there is one.
+    fit: Option<Extent>,
 }
 
 /// The x and y ranges a canvas spans.
@@ -30,7 +33,45 @@ impl Camera {
             dimensions,
             rotation: (0.5, 0.35),
             extent,
+            fit: None,
         }
+    }
+
+    /// Another lesson's view over its extent, turned as this one is.
+    pub fn enter(&mut self, view: View, dimensions: usize, extent: Extent) {
+        *self = Self {
+            rotation: self.rotation,
+            ..Self::new(view, dimensions, extent)
+        };
+    }
+
+    pub fn view(&self) -> View {
+        self.view
+    }
+
+    /// Yaw and pitch of the 3-D view, radians.
+    pub fn rotation(&self) -> (f64, f64) {
+        self.rotation
+    }
+
+    /// The lesson's extent.
+    pub fn lesson_extent(&self) -> &Extent {
+        &self.extent
+    }
+
+    /// The extent shown: the fit, if there is one, else the lesson's.
+    pub fn extent(&self) -> &Extent {
+        self.fit.as_ref().unwrap_or(&self.extent)
+    }
+
+    /// Whether the view is fitted to the bodies instead of the lesson's extent.
+    pub fn is_fitted(&self) -> bool {
+        self.fit.is_some()
+    }
+
+    /// Shows `fit` instead of the lesson's extent, or (`None`) the lesson's again.
+    pub fn fit(&mut self, fit: Option<Extent>) {
+        self.fit = fit;
     }
 
     /// Whether the canvas plots positions against each other (so springs can be drawn).
@@ -38,7 +79,8 @@ impl Camera {
         self.view == View::Xy
     }
 
-    fn is_rotated(&self) -> bool {
+    /// Whether the canvas shows a 3-D scene turned by the rotation.
+    pub fn is_rotated(&self) -> bool {
         self.view == View::Xy && self.dimensions == 3
     }
 
@@ -54,7 +96,7 @@ impl Camera {
     pub fn project(&self, r: [f64; 3], v: [f64; 3], t: f64) -> (f64, f64) {
         match self.view {
             View::Xy if self.is_rotated() => {
-                let c = self.extent.center();
+                let c = self.extent().center();
                 let s = rotate([r[0] - c[0], r[1] - c[1], r[2] - c[2]], self.rotation);
                 (s[0], s[1])
             }
@@ -68,7 +110,7 @@ impl Camera {
     pub fn unproject(&self, (x, y): (f64, f64), body: [f64; 3]) -> [f64; 3] {
         match self.view {
             View::Xy if self.is_rotated() => {
-                let c = self.extent.center();
+                let c = self.extent().center();
                 let depth = rotate(
                     [body[0] - c[0], body[1] - c[1], body[2] - c[2]],
                     self.rotation,
@@ -84,7 +126,7 @@ impl Camera {
 
     /// The ranges of a canvas of `area` cells at time `t` (the x-t view scrolls with time).
     pub fn bounds(&self, area: Rect, t: f64) -> Bounds {
-        let b = &self.extent;
+        let b = self.extent();
         match self.view {
             View::Xy if self.is_rotated() => {
                 // The box of the extent as turned: its eight corners seen from this angle, so

@@ -5,6 +5,7 @@ mod energy;
 mod overlay;
 mod pane;
 pub mod plot;
+mod trajectory;
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -13,7 +14,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 
 use super::app::{App, Overlay};
-use super::layout::{MIN_SIZE, Screen, text_paragraph};
+use super::layout::{MIN_SIZE, text_paragraph};
 use crate::core::Integrator;
 use crate::units::short;
 
@@ -47,7 +48,7 @@ fn ansi(number: u8) -> Color {
 
 impl Widget for &App {
     fn render(self, area: Rect, buf: &mut Buffer) {
-        let screen = Screen::new(area, self.text, &self.shown_lanes(), self.focus);
+        let screen = self.screen_in(area);
         if screen.too_small {
             let need = format!("terminal too small — need {}×{}", MIN_SIZE.0, MIN_SIZE.1);
             Paragraph::new(need)
@@ -72,9 +73,9 @@ impl Widget for &App {
         if let Some(rect) = screen.text {
             lesson_text(self, rect, buf);
         }
-        match self.overlay {
+        match self.overlay() {
             Some(Overlay::Help { scroll }) => overlay::help(self, scroll, area, buf),
-            Some(Overlay::Text) => overlay::text(self, self.window_scroll, screen.body, buf),
+            Some(Overlay::Text) => overlay::text(self, self.window_scroll(), screen.body, buf),
             Some(Overlay::Picker { selected }) => overlay::picker(self, selected, area, buf),
             Some(Overlay::Report) => overlay::report(self, screen.body, buf),
             None => {}
@@ -86,11 +87,11 @@ impl Widget for &App {
 /// title gives way first, then the help hint, the speed, the run state and the badge: t, dt and
 /// ω·dt always stay.
 fn header(app: &App, area: Rect, buf: &mut Buffer) {
-    let speed = match app.speed_doublings {
+    let speed = match app.speed_doublings() {
         d if d >= 0 => format!("×{}", 1u32 << d),
         d => format!("×1/{}", 1u32 << -d),
     };
-    let state = if app.paused {
+    let state = if app.paused() {
         // As wide as "running", so the header does not shift when the run pauses.
         Span::from(" ⏸ paused  ").yellow()
     } else {
@@ -107,7 +108,7 @@ fn header(app: &App, area: Rect, buf: &mut Buffer) {
         .map(|c| Span::from(format!("│ critical damping, c = {} N·s/m ", short(c))).cyan());
     let speed = Span::from(format!(
         "│ speed {speed}{} ",
-        if app.throttled { " (max)" } else { "" }
+        if app.throttled() { " (max)" } else { "" }
     ));
     let help = Span::from("│ ? help ").dark_gray();
     let badge = Span::from(" ruch ").bold().reversed();
@@ -182,11 +183,11 @@ fn truncated(text: &str, width: usize) -> String {
 /// The message of the last action, or the main keys: as many as fit, always ending with the help
 /// and quit keys.
 fn footer(app: &App) -> Line<'_> {
-    if let Some(message) = &app.message {
+    if let Some(message) = app.message() {
         return Line::from(format!(" {message}")).cyan();
     }
-    let panes = format!("1-{} panes", app.panes.len());
-    let turn = (app.camera.dimensions == 3 && app.camera.is_spatial()).then_some("←→↑↓ turn");
+    let panes = format!("1-{} panes", app.panes().len());
+    let turn = app.camera().is_rotated().then_some("←→↑↓ turn");
     let keys = turn.into_iter().chain([
         "space pause",
         ". step",
@@ -202,7 +203,7 @@ fn footer(app: &App) -> Line<'_> {
         "m markers",
     ]);
     let last = " · ? help · q quit";
-    let room = (app.size.0 as usize).saturating_sub(last.chars().count() + 1);
+    let room = (app.size().0 as usize).saturating_sub(last.chars().count() + 1);
     let mut text = String::new();
     for key in keys {
         let next = if text.is_empty() {
@@ -221,7 +222,7 @@ fn footer(app: &App) -> Line<'_> {
 fn lesson_text(app: &App, area: Rect, buf: &mut Buffer) {
     // The limit wraps the whole text once more: only worth it once the text is scrolled (and a
     // resize may have lowered the limit since).
-    let scroll = match app.text_scroll {
+    let scroll = match app.text_scroll() {
         0 => 0,
         n => n.min(app.text_scroll_limit()),
     };

@@ -27,11 +27,15 @@ pub struct EnergyPlot<'a> {
 impl Widget for EnergyPlot<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let energy = &self.history.energy;
-        let tint = color(self.app.sim.method(self.lane));
+        let tint = color(self.app.sim().method(self.lane));
         let (t0, t1) = (energy.total.first().map_or(0.0, |p| p.0), energy.latest().t);
-        let t1 = if t1 > t0 { t1 } else { t0 + self.app.sim.dt() };
+        let t1 = if t1 > t0 {
+            t1
+        } else {
+            t0 + self.app.sim().dt()
+        };
         let x = Axis::ends("t [s]", [t0, t1], label);
-        if self.app.log_energy {
+        if self.app.log_energy() {
             let errors: Vec<(f64, f64)> = energy
                 .conserved
                 .iter()
@@ -54,7 +58,7 @@ impl Widget for EnergyPlot<'_> {
                     stroke: Stroke::Solid,
                     points: &errors,
                 }],
-                markers: self.app.markers,
+                markers: self.app.markers(),
             }
             .render(area, buf);
             return;
@@ -112,7 +116,7 @@ impl Widget for EnergyPlot<'_> {
             x,
             y: Axis::ends(title, self.range, label),
             series,
-            markers: self.app.markers,
+            markers: self.app.markers(),
         }
         .render(area, buf);
     }
@@ -124,11 +128,11 @@ impl Widget for EnergyPlot<'_> {
 /// shares one range of decades.
 pub fn energy_ranges(app: &App) -> Vec<([f64; 2], bool)> {
     let lanes = app.shown_lanes();
-    let mut ranges = vec![([0.0, 1.0], false); app.histories.len()];
-    if app.log_energy {
+    let mut ranges = vec![([0.0, 1.0], false); app.histories().len()];
+    if app.log_energy() {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for &lane in &lanes {
-            let e = &app.histories[lane].energy;
+            let e = &app.histories()[lane].energy;
             for &(_, c) in &e.conserved {
                 let error = e.error_of(c).max(ERROR_FLOOR).log10();
                 if error.is_finite() {
@@ -176,7 +180,7 @@ pub fn energy_ranges(app: &App) -> Vec<([f64; 2], bool)> {
 
 /// The range of every energy series of one lane, and E₀, padded a little.
 fn data_range(app: &App, lane: usize) -> [f64; 2] {
-    let e = &app.histories[lane].energy;
+    let e = &app.histories()[lane].energy;
     let e0 = e.initial().conserved();
     let (mut lo, mut hi) = (e0, e0);
     let damped = app.is_damped();

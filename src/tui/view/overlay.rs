@@ -22,8 +22,8 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
 
 /// The keys, from the bindings table; scrolled when the terminal is too short for all of them.
 pub fn help(app: &App, scroll: u16, area: Rect, buf: &mut Buffer) {
-    let methods: Vec<&str> = (0..app.sim.lane_count())
-        .map(|lane| app.sim.method(lane).label())
+    let methods: Vec<&str> = (0..app.sim().lane_count())
+        .map(|lane| app.sim().method(lane).label())
         .collect();
     let mut lines: Vec<Line> = input::help(&methods)
         .into_iter()
@@ -78,7 +78,7 @@ pub fn text(app: &App, scroll: u16, area: Rect, buf: &mut Buffer) {
 
 pub fn picker(app: &App, selected: usize, area: Rect, buf: &mut Buffer) {
     let lines: Vec<Line> = app
-        .lessons
+        .lessons()
         .iter()
         .enumerate()
         .map(|(i, lesson)| {
@@ -105,8 +105,8 @@ pub fn picker(app: &App, selected: usize, area: Rect, buf: &mut Buffer) {
 
 /// The speed-against-error window: progress while measuring, then the work-precision chart.
 pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
-    let Some(job) = &app.report else { return };
-    let lesson = &app.lessons[job.lesson];
+    let Some(job) = app.report() else { return };
+    let lesson = &app.lessons()[job.lesson];
     let block = Block::bordered()
         .title(format!(" speed against error: {} ", lesson.title))
         .title_bottom(format!(
@@ -252,7 +252,7 @@ fn work_precision(
         x: Axis::decades("position error [m]", widen(x)),
         y: Axis::decades("time [s]", widen(y)),
         series,
-        markers: app.markers,
+        markers: app.markers(),
     }
     .render(area, buf);
 }

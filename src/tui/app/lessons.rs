@@ -1,0 +1,174 @@
+//! The lesson slot: the lessons the app offers, the one running with what the app has changed in
+//! its scene, and the report measured of it.
+
+use crate::core::Integrator;
+use crate::extent::Extent;
+use crate::lesson::{ExactFit, Lesson, NoCriticalDamping, SceneOverride};
+use crate::simulation::Simulation;
+use crate::units::short;
+
+use super::lanes::Lanes;
+use crate::tui::report::ReportJob;
+
+/// The lessons, the current one with the app's changes to its scene, and its report.
+pub struct Lessons {
+    lessons: Vec<Lesson>,
+    current: usize,
+    /// The extent of each lesson's motion, measured the first time it is shown.
+    extents: Vec<Option<Extent>>,
+    /// What the app has changed in the current lesson's scene (critical damping).
+    changes: SceneOverride,
+    /// ω_max of the current lesson's springs.
+    omega: Option<f64>,
+    /// The last report asked for with `b`, measured or being measured, with the current changes.
+    report: Option<ReportJob>,
+}
+
+impl Lessons {
+    pub fn new(lessons: Vec<Lesson>, current: usize) -> Self {
+        Self {
+            extents: vec![None; lessons.len()],
+            lessons,
+            current,
+            changes: SceneOverride::default(),
+            omega: None,
+            report: None,
+        }
+    }
+
+    pub fn all(&self) -> &[Lesson] {
+        &self.lessons
+    }
+
+    /// The index of the current lesson in [`Lessons::all`].
+    pub fn current(&self) -> usize {
+        self.current
+    }
+
+    pub fn lesson(&self) -> &Lesson {
+        &self.lessons[self.current]
+    }
+
+    /// The lesson `by` places after the current one, round the list.
+    pub fn after(&self, by: isize) -> usize {
+        (self.current as isize + by).rem_euclid(self.lessons.len() as isize) as usize
+    }
+
+    pub fn report(&self) -> Option<&ReportJob> {
+        self.report.as_ref()
+    }
+
+    /// The damper value critical damping has set, while it is on.
+    pub fn critical_damping(&self) -> Option<f64> {
+        self.changes.spring_damping.map(|(_, damping)| damping)
+    }
+
+    /// Whether any force of the running scene dissipates energy.
+    pub fn is_damped(&self) -> bool {
+        self.lesson().is_damped() || self.critical_damping().is_some_and(|c| c > 0.0)
+    }
+
+    /// The lanes of a fresh run of the current lesson with the app's changes.
+    pub fn lanes(&self, dt: f64, steps_per_run: u64) -> Lanes {
+        Lanes::new(self.lesson(), self.changes, dt, steps_per_run)
+    }
+
+    /// Makes lesson `index` current, as written.
+    pub fn select(&mut self, index: usize) {
+        self.current = index;
+        self.changes = SceneOverride::default();
+    }
+
+    /// What the current lesson's run tells of it: ω_max, and its extent (measured once).
+    pub fn enter(&mut self, sim: &dyn Simulation) -> Extent {
+        let lesson = &self.lessons[self.current];
+        self.omega = sim.highest_frequency();
+        *self.extents[self.current].get_or_insert_with(|| Extent::of(lesson))
+    }
+
+    /// Starts measuring the report of the current lesson under `methods`, unless the last one
+    /// is of the same.
+    pub fn open_report(&mut self, methods: Vec<Integrator>) {
+        if self
+            .report
+            .as_ref()
+            .is_none_or(|job| job.lesson != self.current || job.methods != methods)
+        {
+            self.report = Some(ReportJob::start(
+                self.lesson(),
+                self.changes,
+                self.current,
+                methods,
+            ));
+        }
+    }
+
+    /// Takes in the report's progress.
+    pub fn poll_report(&mut self) {
+        if let Some(job) = &mut self.report {
+            job.poll();
+        }
+    }
+
+    /// Switches a single oscillator between critical damping (ζ = 1) and its own damping: the
+    /// damping the scene has now, named, or why it cannot. The run must then restart.
+    pub fn toggle_critical_damping(&mut self) -> Result<(&'static str, f64), &'static str> {
+        let critical = if self.changes.spring_damping.is_some() {
+            Ok(SceneOverride::default())
+        } else {
+            self.lesson().critical_damping()
+        };
+        self.changes = match critical {
+            Ok(changes) => changes,
+            Err(NoCriticalDamping::NotAnOscillator) => {
+                return Err("c sets critical damping on a single oscillator (damped-oscillator)");
+            }
+            Err(NoCriticalDamping::DragSuffices) => {
+                return Err("the drag alone is already at or over critical damping");
+            }
+        };
+        self.report = None; // measured with the other damping
+        Ok(match (self.changes.spring_damping, self.lesson().exact) {
+            (Some((_, damping)), _) => ("critical damping", damping),
+            (None, Some(ExactFit::Harmonic { spring, .. })) => (
+                "the lesson's damping",
+                self.lesson().springs[spring].damping,
+            ),
+            (None, _) => ("the lesson's damping", 0.0),
+        })
+    }
+
+    /// The lesson's text (or its summary when it has none) with its placeholders filled from the
+    /// running scene at `dt`: `{dt}`, `{omega}`, `{omega_dt}`, `{zeta}`, `{duration}`. A
+    /// placeholder that does not apply (ω without springs, ζ without a single oscillator) reads
+    /// "—".
+    pub fn text(&self, dt: f64) -> String {
+        let lesson = self.lesson();
+        let text = if lesson.text.is_empty() {
+            &lesson.summary
+        } else {
+            &lesson.text
+        };
+        let or_dash = |x: Option<f64>| x.map_or_else(|| "—".to_owned(), short);
+        text.replace("{dt}", &short(dt))
+            .replace("{omega}", &or_dash(self.omega))
+            .replace("{omega_dt}", &or_dash(self.omega.map(|w| w * dt)))
+            .replace("{zeta}", &or_dash(lesson.damping_ratio(self.changes)))
+            .replace("{duration}", &short(lesson.duration))
+    }
+
+    /// ` (ω·dt = 0.10)` at `dt`, or nothing for a lesson without springs.
+    pub fn omega_dt_text(&self, dt: f64) -> String {
+        match self.omega {
+            Some(omega) => {
+                let name = if self.lesson().movable_bodies() == 1 {
+                    "ω·dt"
+                } else {
+                    "ω_max·dt"
+                };
+                format!(" ({name} = {:.3})", omega * dt)
+            }
+            None => String::new(),
+        }
+    }
+}

@@ -1,0 +1,282 @@
+//! The only code that changes the app: an [`Action`] applied, time passing, a step taken. Each
+//! part keeps its own invariants; what is here ties them together and says what happened.
+
+use std::time::Duration;
+
+use ratatui::crossterm::event::Event;
+use ratatui::layout::Rect;
+
+use crate::units::short;
+
+use super::clock::MAX_DT_DOUBLINGS;
+use super::{App, Grab, Overlay};
+use crate::tui::camera::point_at;
+use crate::tui::input::{Action, action_for};
+use crate::tui::layout::{PaneRects, has_room_for_text};
+
+impl App {
+    /// Handles one terminal event: what it means in the current mode, applied.
+    pub fn update(&mut self, event: &Event) {
+        if let Some(action) = action_for(event, self.mode(), self.panes.shown().len()) {
+            self.apply(action);
+        }
+    }
+
+    pub fn apply(&mut self, action: Action) {
+        // A key or a release clears the last message; a press, a drag and a resize leave it.
+        if !matches!(
+            action,
+            Action::Press { .. } | Action::Drag { .. } | Action::Resize { .. }
+        ) {
+            self.windows.clear_message();
+        }
+        match action {
+            Action::Quit => self.quit = true,
+            Action::Escape => {
+                if !self.windows.close() {
+                    self.quit = true;
+                }
+            }
+            Action::TogglePane(lane) => {
+                if !self.panes.toggle(lane) {
+                    self.windows.say("at least one pane stays on");
+                }
+            }
+            Action::NextLesson => self.switch_lesson(self.lessons.after(1)),
+            Action::PreviousLesson => self.switch_lesson(self.lessons.after(-1)),
+            Action::OpenReport => {
+                self.lessons.open_report(self.shown_methods());
+                self.windows.open(Overlay::Report);
+            }
+            Action::OpenPicker => self.windows.open(Overlay::Picker {
+                selected: self.lessons.current(),
+            }),
+            Action::PickerMove(delta) => self.windows.picker_move(delta, self.lessons.all().len()),
+            Action::PickerChoose => {
+                if let Some(index) = self.windows.picker_choose() {
+                    self.switch_lesson(index);
+                }
+            }
+            Action::TogglePause => self.clock.toggle_pause(),
+            Action::StepOnce => {
+                self.clock.pause();
+                self.step();
+            }
+            Action::ScaleDt(doubling) => self.scale_dt(doubling),
+            Action::ScaleSpeed(doubling) => self.clock.scale_speed(doubling),
+            Action::Reset => {
+                self.restart();
+                self.clock.resume();
+                self.windows.say("reset");
+            }
+            Action::ToggleTrails => self.panes.toggle_trails(),
+            Action::ToggleExact => {
+                self.panes.toggle_exact();
+                if self.lesson().exact.is_none() {
+                    self.windows.say("this lesson has no exact solution");
+                }
+            }
+            Action::ToggleText if !has_room_for_text(self.size.0, self.shown_lanes().len()) => {
+                self.windows.open_text_window();
+            }
+            Action::ToggleText => self.windows.toggle_text(),
+            Action::ToggleLogEnergy => self.toggle_log_energy(),
+            Action::ToggleFit => self.toggle_fit(),
+            Action::CycleFocus => {
+                if !self.panes.cycle_focus() {
+                    self.windows.say("one pane: nothing to focus");
+                }
+            }
+            Action::ScrollWindow(lines) => self.windows.scroll_window(lines, self.size.1),
+            Action::ToggleCriticalDamping => self.toggle_critical_damping(),
+            Action::ScrollText(lines) => {
+                let last = self.text_scroll_limit();
+                self.windows.scroll_text(lines, last);
+            }
+            Action::CycleMarkers => {
+                let markers = self.panes.cycle_markers();
+                self.windows.say(format!("markers: {}", markers.name()));
+            }
+            Action::ToggleHelp => self.windows.toggle_help(),
+            Action::Rotate(yaw, pitch) => self.camera.turn(yaw, pitch),
+            Action::Press { column, row } => self.press(column, row),
+            Action::Drag { column, row } => self.drag(column, row),
+            Action::Release => self.lanes.hold(None),
+            Action::Resize { width, height } => self.size = (width, height),
+            // The frame loop suspends the process; there is nothing to change here.
+            Action::Suspend => {}
+        }
+    }
+
+    /// One step of every lane, recorded in the histories; pauses at the end of the lesson's
+    /// duration (space runs on).
+    pub fn step(&mut self) {
+        let over = self.clock.count_step();
+        self.lanes.step(self.clock.steps());
+        if over {
+            self.windows.say(format!(
+                "the lesson's {} s are over: space runs on, r starts again",
+                short(self.lesson().duration)
+            ));
+        }
+    }
+
+    /// Advances the simulation by the steps that `elapsed` wall-clock time owes it, and takes in
+    /// the report's progress.
+    pub fn tick(&mut self, elapsed: Duration) {
+        self.lessons.poll_report();
+        if self.clock.paused() {
+            return;
+        }
+        let steps = self.clock.owed_steps(elapsed, self.lanes.steps_per_tick());
+        for _ in 0..steps {
+            self.step();
+            if self.clock.paused() {
+                self.clock.forgive();
+                break;
+            }
+        }
+    }
+
+    /// `e`: the energy plots switch between the energies and log₁₀ of the error; where no pane
+    /// has room for its plot (five panes at 80×24), a message says so rather than nothing
+    /// happening.
+    fn toggle_log_energy(&mut self) {
+        let log = self.panes.toggle_log_energy();
+        let screen = self.screen();
+        let plotted = screen
+            .panes
+            .iter()
+            .any(|&(_, outer)| PaneRects::new(outer).has_chart());
+        if !screen.too_small && !plotted {
+            let plots = if log {
+                "log₁₀|ΔE/E₀|"
+            } else {
+                "energies"
+            };
+            self.windows.say(format!(
+                "energy plots: {plots}; no pane has room for one (fewer panes, or taller)"
+            ));
+        }
+    }
+
+    /// Starts the current lesson again at the current dt.
+    fn restart(&mut self) {
+        self.clock.restart();
+        self.lanes = self
+            .lessons
+            .lanes(self.clock.dt(), self.clock.steps_per_run());
+    }
+
+    fn switch_lesson(&mut self, index: usize) {
+        self.lessons.select(index);
+        self.clock.enter(self.lessons.lesson());
+        self.windows.rewind_text();
+        self.restart();
+        self.enter_lesson();
+        self.clock.resume();
+        self.windows.say(format!("lesson: {}", self.lesson().title));
+    }
+
+    fn scale_dt(&mut self, doubling: i32) {
+        if !self.clock.scale_dt(doubling) {
+            self.windows.say(format!(
+                "dt stays within 2^±{MAX_DT_DOUBLINGS} of the lesson's"
+            ));
+            return;
+        }
+        self.restart();
+        self.windows.say(format!(
+            "dt = {} s{}; the run restarted",
+            short(self.dt()),
+            self.omega_dt_text()
+        ));
+    }
+
+    /// Switches a single oscillator between critical damping (ζ = 1) and its own damping.
+    fn toggle_critical_damping(&mut self) {
+        match self.lessons.toggle_critical_damping() {
+            Ok((state, damping)) => {
+                self.restart();
+                self.windows.say(format!(
+                    "{state}: c = {} N·s/m; the run restarted",
+                    short(damping)
+                ));
+            }
+            Err(why) => self.windows.say(why),
+        }
+    }
+
+    /// `z`: the view fitted to where every shown pane's bodies are now, or the lesson's again.
+    fn toggle_fit(&mut self) {
+        if self.camera.is_fitted() {
+            self.camera.fit(None);
+            self.windows.say("view: the lesson's extent");
+            return;
+        }
+        let window = self.camera.lesson_extent().window;
+        let spatial = self.camera.is_spatial();
+        match self
+            .lanes
+            .extent_around(&self.shown_lanes(), spatial, window)
+        {
+            Some(fit) => {
+                self.camera.fit(Some(fit));
+                self.windows
+                    .say("view: fitted to every pane's bodies (z: back)");
+            }
+            None => self.windows.say("no body has a finite position to fit"),
+        }
+    }
+
+    /// Grabs the movable body drawn nearest to the cell, if any is near.
+    fn press(&mut self, column: u16, row: u16) {
+        if self.overlay().is_some() {
+            return;
+        }
+        let Some((lane, canvas)) = self.screen().canvas_at(column, row) else {
+            return;
+        };
+        let (sim, t) = (self.sim(), self.time());
+        let movable = (0..sim.body_count())
+            .filter(|&b| !sim.is_fixed(b))
+            .map(|b| {
+                let (r, v) = sim.body(lane, b);
+                (b, r, v)
+            });
+        let Some(body) = self.camera.nearest(canvas, t, (column, row), movable) else {
+            return;
+        };
+        if self.paused() {
+            self.windows
+                .say("paused: the held body follows the cursor once the run goes on (space)");
+        }
+        let grab = Grab {
+            body,
+            lane,
+            target: self.target_at(lane, canvas, body, (column, row)),
+        };
+        self.lanes.hold(Some(grab));
+    }
+
+    /// Moves the held body's target to the cell, if it is on the body's canvas.
+    fn drag(&mut self, column: u16, row: u16) {
+        let Some(grab) = self.grab() else { return };
+        let Some(canvas) = self.screen().canvas_of(grab.lane, column, row) else {
+            return;
+        };
+        let grab = Grab {
+            target: self.target_at(grab.lane, canvas, grab.body, (column, row)),
+            ..grab
+        };
+        self.lanes.hold(Some(grab));
+    }
+
+    /// The scene point under a cell of a lane's canvas, at the depth of `body`.
+    fn target_at(&self, lane: usize, canvas: Rect, body: usize, cell: (u16, u16)) -> [f64; 3] {
+        let bounds = self.camera.bounds(canvas, self.time());
+        let (position, _) = self.sim().body(lane, body);
+        self.camera
+            .unproject(point_at(bounds, canvas, cell), position)
+    }
+}
