@@ -16,7 +16,7 @@ pub use energy::{EnergySample, EnergyTrace};
 pub use exact::{Exact, Oscillator};
 pub use forces::{Chain, ForceTerm, Forces, Spring, SpringLaw, Tether};
 pub use integrator::{
-    DIVERGED_BEYOND, Integrator, Swatch, VelocityPrediction, Verlet, VerletStart,
+    Carried, DIVERGED_BEYOND, Integrator, VelocityPrediction, Verlet, VerletStart,
 };
 pub use simd::Simd;
 pub use state::{Bodies, State};

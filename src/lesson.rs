@@ -21,7 +21,6 @@ use crate::simulation::{Simulated, Simulation};
 
 pub use builtin::{BUILTIN, builtin};
 pub use source::escape_controls;
-pub use validate::method_named;
 
 /// Lesson files larger than this are refused: parsing takes about 75 bytes of memory per byte of
 /// a file of dense arrays (see the README's limits).

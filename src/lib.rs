@@ -13,6 +13,7 @@ pub mod export;
 pub mod extent;
 pub mod lesson;
 pub mod linear;
+pub mod palette;
 pub mod report;
 pub mod run;
 pub mod scene;

@@ -489,13 +489,6 @@ fn exact(
         })
 }
 
-/// A method by its contract name: `euler`, `euler-cromer`, `verlet`, `rk4` or `yoshida4`.
-pub fn method_named(name: &str) -> Option<Integrator> {
-    Integrator::with_references(VerletStart::Taylor)
-        .into_iter()
-        .find(|i| i.name() == name)
-}
-
 /// One `[[expect]]`: known methods, a dt > 0, one of `at` and `steps`, a bound that fits the
 /// quantity, and what the quantity needs (an exact solution, a second method).
 fn expectation(
@@ -508,7 +501,7 @@ fn expectation(
     let e = spanned.get_ref();
     let fail = |message: String| src.at(spanned, format!("expectation: {message}"));
     let method = |name: &Spanned<String>| {
-        method_named(name.get_ref()).ok_or_else(|| {
+        Integrator::from_name(name.get_ref()).ok_or_else(|| {
             src.at(
                 name,
                 format!(

@@ -8,7 +8,7 @@ use crate::core::Integrator;
 
 /// The method's print colour: the app's hue, dark enough for white paper.
 fn colour(integrator: Integrator) -> RGBColor {
-    let [r, g, b] = integrator.swatch().print;
+    let [r, g, b] = crate::palette::swatch(integrator).print;
     RGBColor(r, g, b)
 }
 

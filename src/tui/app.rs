@@ -71,13 +71,6 @@ pub struct Options {
     pub panes: Vec<Integrator>,
 }
 
-/// The methods every lesson runs under, one lane each, in pane order: the three, then the two
-/// fourth-order references, whose panes open hidden (they run all the same, so that showing one
-/// shows it at the same step as the others).
-pub fn methods() -> [Integrator; 5] {
-    Integrator::with_references(VerletStart::Taylor)
-}
-
 pub struct App {
     pub(super) lessons: Vec<Lesson>,
     pub(super) current: usize,
@@ -139,7 +132,10 @@ impl App {
         } else {
             options.panes
         };
-        let shown: Vec<bool> = methods().iter().map(|m| named.contains(m)).collect();
+        let shown: Vec<bool> = Integrator::EVERY
+            .iter()
+            .map(|m| named.contains(m))
+            .collect();
         let mut app = Self {
             extents: vec![None; lessons.len()],
             camera: Camera::new(lesson.view, lesson.dimensions, Extent::default()),
@@ -385,7 +381,9 @@ pub(super) fn fresh_run(
     changes: SceneOverride,
     dt: f64,
 ) -> (Box<dyn Simulation>, Vec<LaneHistory>, u64) {
-    let sim = simulate(lesson, changes, &methods(), dt);
+    // One lane a method, in pane order; the references' panes open hidden, but run all the same,
+    // so that showing one shows it at the same step as the others.
+    let sim = simulate(lesson, changes, &Integrator::EVERY, dt);
     let steps_per_run = crate::run::steps_for(lesson.duration, dt)
         .unwrap_or(crate::run::MAX_STEPS)
         .max(1);

@@ -22,12 +22,12 @@ pub use pane::Pane;
 /// A method's colour in the terminal: the ANSI colour its swatch names, so the theme picks the
 /// shade.
 pub fn color(integrator: Integrator) -> Color {
-    ansi(integrator.swatch().ansi)
+    ansi(crate::palette::swatch(integrator).ansi)
 }
 
 /// The older half of a method's trail.
 fn dim(integrator: Integrator) -> Color {
-    let [r, g, b] = integrator.swatch().dim;
+    let [r, g, b] = crate::palette::swatch(integrator).dim;
     Color::Rgb(r, g, b)
 }
 

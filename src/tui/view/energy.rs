@@ -6,8 +6,11 @@ use ratatui::layout::Rect;
 use ratatui::style::Color;
 use ratatui::widgets::Widget;
 
-use super::color;
 use super::plot::{Axis, Plot, Series, Stroke, label};
+use super::{ansi, color};
+use crate::palette::{
+    CONSERVED_ENERGY, INITIAL_ENERGY, Ink, KINETIC_ENERGY, Mark, POTENTIAL_ENERGY, TOTAL_ENERGY,
+};
 use crate::tui::app::App;
 use crate::tui::history::LaneHistory;
 
@@ -28,6 +31,11 @@ impl Widget for EnergyPlot<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let energy = &self.history.energy;
         let tint = color(self.app.sim.method(self.lane));
+        let paint = |mark: Mark| match mark.ink {
+            Ink::Method => tint,
+            Ink::Ansi(number) => ansi(number),
+            Ink::Foreground => Color::Reset,
+        };
         let (t0, t1) = (energy.total.first().map_or(0.0, |p| p.0), energy.latest().t);
         let t1 = if t1 > t0 { t1 } else { t0 + self.app.sim.dt() };
         let x = Axis::ends("t [s]", [t0, t1], label);
@@ -49,8 +57,8 @@ impl Widget for EnergyPlot<'_> {
                 series: vec![Series {
                     name: &name,
                     short: &name,
-                    symbol: '*',
-                    color: tint,
+                    symbol: TOTAL_ENERGY.symbol,
+                    color: paint(TOTAL_ENERGY),
                     stroke: Stroke::Solid,
                     points: &errors,
                 }],
@@ -65,24 +73,24 @@ impl Widget for EnergyPlot<'_> {
             Series {
                 name: "total",
                 short: "tot",
-                symbol: '*',
-                color: tint,
+                symbol: TOTAL_ENERGY.symbol,
+                color: paint(TOTAL_ENERGY),
                 stroke: Stroke::Solid,
                 points: &energy.total,
             },
             Series {
                 name: "kinetic",
                 short: "kin",
-                symbol: 'k',
-                color: Color::Blue,
+                symbol: KINETIC_ENERGY.symbol,
+                color: paint(KINETIC_ENERGY),
                 stroke: Stroke::Dotted,
                 points: &energy.kinetic,
             },
             Series {
                 name: "potential",
                 short: "pot",
-                symbol: 'p',
-                color: Color::Magenta,
+                symbol: POTENTIAL_ENERGY.symbol,
+                color: paint(POTENTIAL_ENERGY),
                 stroke: Stroke::Dotted,
                 points: &energy.potential,
             },
@@ -91,8 +99,8 @@ impl Widget for EnergyPlot<'_> {
             series.push(Series {
                 name: "total+dissipated",
                 short: "diss",
-                symbol: '+',
-                color: Color::Reset,
+                symbol: CONSERVED_ENERGY.symbol,
+                color: paint(CONSERVED_ENERGY),
                 stroke: Stroke::Solid,
                 points: &energy.conserved,
             });
@@ -101,8 +109,8 @@ impl Widget for EnergyPlot<'_> {
         series.push(Series {
             name: "E₀",
             short: "E₀",
-            symbol: '-',
-            color: Color::Reset,
+            symbol: INITIAL_ENERGY.symbol,
+            color: paint(INITIAL_ENERGY),
             stroke: Stroke::Dashed,
             points: &reference,
         });

@@ -242,7 +242,7 @@ fn work_precision(
         .map(|((integrator, points), name)| Series {
             name,
             short: integrator.name(),
-            symbol: integrator.swatch().symbol,
+            symbol: crate::palette::swatch(*integrator).symbol,
             color: super::color(*integrator),
             stroke: Stroke::Solid,
             points,
