@@ -336,7 +336,7 @@ fn snapshot_prints_the_frame_deterministically() {
         "2",
         "--size",
         "90x30",
-        "--integrators",
+        "--integrator",
         "euler,verlet",
     ];
     let (a, b) = (ruch(&args), ruch(&args));
@@ -370,8 +370,9 @@ fn snapshot_rejects_bad_sizes_and_times() {
         (&["snapshot", "oscillator", "--size", "big"], "--size"),
         (&["snapshot", "oscillator", "--time", "-1"], "--time"),
         (
+            // The old spelling, an alias now: the message names the flag by its name.
             &["snapshot", "oscillator", "--integrators", "rk5"],
-            "--integrators",
+            "--integrator <INTEGRATOR>",
         ),
     ] {
         let o = ruch(args);

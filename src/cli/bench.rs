@@ -2,13 +2,54 @@
 
 use std::io::{IsTerminal, Write};
 
+use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
-use super::{BenchArgs, Error, MethodChoice, SimdArg, TableFormat};
+use super::Error;
+use super::error::divergence;
+use super::values::{self, MethodChoice, TableFormat};
 use crate::bench::{Measurement, Settings, measure};
 use crate::core::{Integrator, Simd, VerletStart};
 use crate::units::round_trip;
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Bodies in the chain (at least 3: two fixed ends and something between).
+    #[arg(long, value_name = "N", default_value_t = 1000, value_parser = values::body_count)]
+    pub bodies: usize,
+    /// Steps to run.
+    #[arg(long, value_name = "S", default_value_t = 10_000, value_parser = values::bench_steps)]
+    pub steps: u64,
+    /// Which integrators to run, comma-separated; `all` runs the three one after another.
+    #[arg(long, value_delimiter = ',', default_value = values::ALL, value_parser = values::method_choice())]
+    pub integrator: Vec<MethodChoice>,
+    /// Damping of each spring, along the spring.
+    #[arg(long, value_name = "C", default_value_t = 0.5, allow_negative_numbers = true, value_parser = values::non_negative)]
+    pub damping: f64,
+    /// Timed runs of each method; the fastest and the median are printed.
+    #[arg(long, value_name = "R", default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub runs: u32,
+    /// Threads to cut the chain over (each segment needs at least 1024 bodies).
+    #[arg(long, value_name = "T", default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=256))]
+    pub threads: u16,
+    /// Vector instructions: the widest this CPU has, or the baseline ones (SSE2 on x86-64), for comparison.
+    #[arg(long, value_enum, default_value_t = SimdArg::Auto)]
+    pub simd: SimdArg,
+    /// Sum the work of the dampers as the app and `ruch run` step, instead of timing the method alone.
+    #[arg(long)]
+    pub bookkeeping: bool,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = TableFormat::Text)]
+    pub format: TableFormat,
+}
+
+/// Which vector instructions `bench` runs on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SimdArg {
+    Auto,
+    Baseline,
+}
 
 #[derive(Serialize)]
 struct Report {
@@ -88,7 +129,7 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
     bar.finish_and_clear();
     let said: Vec<String> = diverged
         .iter()
-        .map(|d| super::divergence(d.integrator, d.step, d.t))
+        .map(|d| divergence(d.integrator, d.step, d.t))
         .collect();
     match args.format {
         TableFormat::Json => {

@@ -2,6 +2,8 @@
 
 use std::io::Write;
 
+use clap::Args;
+
 use super::Error;
 use crate::lesson::{BUILTIN, Lesson, builtin, escape_controls};
 
@@ -27,11 +29,18 @@ pub(super) fn list(out: &mut impl Write) -> Result<(), Error> {
     Ok(())
 }
 
-pub(super) fn check(
-    files: &[String],
-    expectations: bool,
-    out: &mut impl Write,
-) -> Result<(), Error> {
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// Lesson files (or built-in ids) to check.
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<String>,
+    /// Validate only: skip the `[[expect]]` claims.
+    #[arg(long)]
+    pub no_expect: bool,
+}
+
+pub(super) fn check(args: &CheckArgs, out: &mut impl Write) -> Result<(), Error> {
+    let (files, expectations) = (&args.files, !args.no_expect);
     let mut invalid = 0;
     for file in files {
         match super::find_lesson(file) {

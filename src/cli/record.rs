@@ -7,6 +7,7 @@ use std::io::Write;
 use std::rc::Rc;
 use std::time::Duration;
 
+use clap::Args;
 use ratatui::Terminal;
 use ratatui::TerminalOptions;
 use ratatui::Viewport;
@@ -15,9 +16,32 @@ use ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
 use ratatui::layout::Rect;
 use serde::Serialize;
 
-use super::{Error, RecordArgs};
+use super::Error;
+use super::values;
 use crate::tui::{App, Options, lessons_with};
 use crate::units::short;
+
+#[derive(Debug, Args)]
+pub struct RecordArgs {
+    /// A built-in lesson id or a path to a lesson file.
+    pub lesson: String,
+    /// Seconds to record (of the app's own time, at speed ×1 unless a key changes it).
+    #[arg(long, value_name = "S", default_value_t = 10.0, value_parser = values::recording_seconds)]
+    pub time: f64,
+    /// Frames per second.
+    #[arg(long, value_name = "N", default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=60))]
+    pub fps: u32,
+    /// Terminal size, columns × rows.
+    #[arg(long, value_name = "WxH", default_value = "120x40", value_parser = values::terminal_size)]
+    pub size: (u16, u16),
+    /// Keys pressed during the recording, as SECONDS:KEY, e.g. "2:+ 4.5:c 6:space"; a key is one
+    /// character or space, tab, backtab, enter, esc, up, down, left, right, pgup, pgdn.
+    #[arg(long, value_name = "KEYS", default_value = "", value_parser = parse_keys)]
+    pub keys: Keys,
+    /// Draw with plain ASCII markers.
+    #[arg(long)]
+    pub ascii: bool,
+}
 
 /// The longest slice of time the app is advanced by at once, within its own catch-up limit.
 const TICK: f64 = 0.05;

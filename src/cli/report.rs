@@ -4,12 +4,56 @@ use std::fs::{File, OpenOptions};
 use std::io::{IsTerminal, Write};
 use std::path::Path;
 
+use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::{Error, MethodChoice, ReportArgs, ReportFormat};
+use super::Error;
+use super::values::{self, MethodChoice};
 use crate::core::VerletStart;
 use crate::lesson::{BUILTIN, SceneOverride};
 use crate::report::{self, format};
+
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// Lessons to measure (built-in ids or paths; default: every built-in lesson).
+    pub lessons: Vec<String>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = ReportFormat::Md)]
+    pub format: ReportFormat,
+    /// Also write the work-precision diagram to this SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<std::path::PathBuf>,
+    /// Simulated seconds per run (default: each lesson's duration).
+    #[arg(long, value_name = "S", value_parser = values::positive_seconds)]
+    pub duration: Option<f64>,
+    /// Which integrators to sweep, comma-separated; `all` is the three.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = values::EVERY_METHOD.as_str(),
+        value_parser = values::method_choice()
+    )]
+    pub integrator: Vec<MethodChoice>,
+    /// Instead of the sweep: each method at the lesson's dt from 10² up to `--periods` periods of
+    /// its fastest mode (default lessons: oscillator, elastic-pendulum), the energy and phase
+    /// error against t and the numerical frequency.
+    #[arg(long, conflicts_with_all = ["compensated", "duration"])]
+    pub long: bool,
+    /// How many periods `--long` runs (at least 100).
+    #[arg(long, value_name = "N", default_value_t = 1e6, requires = "long", value_parser = values::long_periods)]
+    pub periods: f64,
+    /// Add a tiny-dt sweep (1e-3 … 1e-7 s over 1 s) of Verlet with and without compensated
+    /// summation, for lessons with an exact solution: where roundoff takes over.
+    #[arg(long)]
+    pub compensated: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ReportFormat {
+    Md,
+    Csv,
+    Json,
+}
 
 /// The lessons `--long` runs when none are named: the linear oscillator, and a nonlinear one.
 const LONG_LESSONS: [&str; 2] = ["oscillator", "elastic-pendulum"];

@@ -3,13 +3,62 @@
 use std::io::Write;
 use std::time::{Duration, Instant};
 
+use clap::{Args, ValueEnum};
+
+use super::Error;
+use super::error::divergence;
 use super::interrupt::Interrupt;
-use super::{Error, MethodChoice, RunArgs};
+use super::values::{self, MethodChoice};
 use crate::core::{Integrator, VerletStart};
-use crate::export::{Exporter, Header};
+use crate::export::{Exporter, Format, Header};
 use crate::run::Run;
 use crate::units::precise;
 use crate::with_dimension;
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// A built-in lesson id or a path to a lesson file.
+    pub lesson: String,
+    /// Which integrators to run, comma-separated; `all` runs the three in lockstep.
+    #[arg(long, value_delimiter = ',', default_value = values::ALL, value_parser = values::method_choice())]
+    pub integrator: Vec<MethodChoice>,
+    /// Time step in seconds (default: the lesson's).
+    #[arg(long, value_name = "S", value_parser = values::positive_seconds)]
+    pub dt: Option<f64>,
+    /// Number of steps to run.
+    #[arg(long, value_name = "N", conflicts_with = "duration", value_parser = values::step_count)]
+    pub steps: Option<u64>,
+    /// Simulated seconds to run (default: the lesson's duration).
+    #[arg(long, value_name = "S", value_parser = values::positive_seconds)]
+    pub duration: Option<f64>,
+    /// Print every K-th step (the last step is always printed).
+    #[arg(long, value_name = "K", default_value_t = 1, value_parser = values::sampling_interval)]
+    pub every: u64,
+    /// How Verlet takes its first step.
+    #[arg(long, default_value = VerletStart::default().name(), value_parser = values::verlet_start())]
+    pub verlet_start: VerletStart,
+    /// Compensated (Kahan) summation of Verlet's velocity and position updates.
+    #[arg(long)]
+    pub compensated: bool,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = FormatArg::Csv)]
+    pub format: FormatArg,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FormatArg {
+    Csv,
+    Json,
+}
+
+impl From<FormatArg> for Format {
+    fn from(arg: FormatArg) -> Self {
+        match arg {
+            FormatArg::Csv => Format::Csv,
+            FormatArg::Json => Format::Json,
+        }
+    }
+}
 
 pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
     let lesson = super::find_lesson(&args.lesson)?;
@@ -31,7 +80,7 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
             }
         }
     };
-    let start = VerletStart::from(args.verlet_start);
+    let start = args.verlet_start;
     let integrators: Vec<Integrator> = MethodChoice::integrators(&args.integrator, start)
         .into_iter()
         .map(|i| if args.compensated { i.compensated() } else { i })
@@ -42,10 +91,7 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         dt,
         steps,
         every: args.every,
-        verlet_start: match start {
-            VerletStart::Taylor => "taylor",
-            VerletStart::Euler => "euler",
-        },
+        verlet_start: start.name(),
         integrators: integrators.clone(),
     };
     let interrupt = Interrupt::listen()?;
@@ -86,7 +132,7 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         let diverged = run
             .lanes
             .iter()
-            .filter_map(|lane| lane.diverged_at.map(|step| super::divergence(lane.integrator, step, run.time(step))))
+            .filter_map(|lane| lane.diverged_at.map(|step| divergence(lane.integrator, step, run.time(step))))
             .collect::<Vec<_>>();
         (diverged, interrupted)
     });

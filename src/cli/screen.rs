@@ -2,9 +2,52 @@
 
 use std::io::Write;
 
-use super::{Error, SnapshotArgs, TuiArgs};
+use clap::Args;
+
+use super::Error;
+use super::values;
+use crate::core::Integrator;
 use crate::lesson::Lesson;
 use crate::tui::{self, App, Options};
+
+#[derive(Debug, Default, Args)]
+pub struct TuiArgs {
+    /// A built-in lesson id or a path to a lesson file (default: the oscillator lesson).
+    pub lesson: Option<String>,
+    /// Draw with plain ASCII markers, for terminals without Braille.
+    #[arg(long)]
+    pub ascii: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SnapshotArgs {
+    /// A built-in lesson id or a path to a lesson file.
+    pub lesson: String,
+    /// Simulated seconds before the frame is taken.
+    #[arg(long, value_name = "S", conflicts_with = "steps", value_parser = values::non_negative)]
+    pub time: Option<f64>,
+    /// Steps before the frame is taken.
+    #[arg(long, value_name = "N", value_parser = values::step_count)]
+    pub steps: Option<u64>,
+    /// Terminal size, columns × rows.
+    #[arg(long, value_name = "WxH", default_value = "120x40", value_parser = values::terminal_size)]
+    pub size: (u16, u16),
+    /// Panes to show, comma-separated.
+    #[arg(
+        long,
+        visible_alias = "integrators",
+        value_delimiter = ',',
+        default_value = values::THE_THREE.as_str(),
+        value_parser = values::method()
+    )]
+    pub integrator: Vec<Integrator>,
+    /// Draw with plain ASCII markers.
+    #[arg(long)]
+    pub ascii: bool,
+}
+
+/// The most steps before a snapshot: the app records every step, so this bounds its time.
+const MAX_SNAPSHOT_STEPS: u64 = 100_000_000;
 
 fn lessons(name: Option<&str>) -> Result<(Vec<Lesson>, usize), Error> {
     let extra = name.map(super::find_lesson).transpose()?;
@@ -43,7 +86,7 @@ pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), 
         current,
         Options {
             ascii: args.ascii,
-            panes: args.integrators.clone(),
+            panes: args.integrator.clone(),
         },
         args.size,
     );
@@ -52,10 +95,10 @@ pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), 
         (None, time) => crate::run::steps_for(time.unwrap_or(0.0), app.dt())
             .map_err(|e| Error::Invalid(e.to_string()))?,
     };
-    if steps > super::MAX_SNAPSHOT_STEPS {
+    if steps > MAX_SNAPSHOT_STEPS {
         return Err(Error::Invalid(format!(
             "a snapshot may be taken after at most {} steps; this asks for {steps}",
-            super::MAX_SNAPSHOT_STEPS
+            MAX_SNAPSHOT_STEPS
         )));
     }
     for _ in 0..steps {

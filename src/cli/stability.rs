@@ -2,13 +2,27 @@
 
 use std::io::Write;
 
+use clap::Args;
 use serde::Serialize;
 
-use super::{Error, MethodChoice, StabilityArgs, TableFormat};
+use super::Error;
+use super::values::{self, MethodChoice, TableFormat};
 use crate::core::{Integrator, VerletStart};
 use crate::linear::Theory;
 use crate::stability::{Criterion, limits};
 use crate::units::significant;
+
+#[derive(Debug, Args)]
+pub struct StabilityArgs {
+    /// A built-in lesson id or a path to a lesson file.
+    pub lesson: String,
+    /// Which integrators, comma-separated; `all` measures the three.
+    #[arg(long, value_delimiter = ',', default_value = values::ALL, value_parser = values::method_choice())]
+    pub integrator: Vec<MethodChoice>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = TableFormat::Text)]
+    pub format: TableFormat,
+}
 
 #[derive(Serialize)]
 struct Document<'a> {

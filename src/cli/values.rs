@@ -1,0 +1,163 @@
+//! What a flag's value may be: the parsers and value types the subcommands share, the methods'
+//! built from the core's list of methods and their names.
+
+use std::sync::LazyLock;
+
+use clap::ValueEnum;
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+
+use crate::core::{Integrator, VerletStart};
+use crate::lesson::{MAX_BODIES, SMALLEST_POSITIVE};
+use crate::run::MAX_STEPS;
+
+/// The word for the three methods every lesson is written for.
+pub(super) const ALL: &str = "all";
+
+/// The three by name, comma-separated as `--integrator` takes a list: a default.
+pub(super) static THE_THREE: LazyLock<String> = LazyLock::new(|| listed(&Integrator::THREE));
+
+/// Every method by name, comma-separated: a default.
+pub(super) static EVERY_METHOD: LazyLock<String> = LazyLock::new(|| listed(&Integrator::EVERY));
+
+fn listed(methods: &[Integrator]) -> String {
+    let names: Vec<&str> = methods.iter().map(|m| m.name()).collect();
+    names.join(",")
+}
+
+/// One method named on the command line, or `all` (the three).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MethodChoice {
+    One(Integrator),
+    All,
+}
+
+impl MethodChoice {
+    /// The methods a comma-separated list names, each once, in the order first named; Verlet
+    /// started by `start`.
+    pub fn integrators(choices: &[Self], start: VerletStart) -> Vec<Integrator> {
+        let mut methods: Vec<Integrator> = Vec::new();
+        for choice in choices {
+            let named = match *choice {
+                Self::One(integrator) => vec![integrator.starting(start)],
+                Self::All => Integrator::all(start).to_vec(),
+            };
+            for method in named {
+                if !methods.contains(&method) {
+                    methods.push(method);
+                }
+            }
+        }
+        methods
+    }
+}
+
+/// A table for people, or the same numbers as JSON (`bench` and `stability`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum TableFormat {
+    Text,
+    Json,
+}
+
+/// The panic of a parser built from a list of names, given a name it admitted.
+const LISTED: &str = "the parser admits only listed names";
+
+/// A method by its contract name.
+pub(super) fn method() -> impl TypedValueParser<Value = Integrator> {
+    PossibleValuesParser::new(Integrator::EVERY.map(Integrator::name))
+        .map(|name| Integrator::from_name(&name).expect(LISTED))
+}
+
+/// A method by its contract name, or `all` (the three).
+pub(super) fn method_choice() -> impl TypedValueParser<Value = MethodChoice> {
+    let names = Integrator::EVERY
+        .map(Integrator::name)
+        .into_iter()
+        .chain([ALL]);
+    PossibleValuesParser::new(names)
+        .map(|name| Integrator::from_name(&name).map_or(MethodChoice::All, MethodChoice::One))
+}
+
+/// How Verlet starts, by name, each described in `--help`.
+pub(super) fn verlet_start() -> impl TypedValueParser<Value = VerletStart> {
+    let starts =
+        VerletStart::ALL.map(|start| PossibleValue::new(start.name()).help(start.summary()));
+    PossibleValuesParser::new(starts).map(|name| VerletStart::from_name(&name).expect(LISTED))
+}
+
+pub(super) fn step_count(text: &str) -> Result<u64, String> {
+    match text.parse::<u64>() {
+        Ok(n) if n <= MAX_STEPS => Ok(n),
+        _ => Err(format!(
+            "expected a whole number of steps from 0 to {MAX_STEPS}"
+        )),
+    }
+}
+
+pub(super) fn sampling_interval(text: &str) -> Result<u64, String> {
+    match text.parse::<u64>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err("expected a whole number of steps >= 1".into()),
+    }
+}
+
+/// Bodies of the benchmark chain: as many as a lesson may have (about 140 bytes each).
+pub(super) fn body_count(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(n) if (3..=MAX_BODIES).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a whole number of bodies from 3 to {MAX_BODIES}"
+        )),
+    }
+}
+
+pub(super) fn bench_steps(text: &str) -> Result<u64, String> {
+    match text.parse::<u64>() {
+        Ok(n) if (1..=MAX_STEPS).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a whole number of steps from 1 to {MAX_STEPS}"
+        )),
+    }
+}
+
+pub(super) fn non_negative(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        _ => Err("expected a finite number >= 0".into()),
+    }
+}
+
+pub(super) fn terminal_size(text: &str) -> Result<(u16, u16), String> {
+    let parsed = text
+        .split_once(['x', 'X'])
+        .and_then(|(w, h)| Some((w.parse::<u16>().ok()?, h.parse::<u16>().ok()?)));
+    match parsed {
+        Some((w, h)) if (1..=1000).contains(&w) && (1..=1000).contains(&h) => Ok((w, h)),
+        _ => Err("expected WIDTHxHEIGHT, each from 1 to 1000, e.g. 120x40".into()),
+    }
+}
+
+/// At most an hour: a recording is for slides, and its size grows with every frame.
+pub(super) fn recording_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() && (0.0..=3600.0).contains(&x) => Ok(x),
+        _ => Err("expected seconds from 0 to 3600".into()),
+    }
+}
+
+/// A long run of at least 10² periods and at most 10⁹.
+pub(super) fn long_periods(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if (100.0..=1e9).contains(&x) => Ok(x),
+        _ => Err("expected a number of periods from 100 to 1e9".into()),
+    }
+}
+
+/// dt or a duration: the rule of a lesson file's (finite, at least [`SMALLEST_POSITIVE`]).
+pub(super) fn positive_seconds(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= SMALLEST_POSITIVE => Ok(x),
+        _ => Err(format!(
+            "expected a finite number of seconds, at least {SMALLEST_POSITIVE:e}"
+        )),
+    }
+}
