@@ -259,20 +259,26 @@ impl Integrator {
                 let (tame, work) = yoshida::step::<D, DISSIPATION>(simd, bodies, forces, state, dt);
                 return finish::<D, DISSIPATION>(state, tame, work);
             }
-            Self::Euler => explicit::euler(bodies, state, dt),
-            Self::EulerCromer => explicit::euler_cromer(bodies, state, dt),
+            Self::Euler => explicit::step::<D, false>(bodies, state, dt), // r moves with v_n
+            Self::EulerCromer => explicit::step::<D, true>(bodies, state, dt), // with v_{n+1}
             Self::Verlet(options) => verlet::advance(options, bodies, state, dt),
         };
-        let State {
-            position: r,
-            velocity: v,
-            half_step_velocity: u,
-            force: f,
-            ..
-        } = state;
-        let power = forces.accumulate::<DISSIPATION>(simd, bodies, r, v, f);
+        let power = forces.accumulate::<DISSIPATION>(
+            simd,
+            bodies,
+            &state.position,
+            &state.velocity,
+            &mut state.force,
+        );
         if let Self::Verlet(_) = self {
-            finite &= verlet_velocity(v, f, &bodies.inverse_mass_per_axis, u, dt);
+            let w = &bodies.inverse_mass_per_axis;
+            finite &= verlet_velocity(
+                &mut state.velocity,
+                &state.force,
+                w,
+                &state.half_step_velocity,
+                dt,
+            );
         }
         // The trapezoidal rule on the dissipated power, second order like the methods themselves.
         let work = (state.dissipated_power + power) * (dt / 2.0);
