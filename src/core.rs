@@ -16,10 +16,10 @@ pub use energy::{EnergySample, EnergyTrace};
 pub use exact::{Exact, Oscillator};
 pub use forces::{Chain, ForceTerm, Forces, Spring, SpringLaw, Tether};
 pub use integrator::{
-    DIVERGED_BEYOND, Integrator, Swatch, VelocityPrediction, Verlet, VerletStart,
+    Carried, DIVERGED_BEYOND, Integrator, VelocityPrediction, Verlet, VerletStart,
 };
 pub use simd::Simd;
-pub use state::{Bodies, Carried, State, largest_distance};
+pub use state::{Bodies, State, largest_distance};
 
 /// A position, velocity or force in `D` dimensions.
 pub type Vector<const D: usize> = nalgebra::SVector<f64, D>;

@@ -18,7 +18,6 @@ pub use builtin::{BUILTIN, builtin};
 pub use expectation::{Bound, Expectation, Quantity};
 pub use scene::{NoCriticalDamping, SceneOverride};
 pub use source::escape_controls;
-pub use validate::method_named;
 
 /// Lesson files larger than this are refused: parsing takes about 75 bytes of memory per byte of
 /// a file of dense arrays (see the README's limits).

@@ -12,6 +12,7 @@ pub mod expect;
 pub mod export;
 pub mod extent;
 pub mod lesson;
+pub mod palette;
 pub mod report;
 pub mod run;
 pub mod scene;

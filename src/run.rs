@@ -234,14 +234,13 @@ impl<const D: usize> Run<D> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::VerletStart;
 
     /// A batch of steps is the same steps one by one, to the bit, with every lane stopped at the
     /// same step: here Euler, Euler-Cromer and Verlet all diverge (ω·dt = 2.5).
     #[test]
     fn a_batch_of_steps_is_the_steps_one_by_one() {
         let lesson = crate::lesson::builtin("oscillator").unwrap();
-        let methods = Integrator::with_references(VerletStart::Taylor);
+        let methods = Integrator::EVERY;
         let new = || Run::new(lesson.scene::<1>(), &methods, 1.25);
         let (mut one_by_one, mut batched) = (new(), new());
         for _ in 0..1000 {
@@ -265,7 +264,7 @@ mod tests {
     #[test]
     fn inspecting_sees_every_step_and_stops_where_it_breaks() {
         let lesson = crate::lesson::builtin("oscillator").unwrap();
-        let methods = Integrator::with_references(VerletStart::Taylor);
+        let methods = Integrator::EVERY;
         for simd in [Simd::Baseline, Simd::best()] {
             let new = || Run::new(lesson.scene::<1>(), &methods, 1.25).on(simd);
             let (mut one_by_one, mut inspected) = (new(), new());

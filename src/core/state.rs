@@ -4,7 +4,7 @@ use std::ops::Range;
 
 use super::Vector;
 use super::integrator::Stages;
-use super::{Forces, Integrator, Simd, VelocityPrediction, Verlet};
+use super::{Carried, Forces, Simd};
 
 /// The bodies' constant properties: masses, and the inverse masses the step loop multiplies by.
 ///
@@ -143,6 +143,28 @@ impl<const D: usize> State<D> {
         self.external_work += work;
     }
 
+    /// One of the arrays a step carries (see [`Integrator::carries`](super::Integrator::carries)).
+    pub fn carried(&self, array: Carried) -> &[Vector<D>] {
+        match array {
+            Carried::Position => &self.position,
+            Carried::Velocity => &self.velocity,
+            Carried::HalfStepVelocity => &self.half_step_velocity,
+            Carried::Force => &self.force,
+            Carried::PreviousForce => &self.previous_force,
+        }
+    }
+
+    /// One of the arrays a step carries, to be changed (linear theory perturbs them one by one).
+    pub fn carried_mut(&mut self, array: Carried) -> &mut [Vector<D>] {
+        match array {
+            Carried::Position => &mut self.position,
+            Carried::Velocity => &mut self.velocity,
+            Carried::HalfStepVelocity => &mut self.half_step_velocity,
+            Carried::Force => &mut self.force,
+            Carried::PreviousForce => &mut self.previous_force,
+        }
+    }
+
     /// The largest distance between a body's position here and in `other`.
     pub fn largest_distance(&self, other: &[Vector<D>]) -> f64 {
         largest_distance(&self.position, other)
@@ -188,8 +210,10 @@ impl<const D: usize> State<D> {
                 .all(|((u, r), (v, s))| same(u, v) && same(r, s))
     }
 
-    /// F(r_n, v_n) into the forces the next step starts from, and the dissipated power there:
-    /// after a change of r or v from outside the step (a perturbed state of linear theory).
+    /// F(r_n, v_n) into the forces the next step starts from, and the dissipated power there,
+    /// outside the step loop (at the start, after the forces changed, after a perturbation of
+    /// linear theory): one evaluation is not worth the vector path, and every path gives the same
+    /// bits.
     pub fn evaluate_forces(&mut self, bodies: &Bodies<D>, forces: &Forces<D>) {
         self.dissipated_power = forces.accumulate::<true>(
             Simd::Baseline,
@@ -228,60 +252,4 @@ pub fn largest_distance<const D: usize>(a: &[Vector<D>], b: &[Vector<D>]) -> f64
         .zip(b)
         .map(|(p, q)| (p - q).norm())
         .fold(0.0, f64::max)
-}
-
-/// The per-body vectors a step carries from one step to the next.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Carried {
-    Position,
-    Velocity,
-    HalfStepVelocity,
-    Force,
-    PreviousForce,
-}
-
-impl Carried {
-    /// What one step of `integrator` reads and is not recomputed from the rest: r and v for
-    /// Euler, Euler-Cromer and RK4 (their forces are F(r, v)); r, v and F for Yoshida's method and
-    /// r, u_{n−1/2} and F_n for Verlet (F saw a predicted velocity, not v), and F_{n−1} for
-    /// Verlet's two-point prediction.
-    pub fn by(integrator: Integrator) -> &'static [Carried] {
-        match integrator {
-            Integrator::Euler | Integrator::EulerCromer | Integrator::RungeKutta4 => {
-                &[Self::Position, Self::Velocity]
-            }
-            // The forces of the last substep saw a predicted velocity, as Verlet's do.
-            Integrator::Yoshida4 => &[Self::Position, Self::Velocity, Self::Force],
-            Integrator::Verlet(Verlet {
-                prediction: VelocityPrediction::TwoPoint,
-                ..
-            }) => &[
-                Self::Position,
-                Self::HalfStepVelocity,
-                Self::Force,
-                Self::PreviousForce,
-            ],
-            Integrator::Verlet(_) => &[Self::Position, Self::HalfStepVelocity, Self::Force],
-        }
-    }
-
-    pub fn of<const D: usize>(self, state: &State<D>) -> &[Vector<D>] {
-        match self {
-            Self::Position => &state.position,
-            Self::Velocity => &state.velocity,
-            Self::HalfStepVelocity => &state.half_step_velocity,
-            Self::Force => &state.force,
-            Self::PreviousForce => &state.previous_force,
-        }
-    }
-
-    pub fn of_mut<const D: usize>(self, state: &mut State<D>) -> &mut [Vector<D>] {
-        match self {
-            Self::Position => &mut state.position,
-            Self::Velocity => &mut state.velocity,
-            Self::HalfStepVelocity => &mut state.half_step_velocity,
-            Self::Force => &mut state.force,
-            Self::PreviousForce => &mut state.previous_force,
-        }
-    }
 }

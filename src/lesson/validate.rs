@@ -20,7 +20,6 @@ mod expect;
 use energy::finite_energy;
 use exact::exact;
 use expect::expectation;
-pub use expect::method_named;
 
 /// The body names, each with its index in the lesson's bodies.
 type Index = HashMap<String, usize>;

@@ -184,7 +184,7 @@ impl<const D: usize> Equilibrium<D> {
         }
         // The carried quantities are stacked field by field; positions and velocities of the free
         // directions share their scale within a field, so the directions are the same there.
-        let fields = Carried::by(integrator);
+        let fields = integrator.carries();
         let blocks = fields.iter().enumerate().filter(|(_, field)| {
             matches!(
                 field,

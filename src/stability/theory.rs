@@ -61,7 +61,7 @@ impl Theory {
 
 impl<const D: usize> Equilibrium<D> {
     /// The Jacobian of one step of `integrator` at `dt` about the equilibrium at rest, over the
-    /// quantities the step carries from one step to the next (see [`Carried::by`]): the
+    /// quantities the step carries from one step to the next (see [`Integrator::carries`]): the
     /// matrix of the method's own one-step map.
     pub fn step_jacobian(&self, scene: &Scene<D>, integrator: Integrator, dt: f64) -> DMatrix<f64> {
         // Compensated sums are the same map up to roundoff, and roundoff is what they track.
@@ -82,7 +82,8 @@ impl<const D: usize> Equilibrium<D> {
         );
         // Perturbations that move a position by about h in one step, whatever the quantity.
         let h = 1e-4 * scene.size().max(1.0);
-        let carried: Vec<(Carried, usize, usize, f64)> = Carried::by(integrator)
+        let carried: Vec<(Carried, usize, usize, f64)> = integrator
+            .carries()
             .iter()
             .flat_map(|&field| {
                 self.coordinates.iter().map(move |&(b, k)| {
@@ -101,8 +102,8 @@ impl<const D: usize> Equilibrium<D> {
         let after = |shift: usize, by: f64| -> DVector<f64> {
             let mut state = base.clone();
             let (field, b, k, scale) = carried[shift];
-            field.of_mut(&mut state)[b][k] += by * scale;
-            if Carried::by(integrator) == [Carried::Position, Carried::Velocity] {
+            state.carried_mut(field)[b][k] += by * scale;
+            if integrator.carries() == [Carried::Position, Carried::Velocity] {
                 // The forces of a method that carries only r and v are F(r, v) of its state.
                 state.evaluate_forces(&scene.bodies, &scene.forces);
             }
@@ -117,7 +118,7 @@ impl<const D: usize> Equilibrium<D> {
                 n,
                 carried
                     .iter()
-                    .map(|&(field, b, k, scale)| field.of(&state)[b][k] / scale),
+                    .map(|&(field, b, k, scale)| state.carried(field)[b][k] / scale),
             )
         };
         // Central differences at h and h/2, extrapolated (Richardson): the error is O(h⁴).

@@ -12,7 +12,7 @@ mod windows;
 
 use ratatui::layout::Rect;
 
-use crate::core::{Integrator, VerletStart};
+use crate::core::Integrator;
 use crate::extent::Extent;
 use crate::lesson::Lesson;
 use crate::simulation::Simulation;
@@ -39,13 +39,6 @@ pub struct Options {
     pub panes: Vec<Integrator>,
 }
 
-/// The methods every lesson runs under, one lane each, in pane order: the three, then the two
-/// fourth-order references, whose panes open hidden (they run all the same, so that showing one
-/// shows it at the same step as the others).
-pub fn methods() -> [Integrator; 5] {
-    Integrator::with_references(VerletStart::Taylor)
-}
-
 /// The app's state, part by part.
 pub struct App {
     lessons: Lessons,
@@ -66,11 +59,14 @@ impl App {
         let clock = Clock::new(lesson);
         let lanes = lessons.lanes(clock.dt(), clock.steps_per_run());
         let named = if options.panes.is_empty() {
-            Integrator::all(VerletStart::Taylor).to_vec()
+            Integrator::THREE.to_vec()
         } else {
             options.panes
         };
-        let shown: Vec<bool> = methods().iter().map(|m| named.contains(m)).collect();
+        let shown: Vec<bool> = Integrator::EVERY
+            .iter()
+            .map(|m| named.contains(m))
+            .collect();
         let markers = if options.ascii {
             Markers::Ascii
         } else {

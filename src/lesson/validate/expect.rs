@@ -4,14 +4,7 @@ use toml::Spanned;
 
 use super::schema;
 use super::{Bound, Expectation, LessonError, Quantity, Sim, Source};
-use crate::core::{Integrator, VerletStart};
-
-/// A method by its contract name: `euler`, `euler-cromer`, `verlet`, `rk4` or `yoshida4`.
-pub fn method_named(name: &str) -> Option<Integrator> {
-    Integrator::with_references(VerletStart::Taylor)
-        .into_iter()
-        .find(|i| i.name() == name)
-}
+use crate::core::Integrator;
 
 /// One `[[expect]]`: known methods, a dt > 0, one of `at` and `steps`, a bound that fits the
 /// quantity, and what the quantity needs (an exact solution, a second method).
@@ -25,21 +18,19 @@ pub(super) fn expectation(
     let e = spanned.get_ref();
     let fail = |message: String| src.at(spanned, format!("expectation: {message}"));
     let method = |name: &Spanned<String>| {
-        method_named(name.get_ref()).ok_or_else(|| {
+        Integrator::from_name(name.get_ref()).ok_or_else(|| {
             src.at(
                 name,
                 format!(
                     "expectation: integrator {:?} must be {} or all",
                     name.get_ref(),
-                    Integrator::with_references(VerletStart::Taylor)
-                        .map(Integrator::name)
-                        .join(", ")
+                    Integrator::EVERY.map(Integrator::name).join(", ")
                 ),
             )
         })
     };
     let integrators = match e.integrator.get_ref().as_str() {
-        "all" => Integrator::all(VerletStart::Taylor).to_vec(),
+        "all" => Integrator::THREE.to_vec(),
         _ => vec![method(&e.integrator)?],
     };
     let quantity = *e.quantity.get_ref();

@@ -1,12 +1,12 @@
 //! The running scene under every method, one lane each, with what each pane remembers of its
 //! lane and the body the mouse holds.
 
+use crate::core::Integrator;
 use crate::extent::Extent;
 use crate::lesson::{Lesson, SceneOverride};
 use crate::simulation::simulate;
 use crate::simulation::{Hold, Simulation};
 
-use super::methods;
 use crate::tui::history::LaneHistory;
 
 /// The most force evaluations of one body one tick may take (a step of RK4 takes four), so that
@@ -33,7 +33,9 @@ impl Lanes {
     /// The lesson's scene with `changes` at `dt` under every method, with empty histories that
     /// span `steps_per_run`.
     pub fn new(lesson: &Lesson, changes: SceneOverride, dt: f64, steps_per_run: u64) -> Self {
-        let sim = simulate(lesson, changes, &methods(), dt);
+        // One lane a method, in pane order; the references' panes open hidden, but run all the same,
+        // so that showing one shows it at the same step as the others.
+        let sim = simulate(lesson, changes, &Integrator::EVERY, dt);
         let histories = (0..sim.lane_count())
             .map(|lane| LaneHistory::new(sim.as_ref(), lane, steps_per_run))
             .collect();
