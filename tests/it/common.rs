@@ -1,0 +1,53 @@
+//! Scenes built from lesson text, shared by the integration tests.
+
+use ruch::core::Integrator;
+use ruch::lesson::Lesson;
+use ruch::run::Run;
+
+pub fn lesson(text: &str) -> Lesson {
+    Lesson::parse(text, "test.toml").unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A 1-D mass m on a linear spring (stiffness k, damping c) to an anchor at 0.
+pub fn oscillator(mass: f64, stiffness: f64, damping: f64, x0: f64, v0: f64) -> Lesson {
+    lesson(&oscillator_text(mass, stiffness, damping, x0, v0))
+}
+
+/// The lesson text of [`oscillator`], for tests that change a key or two.
+pub fn oscillator_text(mass: f64, stiffness: f64, damping: f64, x0: f64, v0: f64) -> String {
+    format!(
+        r#"
+[lesson]
+id = "osc"
+title = "oscillator"
+summary = "test"
+[sim]
+dimensions = 1
+dt = 0.01
+exact = "harmonic"
+[[body]]
+name = "anchor"
+fixed = true
+position = [0.0]
+[[body]]
+name = "bob"
+mass = {mass:?}
+position = [{x0:?}]
+velocity = [{v0:?}]
+[[spring]]
+between = ["anchor", "bob"]
+stiffness = {stiffness:?}
+rest_length = 0.0
+damping = {damping:?}
+"#
+    )
+}
+
+/// Runs a 1-D lesson for `steps` steps and returns the run.
+pub fn run_1d(lesson: &Lesson, integrators: &[Integrator], dt: f64, steps: u64) -> Run<1> {
+    let mut run = Run::new(lesson.scene::<1>(), integrators, dt);
+    for _ in 0..steps {
+        run.step();
+    }
+    run
+}

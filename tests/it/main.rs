@@ -1,0 +1,20 @@
+//! The integration tests, one module per subject, in one test binary: one link instead of a
+//! dozen, and the harness spreads every test over the cores at once.
+//!
+//! `alloc` installs a counting global allocator for the whole binary; it counts per thread, and
+//! each test runs on its own thread, so the other tests' allocations never reach its count.
+
+mod common;
+
+mod alloc;
+mod cli;
+mod fuzz;
+mod hard_cases;
+mod hostile;
+mod lessons;
+mod numerics;
+mod record;
+mod report;
+mod simd;
+mod terminal;
+mod ui;
