@@ -84,11 +84,6 @@ impl Integrator {
         Self::THREE.map(|method| method.starting(start))
     }
 
-    /// [`EVERY`](Self::EVERY), Verlet started by `start`.
-    pub fn with_references(start: VerletStart) -> [Integrator; 5] {
-        Self::EVERY.map(|method| method.starting(start))
-    }
-
     /// The method of [`EVERY`](Self::EVERY) a contract name names: `euler`, `euler-cromer`,
     /// `verlet`, `rk4` or `yoshida4`. (Verlet's variants are named in what is written, and chosen
     /// by options, not by name.)
