@@ -1,6 +1,7 @@
 //! Verlet's two velocity predictions side by side, on every damped built-in lesson and on a damped
 //! oscillator over ζ: observed orders of the position and of the energy error, the energy error
-//! and its drift, the stability limit in theory and measured. The README's table comes from it:
+//! and its drift, the stability limit in theory and measured. The table in docs/numerics.md
+//! ("Velocity-dependent forces under Verlet") comes from it:
 //!
 //! `cargo run --release --example verlet_prediction` (a few minutes), and for the cost per step
 //! `target/release/examples/verlet_prediction cost LESSON|chain:N one-point|two-point STEPS` (under

@@ -1,4 +1,4 @@
-//! The integrator core: bodies, force terms, the three integrators and the energy bookkeeping.
+//! The integrator core: bodies, force terms, the five methods and the energy bookkeeping.
 //!
 //! No I/O and no UI live here, and nothing in the step loop allocates. Everything is generic over
 //! the dimension `D` (1, 2 or 3), fixed once where a lesson becomes a [`Scene`](crate::scene::Scene).

@@ -73,6 +73,7 @@ pub enum Reference {
     Exact,
     /// A run of RK4, fourth order with or without damping, at [`REFERENCE_REFINEMENT`]⁻¹ of the
     /// sweep's finest step: its error is 8⁴ = 4096 times below RK4's own finest row.
+    /// Tagged by the method's contract name, `Integrator::RungeKutta4.name()` (a test checks).
     #[serde(rename = "rk4")]
     RungeKutta4 {
         dt: f64,
@@ -106,7 +107,7 @@ pub struct Order {
     pub order: Option<f64>,
     /// The order between each pair of consecutive rows, coarsest pair first.
     pub pairwise: Vec<f64>,
-    /// The largest stable dt of linear theory (see [`linear`](crate::linear); 0: never stable),
+    /// The largest stable dt of linear theory (see [`stability`](crate::stability); 0: never stable),
     /// as `ruch stability` prints it; `None` without an equilibrium.
     pub max_stable_dt: Option<f64>,
     /// Every stable row's error is at roundoff level (Verlet on free fall): no order to fit.
@@ -329,6 +330,13 @@ fn verdict(duration: f64, bodies: usize, rows: &[Row], target: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The reference's tag in JSON is the method's contract name, as every row's method is.
+    #[test]
+    fn the_reference_is_tagged_by_the_method_name() {
+        let json = serde_json::to_value(Reference::RungeKutta4 { dt: 0.5 }).unwrap();
+        assert_eq!(json["against"], Integrator::RungeKutta4.name());
+    }
 
     #[test]
     fn a_power_law_has_its_exponent_as_order() {

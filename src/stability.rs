@@ -27,11 +27,11 @@ use crate::lesson::Lesson;
 use crate::scene::Scene;
 use crate::with_dimension;
 
-pub use bisection::bisect;
+use bisection::bisect;
 pub use closed_forms::oscillator_limit;
 pub use equilibrium::Equilibrium;
-pub use theory::{MAX_DEGREES_OF_FREEDOM, Theory};
-pub use trial::{Criterion, NUDGE, Trial};
+pub use theory::Theory;
+pub use trial::{Criterion, Trial};
 
 /// The most force terms (bodies plus springs) a lesson may have for a stability search: beyond,
 /// some forty trials of thousands of steps each would take hours.

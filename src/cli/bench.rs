@@ -22,7 +22,7 @@ pub struct BenchArgs {
     #[arg(long, value_name = "S", default_value_t = 10_000, value_parser = values::bench_steps)]
     pub steps: u64,
     /// Which integrators to run, comma-separated; `all` runs the three one after another.
-    #[arg(long, value_delimiter = ',', default_value = values::ALL, value_parser = values::method_choice())]
+    #[arg(long, value_delimiter = ',', default_value = Integrator::THREE_NAME, value_parser = values::method_choice())]
     pub integrator: Vec<MethodChoice>,
     /// Damping of each spring, along the spring.
     #[arg(long, value_name = "C", default_value_t = 0.5, allow_negative_numbers = true, value_parser = values::non_negative)]

@@ -20,7 +20,7 @@ pub struct RunArgs {
     /// A built-in lesson id or a path to a lesson file.
     pub lesson: String,
     /// Which integrators to run, comma-separated; `all` runs the three in lockstep.
-    #[arg(long, value_delimiter = ',', default_value = values::ALL, value_parser = values::method_choice())]
+    #[arg(long, value_delimiter = ',', default_value = Integrator::THREE_NAME, value_parser = values::method_choice())]
     pub integrator: Vec<MethodChoice>,
     /// Time step in seconds (default: the lesson's).
     #[arg(long, value_name = "S", value_parser = values::positive_seconds)]

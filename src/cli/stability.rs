@@ -16,7 +16,7 @@ pub struct StabilityArgs {
     /// A built-in lesson id or a path to a lesson file.
     pub lesson: String,
     /// Which integrators, comma-separated; `all` measures the three.
-    #[arg(long, value_delimiter = ',', default_value = values::ALL, value_parser = values::method_choice())]
+    #[arg(long, value_delimiter = ',', default_value = Integrator::THREE_NAME, value_parser = values::method_choice())]
     pub integrator: Vec<MethodChoice>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Text)]

@@ -10,9 +10,6 @@ use crate::core::{Integrator, VerletStart};
 use crate::lesson::{MAX_BODIES, SMALLEST_POSITIVE};
 use crate::scene::MAX_STEPS;
 
-/// The word for the three methods every lesson is written for.
-pub(super) const ALL: &str = "all";
-
 /// The three by name, comma-separated as `--integrator` takes a list: a default.
 pub(super) static THE_THREE: LazyLock<String> = LazyLock::new(|| listed(&Integrator::THREE));
 
@@ -72,7 +69,7 @@ pub(super) fn method_choice() -> impl TypedValueParser<Value = MethodChoice> {
     let names = Integrator::EVERY
         .map(Integrator::name)
         .into_iter()
-        .chain([ALL]);
+        .chain([Integrator::THREE_NAME]);
     PossibleValuesParser::new(names)
         .map(|name| Integrator::from_name(&name).map_or(MethodChoice::All, MethodChoice::One))
 }

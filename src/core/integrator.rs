@@ -79,6 +79,9 @@ impl Integrator {
         Self::Yoshida4,
     ];
 
+    /// The word for [`THREE`](Self::THREE) on the command line and in a lesson's `[[expect]]`.
+    pub const THREE_NAME: &str = "all";
+
     /// [`THREE`](Self::THREE), Verlet started by `start`.
     pub fn all(start: VerletStart) -> [Integrator; 3] {
         Self::THREE.map(|method| method.starting(start))

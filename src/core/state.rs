@@ -16,7 +16,7 @@ pub struct Bodies<const D: usize> {
     /// The inverse masses again, once per axis: the step loops multiply them into arrays of
     /// coordinates number by number, with no shuffle to spread a body's one number over its
     /// components.
-    pub(crate) inverse_mass_per_axis: Vec<Vector<D>>,
+    pub(super) inverse_mass_per_axis: Vec<Vector<D>>,
 }
 
 impl<const D: usize> Bodies<D> {
@@ -71,29 +71,29 @@ pub struct State<const D: usize> {
     pub(super) velocity: Vec<Vector<D>>,
     /// Verlet's u_{n−1/2} = (r_n − r_{n−1})/dt, Yoshida's velocity between a substep's kicks;
     /// empty for the other integrators.
-    pub(crate) half_step_velocity: Vec<Vector<D>>,
+    pub(super) half_step_velocity: Vec<Vector<D>>,
     /// RK4's start of the step and sums of slopes, per body; empty for the other integrators.
-    pub(crate) stages: Stages<D>,
+    pub(super) stages: Stages<D>,
     /// Kahan's compensation terms of Verlet's two sums (u and r), when it runs compensated
     /// (see [`Verlet::compensated`](super::integrator::Verlet)); empty otherwise.
-    pub(crate) carry: Vec<(Vector<D>, Vector<D>)>,
+    pub(super) carry: Vec<(Vector<D>, Vector<D>)>,
     /// F(r_n, v_n): evaluated once per step, at the end of the previous one.
-    pub(crate) force: Vec<Vector<D>>,
+    pub(super) force: Vec<Vector<D>>,
     /// F_{n−1}, for Verlet's two-point velocity prediction; empty otherwise.
-    pub(crate) previous_force: Vec<Vector<D>>,
+    pub(super) previous_force: Vec<Vector<D>>,
     /// n.
     pub(super) step: u64,
     /// Work done so far by the dissipative forces (trapezoidal rule on their power).
     pub(super) dissipated: f64,
     /// Power of the dissipative forces at step n, kept for the trapezoidal rule.
-    pub(crate) dissipated_power: f64,
+    pub(super) dissipated_power: f64,
     /// Work done on the system so far from outside: the energy the mouse's tether gained or lost
     /// when it was tied, moved or let go (see `Run::set_tether`).
     pub(super) external_work: f64,
 }
 
 impl<const D: usize> State<D> {
-    pub(crate) fn new(position: Vec<Vector<D>>, velocity: Vec<Vector<D>>) -> Self {
+    pub(super) fn new(position: Vec<Vector<D>>, velocity: Vec<Vector<D>>) -> Self {
         let force = vec![Vector::zeros(); position.len()];
         Self {
             position,
@@ -131,11 +131,6 @@ impl<const D: usize> State<D> {
     /// Work done so far by the dissipative forces.
     pub fn dissipated(&self) -> f64 {
         self.dissipated
-    }
-
-    /// Work done so far on the system from outside (the mouse's tether).
-    pub fn external_work(&self) -> f64 {
-        self.external_work
     }
 
     /// Books `work` done on the system from outside.

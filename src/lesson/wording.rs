@@ -120,7 +120,7 @@ fn owner(document: &DeTable, path: &[Step]) -> Option<String> {
     }
 }
 
-/// What a key of the schema holds, in the README's words.
+/// What a key of the schema holds, in the words of docs/lessons.md.
 fn expected(key: &str) -> Option<&'static str> {
     Some(match key {
         "dt" | "duration" | "drag" | "mass" | "stiffness" | "rest_length" | "damping" => "a number",

@@ -3,6 +3,15 @@
 
 use std::sync::atomic::{AtomicU8, Ordering};
 
+/// The largest dt at which `stable` holds, by doubling or halving from `start` to bracket it,
+/// then bisection to `relative`; `Some(0)` if unstable down to 2⁻⁴⁰·start, `None` if stable
+/// up to 2⁴⁰·start. Shared by the theory and the measured search.
+///
+/// Each dt asked about is tried beside the dt the search will ask about next if this one is
+/// stable: by a core that would otherwise idle, which takes that question up (rayon's work
+/// stealing) and drops it as soon as `stable` can tell from its `abandoned` argument that the
+/// first answer was "unstable"; on the same core, after the first, only if it is wanted. `stable`
+/// may return `None` only after `abandoned()` has returned true, and must give one answer for one
 /// dt. Then the answers the search uses, in their order, and so the result, are those of one
 /// question at a time; `stable` is also called, ahead, at dts whose answers go unused (at most
 /// one per answer used).

@@ -4,7 +4,7 @@ use crate::core::{Integrator, VelocityPrediction, Verlet};
 
 /// The largest stable dt for ÿ + 2ζω·ẏ + ω²·y = 0, in closed form where one is known (always
 /// for the three, undamped only for the fourth-order methods): what linear theory from the step
-/// must reproduce (see `linear`'s tests).
+/// must reproduce (see the tests of `theory`).
 pub fn oscillator_limit(integrator: Integrator, omega: f64, zeta: f64) -> Option<f64> {
     let limit = match integrator {
         // |1 + h·μ| ≤ 1 for the roots μ = ω(−ζ ± √(ζ² − 1)).

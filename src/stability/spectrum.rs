@@ -7,6 +7,8 @@ use nalgebra::{DMatrix, DVector};
 /// share of the largest is roundoff: its direction is free. Finite-difference noise in the
 /// stiffness is about 10⁻¹¹ of it; a real mode this soft would have ω below 3·10⁻⁵ ω_max.
 const FREE_SINGULAR_VALUE: f64 = 1e-9;
+
+/// The eigenvalues of a square matrix, by the real Schur form; `None` if the QR iteration does
 /// not converge (nalgebra's plain `complex_eigenvalues` would loop for ever).
 pub fn eigenvalues(matrix: DMatrix<f64>) -> Option<Vec<nalgebra::Complex<f64>>> {
     let n = matrix.nrows();

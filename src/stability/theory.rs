@@ -188,8 +188,6 @@ impl<const D: usize> Equilibrium<D> {
     }
 }
 
-/// The eigenvalues of a square matrix, by the real Schur form; `None` if the QR iteration does
-
 #[cfg(test)]
 mod tests {
     use std::sync::OnceLock;

@@ -123,7 +123,7 @@ fn damped_limits_are_found_within_one_percent(trials: u64) {
 
 /// The fourth-order methods' limits on the damped oscillator (ζ = 0.05), measured, agree with
 /// linear theory, and theory with an independent Python computation: ω·dt = 2.9097996855 (RK4)
-/// and 1.6365943783 (Yoshida). The undamped ones are `linear`'s unit tests.
+/// and 1.6365943783 (Yoshida). The undamped ones are the unit tests of `stability::theory`.
 fn fourth_order_limits_are_found_within_one_percent(trials: u64) {
     let omega = 2.0;
     let lesson = ruch::lesson::builtin("damped-oscillator").unwrap();

@@ -154,7 +154,7 @@ fn the_chain_is_measured_against_a_fine_rk4_run() {
         "{:?}",
         verlet.order
     );
-    // Euler's coarse rows blow up without overflowing (up to 2·10¹³² m, as the README says): the
+    // Euler's coarse rows blow up without overflowing (up to 2·10¹³² m): the
     // charts leave them out, say so, and draw every other row.
     let scene = builtin("spring-chain").unwrap().scene::<2>();
     assert_eq!(r.charted_error, 1e3 * scene.size());
@@ -312,7 +312,7 @@ fn the_tiny_dt_sweep_shows_what_compensation_buys() {
 
 /// The long run at ω·dt = 0.1 over 10⁴ periods against an independent Python computation (own
 /// integrators, own one-step matrices): the numerical frequencies, RK4's phase lag and energy
-/// loss, the symplectic methods' bounded energy bands (the README's table).
+/// loss, the symplectic methods' bounded energy bands (the table of docs/numerics.md, "Long-time behaviour").
 #[test]
 fn the_long_run_measures_what_theory_says() {
     let lesson = builtin("oscillator").unwrap();
@@ -364,7 +364,7 @@ fn the_long_run_measures_what_theory_says() {
     assert!((rk4.energy_error.unwrap() / loss - 1.0).abs() < 1e-6);
     assert!((rk4.energy_error.unwrap() / 0.00868 - 1.0).abs() < 1e-3);
     // So RK4's loss passes Verlet's band (ω·dt)²/4 after 2,872 periods and Yoshida's after 8.8,
-    // as the README says.
+    // as docs/numerics.md says.
     let factor = 1.0 - y.powi(6) / 72.0 + y.powi(8) / 576.0;
     let periods_to =
         |band: f64| (1.0 - band).ln() / factor.ln() * dt * omega / std::f64::consts::TAU;

@@ -25,8 +25,8 @@ pub struct Verlet {
 }
 
 /// The velocity the forces at step n+1 see under Verlet, before a_{n+1} (and so v_{n+1}) is known.
-/// Both keep the method second order; the README's integrator section has the measurements that
-/// chose the default.
+/// Both keep the method second order; docs/numerics.md ("Velocity-dependent forces under
+/// Verlet") has the measurements that chose the default.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum VelocityPrediction {
     /// v̂_{n+1} = v_n + dt·(3a_n + a_{n−1})/4 = u_{n+1/2} + (a_n + a_{n−1})·dt/4: one stored vector

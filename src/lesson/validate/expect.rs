@@ -30,7 +30,7 @@ pub(super) fn expectation(
         })
     };
     let integrators = match e.integrator.get_ref().as_str() {
-        "all" => Integrator::THREE.to_vec(),
+        name if name == Integrator::THREE_NAME => Integrator::THREE.to_vec(),
         _ => vec![method(&e.integrator)?],
     };
     let quantity = *e.quantity.get_ref();

@@ -8,7 +8,7 @@ use crate::lesson::Lesson;
 
 /// The longest wall-clock interval one tick may simulate: after a stall the simulation resumes
 /// instead of racing to catch up.
-pub const MAX_TICK: Duration = Duration::from_millis(100);
+const MAX_TICK: Duration = Duration::from_millis(100);
 /// dt may be doubled or halved this many times from the lesson's.
 pub const MAX_DT_DOUBLINGS: i32 = 10;
 /// Speeds from 1/64 to 1024 simulated seconds per second: at ×1024 the oscillator (period π s)
