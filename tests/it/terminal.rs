@@ -32,7 +32,9 @@ fn count(haystack: &[u8], needle: &[u8]) -> usize {
 
 #[test]
 fn sigterm_restores_the_terminal_and_exits_143() {
-    let master = openpt(OpenptFlags::RDWR | OpenptFlags::NOCTTY).unwrap();
+    // Close-on-exec: the other tests of this binary start processes at the same time, which must
+    // not inherit the terminal.
+    let master = openpt(OpenptFlags::RDWR | OpenptFlags::NOCTTY | OpenptFlags::CLOEXEC).unwrap();
     grantpt(&master).unwrap();
     unlockpt(&master).unwrap();
     let name = ptsname(&master, Vec::new()).unwrap();
