@@ -119,21 +119,6 @@ fn find_lesson(name: &str) -> Result<crate::lesson::Lesson, crate::lesson::Lesso
     crate::lesson::Lesson::find(name)
 }
 
-/// Refuses, before any work, a lesson too big for `what` (the many runs `why` describes) to end
-/// in reasonable time: beyond [`MAX_FORCE_TERMS`](crate::stability::MAX_FORCE_TERMS) bodies and
-/// springs.
-fn small_enough(lesson: &crate::lesson::Lesson, what: &str, why: &str) -> Result<(), Error> {
-    let terms = lesson.bodies.len() + lesson.springs.len();
-    let most = crate::stability::MAX_FORCE_TERMS;
-    if terms > most {
-        return Err(Error::Invalid(format!(
-            "{}: {terms} bodies and springs; {what} takes at most {most} ({why})",
-            lesson.origin
-        )));
-    }
-    Ok(())
-}
-
 /// One line on stderr, `ruch: ` first. A closed or full stderr has nowhere to say so: the
 /// error is dropped (the exit code still tells).
 pub fn warn(message: &str) {

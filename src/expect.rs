@@ -7,7 +7,7 @@ use crate::core::{EnergyTrace, Integrator};
 use crate::lesson::{Expectation, Lesson, Quantity};
 use crate::run::Run;
 use crate::scene::Scene;
-use crate::stability::{Analysis, Criterion, limits};
+use crate::stability::{Analysis, Criterion, Theory, limits};
 use crate::with_dimension;
 
 /// An expectation that did not hold, for one of its methods.
@@ -43,14 +43,81 @@ impl fmt::Display for Failure {
     }
 }
 
-/// Every expectation of `lesson`, each method on its own; the ones that fail.
-pub fn check(lesson: &Lesson) -> Vec<Failure> {
-    lesson
+/// The most work the claims of one lesson may ask of `ruch check`, in force-term evaluations:
+/// the steps of every run a claim makes times the force terms (bodies plus springs) times the
+/// force evaluations of a step of each method it runs. Stability claims are not counted here:
+/// a lesson's `theory_dt` and `stable_dt` are found once per method, however many claims ask,
+/// each search bounded by its own [`Criterion`].
+pub const MAX_CHECK_WORK: u128 = 1_000_000_000;
+
+/// A lesson whose claims ask for more than [`MAX_CHECK_WORK`]: refused before any is measured.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TooMuchWork {
+    pub origin: String,
+    /// The work all the claims ask for.
+    pub work: u128,
+    /// The claim that asks for the most.
+    pub costliest: Box<Expectation>,
+}
+
+impl fmt::Display for TooMuchWork {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let e = &self.costliest;
+        let (line, column) = e.location;
+        write!(
+            f,
+            "{}: the claims ask for {} force-term evaluations; `ruch check` takes at most \
+             {MAX_CHECK_WORK} a lesson, about 20 s (the costliest claim, at {line}:{column}: {} \
+             over {} steps at dt = {} s)",
+            self.origin,
+            self.work,
+            e.quantity.name(),
+            e.steps,
+            e.dt
+        )
+    }
+}
+
+impl std::error::Error for TooMuchWork {}
+
+/// The work of `e`'s runs (0 for a stability claim): see [`MAX_CHECK_WORK`].
+pub fn work(lesson: &Lesson, e: &Expectation) -> u128 {
+    if matches!(e.quantity, Quantity::StableDt | Quantity::TheoryDt) {
+        return 0;
+    }
+    let terms = (lesson.bodies.len() + lesson.springs.len()) as u128;
+    let versus = e.versus.map_or(0, |v| v.force_evaluations());
+    e.integrators
+        .iter()
+        .map(|i| u128::from(i.force_evaluations() + versus))
+        .sum::<u128>()
+        * terms
+        * u128::from(e.steps)
+}
+
+/// Every expectation of `lesson`, each method on its own; the ones that fail. Refused, before any
+/// is measured, when they ask for more than [`MAX_CHECK_WORK`].
+pub fn check(lesson: &Lesson) -> Result<Vec<Failure>, TooMuchWork> {
+    let total: u128 = lesson.expectations.iter().map(|e| work(lesson, e)).sum();
+    if let Some(costliest) = lesson
+        .expectations
+        .iter()
+        .max_by_key(|e| work(lesson, e))
+        .filter(|_| total > MAX_CHECK_WORK)
+    {
+        return Err(TooMuchWork {
+            origin: lesson.origin.clone(),
+            work: total,
+            costliest: Box::new(costliest.clone()),
+        });
+    }
+    let mut stability = Stability::default();
+    Ok(lesson
         .expectations
         .iter()
         .flat_map(|e| e.integrators.iter().map(move |&i| (e, i)))
         .filter_map(|(e, integrator)| {
-            let measured = measure(lesson, e, integrator);
+            let measured = stability.measure(lesson, e, integrator);
             let holds = measured.as_ref().is_ok_and(|&value| e.bound.holds(value));
             (!holds).then(|| Failure {
                 origin: lesson.origin.clone(),
@@ -59,18 +126,45 @@ pub fn check(lesson: &Lesson) -> Vec<Failure> {
                 measured,
             })
         })
-        .collect()
+        .collect())
+}
+
+/// The stability quantities of one lesson measured so far, by quantity and method: each is asked
+/// for once, however many claims name it.
+#[derive(Default)]
+struct Stability(Vec<((Quantity, Integrator), Result<f64, String>)>);
+
+impl Stability {
+    fn measure(
+        &mut self,
+        lesson: &Lesson,
+        e: &Expectation,
+        integrator: Integrator,
+    ) -> Result<f64, String> {
+        if !matches!(e.quantity, Quantity::StableDt | Quantity::TheoryDt) {
+            return measure(lesson, e, integrator);
+        }
+        let key = (e.quantity, integrator);
+        if let Some((_, known)) = self.0.iter().find(|(k, _)| *k == key) {
+            return known.clone();
+        }
+        let measured = measure(lesson, e, integrator);
+        self.0.push((key, measured.clone()));
+        measured
+    }
 }
 
 /// The quantity of `e` under `integrator`.
 pub fn measure(lesson: &Lesson, e: &Expectation, integrator: Integrator) -> Result<f64, String> {
     let criterion = Criterion::for_lesson(lesson);
     match e.quantity {
-        Quantity::StableDt => limits(lesson, &[integrator], criterion)[0]
-            .max_stable_dt
-            .ok_or_else(|| {
-                "no largest stable dt (bounded at every dt tried, or no equilibrium)".into()
-            }),
+        Quantity::StableDt => {
+            let limit = limits(lesson, &[integrator], criterion)[0];
+            limit.max_stable_dt.ok_or_else(|| match limit.theory {
+                Theory::TooLarge { .. } => limit.theory.explain(),
+                _ => "no largest stable dt (bounded at every dt tried, or no equilibrium)".into(),
+            })
+        }
         Quantity::TheoryDt => with_dimension!(lesson.dimensions, D => {
             let scene = lesson.scene::<D>();
             let theory = Analysis::of(&scene).theory(integrator, lesson.dt);

@@ -21,6 +21,16 @@ pub use timing::{MIN_TIMED_RUNS, Timing};
 /// Position errors below this are roundoff: a method that exact has no order to fit.
 pub const ROUNDOFF: f64 = 1e-11;
 
+/// Refuses, before any work, a lesson too big for a report (see
+/// [`stability::small_enough`](crate::stability::small_enough)).
+pub fn small_enough(lesson: &crate::lesson::Lesson) -> Result<(), String> {
+    crate::stability::small_enough(
+        lesson,
+        "a report",
+        "two dozen timed runs over the lesson's duration, and a reference run",
+    )
+}
+
 /// How many times the scene's size (at least 1 m) a position error may be and still be drawn: a
 /// run that ends farther from the reference has not solved the lesson at all (Euler's blown-up
 /// rows on spring-chain end up to 2·10¹³² m off, which would squeeze every other method into a

@@ -29,13 +29,50 @@ use crate::with_dimension;
 
 use bisection::bisect;
 pub use closed_forms::oscillator_limit;
-pub use equilibrium::Equilibrium;
+pub use equilibrium::{Equilibrium, degrees_of_freedom};
 pub use theory::Theory;
 pub use trial::{Criterion, Trial};
 
-/// The most force terms (bodies plus springs) a lesson may have for a stability search: beyond,
-/// some forty trials of thousands of steps each would take hours.
+/// The most force terms (bodies plus springs) a lesson may have for a stability search or a
+/// report: beyond, some forty trials (or two dozen timed runs) of thousands of steps each would
+/// take hours.
 pub const MAX_FORCE_TERMS: usize = 100_000;
+
+/// Refuses, before any work, a lesson too big for `what` (the many runs `why` describes) to end
+/// in reasonable time: beyond [`MAX_FORCE_TERMS`] bodies and springs.
+pub fn small_enough(lesson: &Lesson, what: &str, why: &str) -> Result<(), String> {
+    let terms = lesson.bodies.len() + lesson.springs.len();
+    if terms > MAX_FORCE_TERMS {
+        return Err(format!(
+            "{}: {terms} bodies and springs; {what} takes at most {MAX_FORCE_TERMS} ({why})",
+            lesson.origin
+        ));
+    }
+    Ok(())
+}
+
+/// Refuses, before any work, a lesson too big for a stability search: [`small_enough`], and at
+/// most [`equilibrium::MAX_DEGREES_OF_FREEDOM`], the size of the dense systems the search for
+/// the equilibrium every trial starts from solves.
+pub fn searchable(lesson: &Lesson) -> Result<(), String> {
+    small_enough(
+        lesson,
+        "a stability search",
+        "some forty runs of thousands of steps each",
+    )?;
+    let movable = lesson.bodies.iter().filter(|b| b.mass.is_some()).count();
+    let degrees_of_freedom = movable * lesson.dimensions;
+    let most = equilibrium::MAX_DEGREES_OF_FREEDOM;
+    if degrees_of_freedom > most {
+        return Err(format!(
+            "{}: {degrees_of_freedom} degrees of freedom (movable bodies × dimensions); a \
+             stability search takes at most {most} (the equilibrium it starts from is found with \
+             dense {most} × {most} systems)",
+            lesson.origin
+        ));
+    }
+    Ok(())
+}
 
 /// What stability can say about one scene: its equilibrium, found once, and the questions every
 /// caller asks of it.
@@ -53,6 +90,17 @@ impl<'s, const D: usize> Analysis<'s, D> {
         }
     }
 
+    /// What theory says without an equilibrium: the scene is too big to search for one, or it
+    /// has none.
+    fn without_equilibrium(&self) -> Theory {
+        match degrees_of_freedom(self.scene) {
+            n if n > equilibrium::MAX_DEGREES_OF_FREEDOM => Theory::TooLarge {
+                degrees_of_freedom: n,
+            },
+            _ => Theory::NoEquilibrium,
+        }
+    }
+
     /// The static equilibrium, where the scene has one.
     pub fn equilibrium(&self) -> Option<&Equilibrium<D>> {
         self.equilibrium.as_ref()
@@ -60,11 +108,10 @@ impl<'s, const D: usize> Analysis<'s, D> {
 
     /// Linear theory for `integrator`, searched from the dt `start`.
     pub fn theory(&self, integrator: Integrator, start: f64) -> Theory {
-        self.equilibrium
-            .as_ref()
-            .map_or(Theory::NoEquilibrium, |e| {
-                e.theory(self.scene, integrator, start)
-            })
+        self.equilibrium.as_ref().map_or_else(
+            || self.without_equilibrium(),
+            |e| e.theory(self.scene, integrator, start),
+        )
     }
 
     /// The eigenvalues of one step of `integrator` at `dt` about the equilibrium; `None` without
@@ -83,7 +130,7 @@ impl<'s, const D: usize> Analysis<'s, D> {
             return Limit {
                 integrator,
                 max_stable_dt: None,
-                theory: Theory::NoEquilibrium,
+                theory: self.without_equilibrium(),
                 growth_at_measured: None,
             };
         };
@@ -97,7 +144,7 @@ impl<'s, const D: usize> Analysis<'s, D> {
         let small = !matches!(theory, Theory::TooLarge { .. });
         let growth_at_measured = max_stable_dt
             .filter(|&dt| dt > 0.0 && small)
-            .map(|dt| equilibrium.spectral_radius(self.scene, integrator, dt));
+            .and_then(|dt| equilibrium.spectral_radius(self.scene, integrator, dt));
         Limit {
             integrator,
             max_stable_dt,

@@ -14,29 +14,29 @@ pub mod report;
 pub mod view;
 
 use std::io::{self, Stdout};
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
 use ratatui::Terminal;
 use ratatui::backend::CrosstermBackend;
 use ratatui::buffer::Buffer;
-use ratatui::crossterm::event::{self, DisableMouseCapture, EnableMouseCapture, Event};
+use ratatui::crossterm::event::{self, EnableMouseCapture, Event};
 use ratatui::crossterm::execute;
-use ratatui::crossterm::terminal::{
-    EnterAlternateScreen, LeaveAlternateScreen, disable_raw_mode, enable_raw_mode,
-};
+use ratatui::crossterm::terminal::{EnterAlternateScreen, disable_raw_mode, enable_raw_mode};
 use ratatui::layout::Rect;
 use ratatui::widgets::Widget;
 
 pub use app::{App, Options};
 use input::{Action, Mode, action_for};
-use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGTSTP};
+use signal_hook::consts::{SIGABRT, SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGTSTP};
 
 use crate::lesson::{BUILTIN, Lesson, builtin};
 
 /// The frame rate cap.
 const FRAME: Duration = Duration::from_micros(16_667);
+/// The longest a tick steps the simulation: half a frame, the rest left for drawing.
+const TICK_WORK: Duration = Duration::from_micros(8_333);
 
 /// The lesson the app opens with when none is named.
 pub const DEFAULT_LESSON: &str = "oscillator";
@@ -98,19 +98,42 @@ fn unicode_width(symbol: &str) -> usize {
 
 /// Puts the terminal back: raw mode off, main screen, no mouse capture, cursor shown.
 fn restore_terminal() {
-    use std::os::fd::AsFd;
     let _ = disable_raw_mode();
     // Straight to the descriptor, not through std's stdout: the signal thread restores while the
     // main thread may hold stdout's lock for good.
-    if let Ok(fd) = io::stdout().as_fd().try_clone_to_owned() {
-        let mut tty = std::fs::File::from(fd);
-        let _ = execute!(
-            tty,
-            DisableMouseCapture,
-            LeaveAlternateScreen,
-            ratatui::crossterm::cursor::Show
-        );
+    let _ = rustix::io::write(rustix::stdio::stdout(), RESTORE);
+}
+
+/// What [`restore_terminal`] writes, as bytes: mouse capture off (every mode crossterm turns on),
+/// the main screen, the cursor shown.
+const RESTORE: &[u8] =
+    b"\x1b[?1006l\x1b[?1015l\x1b[?1003l\x1b[?1002l\x1b[?1000l\x1b[?1049l\x1b[?25h";
+
+/// The terminal's modes before raw mode, for [`restore_on_abort`].
+static COOKED: OnceLock<rustix::termios::Termios> = OnceLock::new();
+
+/// An abort (a failed allocation ends the process so, with no unwinding and no panic hook) still
+/// puts the terminal back, from the handler of SIGABRT, which then ends the process by the
+/// signal's default action (as an `abort()` would once the handler returned; a SIGABRT sent by
+/// `kill` would not end it otherwise). A signal handler may only make system calls: the bytes of
+/// [`RESTORE`] are written, and the modes read before raw mode set again.
+fn restore_on_abort() -> io::Result<()> {
+    if let Ok(modes) = rustix::termios::tcgetattr(rustix::stdio::stdin()) {
+        let _ = COOKED.set(modes);
     }
+    let restore = || {
+        let _ = rustix::io::write(rustix::stdio::stdout(), RESTORE);
+        if let Some(modes) = COOKED.get() {
+            let now = rustix::termios::OptionalActions::Now;
+            let _ = rustix::termios::tcsetattr(rustix::stdio::stdin(), now, modes);
+        }
+        let _ = signal_hook::low_level::emulate_default_handler(SIGABRT);
+    };
+    // SAFETY: the action makes system calls, reads a static that is set before it is registered
+    // and calls signal-hook's async-signal-safe emulation of the default action: nothing that
+    // may not run in a signal handler.
+    unsafe { signal_hook::low_level::register(SIGABRT, restore) }?;
+    Ok(())
 }
 
 /// Raw mode, the alternate screen and mouse capture.
@@ -166,6 +189,7 @@ struct Session {
 impl Session {
     fn start() -> io::Result<Self> {
         end_on_signals()?;
+        restore_on_abort()?;
         let suspend = Suspend::register()?;
         let previous = std::panic::take_hook();
         std::panic::set_hook(Box::new(move |info| {
@@ -285,14 +309,16 @@ pub fn run(lessons: Vec<Lesson>, current: usize, options: Options) -> io::Result
         session
             .terminal
             .draw(|frame| frame.render_widget(&app, frame.area()))?;
-        // Running, events are taken until the next frame is due; paused, the app waits for one
-        // (looking at the signals every SIGNAL_POLL) and takes no CPU.
+        // Running, events are taken until the next frame is due, and every event already waiting
+        // even when the frame is late (a slow step or a slow draw must not deafen the app to
+        // `q`); paused, the app waits for one (looking at the signals every SIGNAL_POLL) and
+        // takes no CPU.
         let deadline = last + FRAME;
         loop {
-            let wait = match deadline.checked_duration_since(Instant::now()) {
-                _ if app.is_idle() => SIGNAL_POLL,
-                Some(wait) => wait,
-                None => break,
+            let wait = if app.is_idle() {
+                SIGNAL_POLL
+            } else {
+                deadline.saturating_duration_since(Instant::now())
             };
             match session.wait(wait)? {
                 Wake::Event(event) => match action_for(&event, app.mode(), app.panes().len()) {
@@ -312,7 +338,7 @@ pub fn run(lessons: Vec<Lesson>, current: usize, options: Options) -> io::Result
             }
         }
         let now = Instant::now();
-        app.tick(now - last);
+        app.tick_until(now - last, Some(now + TICK_WORK));
         last = now;
     }
 }

@@ -46,7 +46,14 @@ pub(super) fn check(args: &CheckArgs, out: &mut impl Write) -> Result<(), Error>
         match super::find_lesson(file) {
             Ok(l) => {
                 let failures = if expectations {
-                    crate::expect::check(&l)
+                    match crate::expect::check(&l) {
+                        Ok(failures) => failures,
+                        Err(refused) => {
+                            invalid += 1;
+                            writeln!(out, "{refused}")?;
+                            continue;
+                        }
+                    }
                 } else {
                     Vec::new()
                 };

@@ -69,11 +69,7 @@ pub(super) fn report<W: Write>(args: &ReportArgs, out: &mut W) -> Result<(), Err
         .map(|name| super::find_lesson(name))
         .collect::<Result<Vec<_>, _>>()?;
     for lesson in &lessons {
-        super::small_enough(
-            lesson,
-            "a report",
-            "two dozen timed runs over the lesson's duration, and a reference run",
-        )?;
+        crate::report::small_enough(lesson).map_err(Error::Invalid)?;
     }
     if let Some(path) = &args.plot
         && path.extension().is_none_or(|e| e != "svg")

@@ -43,11 +43,7 @@ struct LimitRow {
 
 pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<(), Error> {
     let lesson = super::find_lesson(&args.lesson)?;
-    super::small_enough(
-        &lesson,
-        "a stability search",
-        "some forty runs of thousands of steps each",
-    )?;
+    crate::stability::searchable(&lesson).map_err(Error::Invalid)?;
     let criterion = Criterion::for_lesson(&lesson);
     let found = limits(
         &lesson,

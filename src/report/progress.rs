@@ -11,6 +11,8 @@ use crate::scene::TooManySteps;
 pub enum SweepError {
     /// The progress callback asked it to stop.
     Cancelled,
+    /// The lesson is too big for a report (see [`super::small_enough`]).
+    TooBig(String),
     /// The rows themselves would take too many steps.
     TooManySteps(TooManySteps),
     /// The reference run, 2^(rows − 1) · [`REFERENCE_REFINEMENT`] times finer than the coarsest
@@ -26,6 +28,7 @@ impl std::fmt::Display for SweepError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Self::Cancelled => f.write_str("cancelled"),
+            Self::TooBig(why) => f.write_str(why),
             Self::TooManySteps(e) => e.fmt(f),
             Self::ReferenceTooLong {
                 lesson,

@@ -60,6 +60,9 @@ pub fn sweeps(
     timing: Timing,
     progress: &mut (dyn FnMut(Progress) -> bool + Send),
 ) -> Result<Vec<LessonReport>, SweepError> {
+    for (lesson, _) in lessons {
+        super::small_enough(lesson).map_err(SweepError::TooBig)?;
+    }
     let tracker = Tracker::new(lessons.len() * planned_runs(methods), progress)?;
     let lane = TimingLane::new(lessons.len());
     let checked = lessons

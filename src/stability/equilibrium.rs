@@ -9,6 +9,19 @@ use super::spectrum::{largest_singular_value, null_space};
 use crate::core::{Carried, Integrator, Simd, Vector};
 use crate::scene::Scene;
 
+/// The most degrees of freedom (movable bodies × dimension) whose equilibrium is searched for:
+/// each step of the search solves a dense n × n system, n² numbers and n³/3 multiplications, and
+/// the stiffness behind it takes 2n evaluations of every force term.
+pub const MAX_DEGREES_OF_FREEDOM: usize = 1500;
+
+/// The degrees of freedom of `scene`: its movable bodies times its dimension.
+pub fn degrees_of_freedom<const D: usize>(scene: &Scene<D>) -> usize {
+    (0..scene.len())
+        .filter(|&b| !scene.bodies.is_fixed(b))
+        .count()
+        * D
+}
+
 /// The scene's static equilibrium: the coordinates of the movable bodies.
 #[derive(Clone, Debug)]
 pub struct Equilibrium<const D: usize> {
@@ -23,11 +36,11 @@ pub struct Equilibrium<const D: usize> {
 impl<const D: usize> Equilibrium<D> {
     /// Where the forces at rest vanish, found from the initial positions by Levenberg–Marquardt
     /// steps on the potential energy (so it descends to a resting state, not a balanced
-    /// inverted one). `None` when the scene has no springs (free fall, a free body) or the search
-    /// does not settle.
+    /// inverted one). `None` when the scene has no springs (free fall, a free body), more than
+    /// [`MAX_DEGREES_OF_FREEDOM`] (before anything is allocated), or the search does not settle.
     pub fn of(scene: &Scene<D>) -> Option<Self> {
         let springs = scene.forces.springs();
-        if springs.is_empty() {
+        if springs.is_empty() || degrees_of_freedom(scene) > MAX_DEGREES_OF_FREEDOM {
             return None;
         }
         let coordinates: Vec<(usize, usize)> = (0..scene.len())

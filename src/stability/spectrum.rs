@@ -8,11 +8,18 @@ use nalgebra::{DMatrix, DVector};
 /// stiffness is about 10⁻¹¹ of it; a real mode this soft would have ω below 3·10⁻⁵ ω_max.
 const FREE_SINGULAR_VALUE: f64 = 1e-9;
 
+/// QR iterations allowed per row of a dense decomposition, as LAPACK allows its Hessenberg QR
+/// (30 per eigenvalue, and never fewer than 300): a matrix that needs more does not converge,
+/// and says so after seconds instead of minutes.
+fn iterations(rows: usize) -> usize {
+    30 * rows.max(10)
+}
+
 /// The eigenvalues of a square matrix, by the real Schur form; `None` if the QR iteration does
 /// not converge (nalgebra's plain `complex_eigenvalues` would loop for ever).
 pub fn eigenvalues(matrix: DMatrix<f64>) -> Option<Vec<nalgebra::Complex<f64>>> {
     let n = matrix.nrows();
-    nalgebra::linalg::Schur::try_new(matrix, f64::EPSILON, 1000 * n.max(1))
+    nalgebra::linalg::Schur::try_new(matrix, f64::EPSILON, iterations(n))
         .map(|schur| schur.complex_eigenvalues().iter().copied().collect())
 }
 
@@ -28,7 +35,7 @@ fn svd(
     matrix: &DMatrix<f64>,
     vectors: bool,
 ) -> Option<nalgebra::linalg::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> {
-    let iterations = 1000 * matrix.nrows().max(matrix.ncols()).max(1);
+    let iterations = iterations(matrix.nrows().max(matrix.ncols()));
     nalgebra::linalg::SVD::try_new(matrix.clone(), false, vectors, f64::EPSILON, iterations)
 }
 
@@ -53,9 +60,7 @@ pub(super) fn null_space(matrix: &DMatrix<f64>, scale: f64) -> DMatrix<f64> {
     }
 }
 
-/// The largest |λ| of a square matrix; infinite if its eigenvalues cannot be found.
-pub fn spectral_radius(matrix: DMatrix<f64>) -> f64 {
-    eigenvalues(matrix).map_or(f64::INFINITY, |lambda| {
-        lambda.iter().map(|l| l.norm()).fold(0.0, f64::max)
-    })
+/// The largest |λ| of a square matrix; `None` if its eigenvalues cannot be found.
+pub fn spectral_radius(matrix: DMatrix<f64>) -> Option<f64> {
+    eigenvalues(matrix).map(|lambda| lambda.iter().map(|l| l.norm()).fold(0.0, f64::max))
 }

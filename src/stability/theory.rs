@@ -6,6 +6,8 @@
 //! 2/ω_max come out of the eigenvalues (the tests check them against [`super::closed_forms`] to
 //! 10⁻⁶).
 
+use std::sync::OnceLock;
+
 use nalgebra::{DMatrix, DVector};
 
 use super::Equilibrium;
@@ -15,8 +17,10 @@ use crate::core::{Carried, Integrator, Simd, Vector, Verlet};
 use crate::scene::Scene;
 
 /// The most degrees of freedom (movable bodies × dimension) a dense eigenproblem is built for:
-/// Verlet's map then has 3 × 1500 rows, and some forty eigendecompositions of it take minutes.
-pub const MAX_DEGREES_OF_FREEDOM: usize = 1500;
+/// the search for a limit takes some forty eigendecompositions of the step's map (Verlet's has
+/// 3 × 200 rows), each n³, which took 27 s for Verlet on a 2-D rope of 100 beads
+/// (docs/performance.md, "Stability").
+pub const MAX_DEGREES_OF_FREEDOM: usize = 200;
 
 /// How far above 1 a spectral radius may be and still count as 1: roundoff in the finite
 /// differences. Undamped symplectic maps have |λ| = 1 exactly below their limit.
@@ -33,6 +37,9 @@ pub enum Theory {
     NoEquilibrium,
     /// Too many degrees of freedom for a dense eigenproblem.
     TooLarge { degrees_of_freedom: usize },
+    /// The eigenvalues of the step at `dt` could not be found (the QR iteration did not
+    /// converge); the search stops there.
+    Unconverged { dt: f64 },
 }
 
 impl Theory {
@@ -41,7 +48,7 @@ impl Theory {
         match self {
             Self::Stable { max_dt } => Some(max_dt),
             Self::Never => Some(0.0),
-            Self::NoEquilibrium | Self::TooLarge { .. } => None,
+            Self::NoEquilibrium | Self::TooLarge { .. } | Self::Unconverged { .. } => None,
         }
     }
 
@@ -55,6 +62,9 @@ impl Theory {
                 "{degrees_of_freedom} degrees of freedom; linear theory is computed for at most \
                  {MAX_DEGREES_OF_FREEDOM}"
             ),
+            Self::Unconverged { dt } => {
+                format!("the eigenvalues of the linearised step at dt = {dt:e} s did not converge")
+            }
         }
     }
 }
@@ -131,8 +141,14 @@ impl<const D: usize> Equilibrium<D> {
         jacobian
     }
 
-    /// The spectral radius of one step of `integrator` at `dt`, without the free directions.
-    pub fn spectral_radius(&self, scene: &Scene<D>, integrator: Integrator, dt: f64) -> f64 {
+    /// The spectral radius of one step of `integrator` at `dt`, without the free directions;
+    /// `None` if the eigenvalues do not converge.
+    pub fn spectral_radius(
+        &self,
+        scene: &Scene<D>,
+        integrator: Integrator,
+        dt: f64,
+    ) -> Option<f64> {
         let jacobian = self.step_jacobian(scene, integrator, dt);
         spectral_radius(self.without_free(scene, integrator, jacobian))
     }
@@ -147,11 +163,25 @@ impl<const D: usize> Equilibrium<D> {
         if integrator == Integrator::Euler {
             return self.euler_theory(scene, start);
         }
+        // The first dt whose eigenvalues do not converge ends the search: every further
+        // question is answered at once, and the answer is that dt.
+        let unconverged = OnceLock::new();
         let stable = |dt: f64, _: &dyn Fn() -> bool| {
-            Some(self.spectral_radius(scene, integrator, dt) <= 1.0 + ROUNDOFF_RADIUS)
+            if unconverged.get().is_some() {
+                return Some(false);
+            }
+            let radius = self.spectral_radius(scene, integrator, dt);
+            if radius.is_none() {
+                let _ = unconverged.set(dt);
+            }
+            Some(radius.is_some_and(|radius| radius <= 1.0 + ROUNDOFF_RADIUS))
         };
         // 10⁻⁹: an eigendecomposition is cheap, and the closed forms are checked to 10⁻⁶.
-        match bisect(stable, start, 1e-9) {
+        let found = bisect(stable, start, 1e-9);
+        if let Some(&dt) = unconverged.get() {
+            return Theory::Unconverged { dt };
+        }
+        match found {
             Some(0.0) => Theory::Never,
             Some(max_dt) => Theory::Stable { max_dt },
             None => Theory::NoEquilibrium, // stable at every dt: nothing restores, nothing limits
@@ -170,7 +200,7 @@ impl<const D: usize> Equilibrium<D> {
         // The free directions' μ = 0 would split into ±√ε/dt, which may have Re μ ≥ 0.
         let motion = self.without_free(scene, Integrator::Euler, motion);
         let Some(mu) = eigenvalues(motion) else {
-            return Theory::NoEquilibrium;
+            return Theory::Unconverged { dt: start };
         };
         let fastest = mu.iter().map(|m| m.norm()).fold(0.0, f64::max);
         let mut limit = f64::INFINITY;

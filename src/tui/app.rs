@@ -124,7 +124,8 @@ impl App {
         self.clock.speed_doublings()
     }
 
-    /// Whether the last tick hit the step budget (the shown speed is then not reached).
+    /// Whether the last tick hit the step budget or ran out of time (the shown speed is then not
+    /// reached).
     pub fn throttled(&self) -> bool {
         self.clock.throttled()
     }

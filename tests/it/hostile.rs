@@ -10,14 +10,14 @@ use std::time::{Duration, Instant};
 const RUCH: &str = env!("CARGO_BIN_EXE_ruch");
 
 /// What a finished command left.
-struct Finished {
-    status: ExitStatus,
-    stdout: String,
-    stderr: String,
+pub(crate) struct Finished {
+    pub(crate) status: ExitStatus,
+    pub(crate) stdout: String,
+    pub(crate) stderr: String,
 }
 
 /// Waits for `child` at most `seconds`; kills it (by its PID) and fails the test on timeout.
-fn within(mut child: Child, seconds: u64, what: &str) -> Finished {
+pub(crate) fn within(mut child: Child, seconds: u64, what: &str) -> Finished {
     let deadline = Instant::now() + Duration::from_secs(seconds);
     // Read both pipes on threads so that a full pipe cannot stall the child.
     let read = |pipe: Option<Box<dyn Read + Send>>| {
@@ -49,7 +49,7 @@ fn within(mut child: Child, seconds: u64, what: &str) -> Finished {
     }
 }
 
-fn ruch(args: &[&str]) -> Finished {
+pub(crate) fn ruch(args: &[&str]) -> Finished {
     let child = Command::new(RUCH)
         .args(args)
         .stdin(Stdio::null())
@@ -66,7 +66,7 @@ fn temp_dir() -> PathBuf {
     dir
 }
 
-fn temp_lesson(name: &str, text: &str) -> String {
+pub(crate) fn temp_lesson(name: &str, text: &str) -> String {
     let path = temp_dir().join(name);
     std::fs::write(&path, text).unwrap();
     path.display().to_string()

@@ -198,7 +198,7 @@ fn every_builtin_expectation_holds() {
             !lesson.expectations.is_empty(),
             "{id} makes no checked claim"
         );
-        let failures = ruch::expect::check(&lesson);
+        let failures = ruch::expect::check(&lesson).unwrap();
         assert!(
             failures.is_empty(),
             "{}",

@@ -20,3 +20,4 @@ mod report;
 mod simd;
 mod terminal;
 mod ui;
+mod work;

@@ -1,10 +1,10 @@
 //! The app in a real pseudo-terminal: a signal that ends it leaves the terminal as it found it
 //! (cooked mode, main screen, no mouse capture, cursor shown), and the exit status says which
-//! signal it was.
+//! signal it was; `q` ends it whatever a frame costs.
 
-use std::io::Read;
+use std::io::{Read, Write};
 use std::os::fd::AsFd;
-use std::process::{Command, Stdio};
+use std::process::{Child, Command, ExitStatus, Stdio};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -30,89 +30,163 @@ fn count(haystack: &[u8], needle: &[u8]) -> usize {
         .count()
 }
 
+/// The app in a pseudo-terminal of 100×30, and everything it has written.
+struct Pty {
+    slave: std::fs::File,
+    keyboard: std::fs::File,
+    output: Arc<Mutex<Vec<u8>>>,
+    child: Child,
+}
+
+impl Pty {
+    /// Starts `ruch args…` and waits for its first frame.
+    fn start(args: &[&str]) -> Self {
+        // Close-on-exec: the other tests of this binary start processes at the same time, which
+        // must not inherit the terminal.
+        let master =
+            openpt(OpenptFlags::RDWR | OpenptFlags::NOCTTY | OpenptFlags::CLOEXEC).unwrap();
+        grantpt(&master).unwrap();
+        unlockpt(&master).unwrap();
+        let name = ptsname(&master, Vec::new()).unwrap();
+        let slave = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(name.to_str().unwrap())
+            .unwrap();
+        let size = Winsize {
+            ws_row: 30,
+            ws_col: 100,
+            ws_xpixel: 0,
+            ws_ypixel: 0,
+        };
+        tcsetwinsize(&slave, size).unwrap();
+        assert!(cooked(&slave), "a new pseudo-terminal starts cooked");
+        let child = Command::new(env!("CARGO_BIN_EXE_ruch"))
+            .args(args)
+            .env("TERM", "xterm-256color")
+            .stdin(Stdio::from(slave.try_clone().unwrap()))
+            .stdout(Stdio::from(slave.try_clone().unwrap()))
+            .stderr(Stdio::from(slave.try_clone().unwrap()))
+            .spawn()
+            .unwrap();
+        // Read everything the app writes, or it blocks on a full pseudo-terminal.
+        let output = Arc::new(Mutex::new(Vec::new()));
+        let keyboard = std::fs::File::from(master);
+        let mut reader = keyboard.try_clone().unwrap();
+        let sink = Arc::clone(&output);
+        std::thread::spawn(move || {
+            let mut buf = [0u8; 4096];
+            while let Ok(n) = reader.read(&mut buf) {
+                if n == 0 {
+                    break;
+                }
+                sink.lock().unwrap().extend_from_slice(&buf[..n]);
+            }
+        });
+        let mut pty = Self {
+            slave,
+            keyboard,
+            output,
+            child,
+        };
+        if !pty.shows(Duration::from_secs(20), "Verlet") {
+            let _ = pty.child.kill();
+            panic!("the app never drew a frame");
+        }
+        assert!(!cooked(&pty.slave), "the app runs the terminal in raw mode");
+        pty
+    }
+
+    /// Whether the app has written `text` (after entering the alternate screen) within `limit`.
+    fn shows(&self, limit: Duration, text: &str) -> bool {
+        eventually(limit, || {
+            let out = self.output.lock().unwrap();
+            count(&out, b"\x1b[?1049h") > 0 && count(&out, text.as_bytes()) > 0
+        })
+    }
+
+    fn type_keys(&mut self, keys: &str) {
+        for key in keys.bytes() {
+            self.keyboard.write_all(&[key]).unwrap();
+            std::thread::sleep(Duration::from_millis(30));
+        }
+    }
+
+    /// The exit status within `limit`; the app is killed and the test fails after it.
+    fn ended_within(&mut self, limit: Duration, why: &str) -> ExitStatus {
+        let mut status = None;
+        let ended = eventually(limit, || {
+            status = self.child.try_wait().unwrap();
+            status.is_some()
+        });
+        if !ended {
+            let _ = self.child.kill();
+            panic!("{why} did not end the app within {limit:?}");
+        }
+        status.unwrap()
+    }
+
+    /// What the app wrote last puts the screen back: main screen, mouse off, cursor on.
+    fn screen_restored(&self) -> bool {
+        eventually(Duration::from_secs(2), || {
+            let out = self.output.lock().unwrap();
+            let last_enter = out
+                .windows(8)
+                .rposition(|w| w == b"\x1b[?1049h")
+                .unwrap_or(0);
+            let tail = &out[last_enter..];
+            count(tail, b"\x1b[?1049l") == 1
+                && count(tail, b"\x1b[?1000l") == 1
+                && count(tail, b"\x1b[?25h") >= 1
+        })
+    }
+}
+
+fn cooked(fd: &std::fs::File) -> bool {
+    let modes = tcgetattr(fd.as_fd()).unwrap().local_modes;
+    modes.contains(LocalModes::ICANON) && modes.contains(LocalModes::ECHO)
+}
+
 #[test]
 fn sigterm_restores_the_terminal_and_exits_143() {
-    // Close-on-exec: the other tests of this binary start processes at the same time, which must
-    // not inherit the terminal.
-    let master = openpt(OpenptFlags::RDWR | OpenptFlags::NOCTTY | OpenptFlags::CLOEXEC).unwrap();
-    grantpt(&master).unwrap();
-    unlockpt(&master).unwrap();
-    let name = ptsname(&master, Vec::new()).unwrap();
-    let slave = std::fs::OpenOptions::new()
-        .read(true)
-        .write(true)
-        .open(name.to_str().unwrap())
-        .unwrap();
-    let size = Winsize {
-        ws_row: 30,
-        ws_col: 100,
-        ws_xpixel: 0,
-        ws_ypixel: 0,
-    };
-    tcsetwinsize(&slave, size).unwrap();
-    let cooked = |fd: &std::fs::File| {
-        let modes = tcgetattr(fd.as_fd()).unwrap().local_modes;
-        modes.contains(LocalModes::ICANON) && modes.contains(LocalModes::ECHO)
-    };
-    assert!(cooked(&slave), "a new pseudo-terminal starts cooked");
-
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ruch"))
-        .env("TERM", "xterm-256color")
-        .stdin(Stdio::from(slave.try_clone().unwrap()))
-        .stdout(Stdio::from(slave.try_clone().unwrap()))
-        .stderr(Stdio::from(slave.try_clone().unwrap()))
-        .spawn()
-        .unwrap();
-    // Read everything the app writes, or it blocks on a full pseudo-terminal.
-    let output = Arc::new(Mutex::new(Vec::new()));
-    let mut reader = std::fs::File::from(master);
-    let sink = Arc::clone(&output);
-    std::thread::spawn(move || {
-        let mut buf = [0u8; 4096];
-        while let Ok(n) = reader.read(&mut buf) {
-            if n == 0 {
-                break;
-            }
-            sink.lock().unwrap().extend_from_slice(&buf[..n]);
-        }
-    });
-    let drawn = eventually(Duration::from_secs(20), || {
-        let out = output.lock().unwrap();
-        count(&out, b"\x1b[?1049h") > 0 && count(&out, "Verlet".as_bytes()) > 0
-    });
-    if !drawn {
-        let _ = child.kill();
-        panic!("the app never drew a frame");
-    }
-    assert!(!cooked(&slave), "the app runs the terminal in raw mode");
-
-    let pid = rustix::process::Pid::from_child(&child);
+    let mut pty = Pty::start(&[]);
+    let pid = rustix::process::Pid::from_child(&pty.child);
     rustix::process::kill_process(pid, rustix::process::Signal::TERM).unwrap();
-    let mut status = None;
-    let ended = eventually(Duration::from_secs(10), || {
-        status = child.try_wait().unwrap();
-        status.is_some()
-    });
-    if !ended {
-        let _ = child.kill();
-        panic!("SIGTERM did not end the app within 10 s");
-    }
-    assert_eq!(
-        status.unwrap().code(),
-        Some(128 + 15),
-        "exit status 128 + SIGTERM"
+    let status = pty.ended_within(Duration::from_secs(10), "SIGTERM");
+    assert_eq!(status.code(), Some(128 + 15), "exit status 128 + SIGTERM");
+    assert!(cooked(&pty.slave), "cooked mode again after SIGTERM");
+    assert!(pty.screen_restored());
+}
+
+/// dt halved eight times and the speed doubled nine: a tick owes far more steps than a frame
+/// has time for, and `q` must still be read within a frame or two.
+#[test]
+fn q_quits_while_every_frame_is_late() {
+    let mut pty = Pty::start(&["tui", "oscillator"]);
+    pty.type_keys("--------]]]]]]]]]");
+    assert!(
+        pty.shows(Duration::from_secs(60), "are over"),
+        "the run never reached its end"
     );
-    assert!(cooked(&slave), "cooked mode again after SIGTERM");
-    // What the app wrote last puts the screen back: main screen, mouse off, cursor on.
-    assert!(eventually(Duration::from_secs(2), || {
-        let out = output.lock().unwrap();
-        let last_enter = out
-            .windows(8)
-            .rposition(|w| w == b"\x1b[?1049h")
-            .unwrap_or(0);
-        let tail = &out[last_enter..];
-        count(tail, b"\x1b[?1049l") == 1
-            && count(tail, b"\x1b[?1000l") == 1
-            && count(tail, b"\x1b[?25h") >= 1
-    }));
+    pty.type_keys(" ");
+    std::thread::sleep(Duration::from_millis(500));
+    pty.type_keys("q");
+    let status = pty.ended_within(Duration::from_secs(5), "q");
+    assert_eq!(status.code(), Some(0));
+    assert!(cooked(&pty.slave), "cooked mode again after q");
+    assert!(pty.screen_restored());
+}
+
+/// An abort ends the process without unwinding (a failed allocation aborts so): the terminal is
+/// put back all the same, and the status is the abort's.
+#[test]
+fn an_abort_restores_the_terminal() {
+    let mut pty = Pty::start(&[]);
+    let pid = rustix::process::Pid::from_child(&pty.child);
+    rustix::process::kill_process(pid, rustix::process::Signal::ABORT).unwrap();
+    let status = pty.ended_within(Duration::from_secs(10), "SIGABRT");
+    use std::os::unix::process::ExitStatusExt;
+    assert_eq!(status.signal(), Some(6), "ended by SIGABRT");
+    assert!(cooked(&pty.slave), "cooked mode again after SIGABRT");
+    assert!(pty.screen_restored());
 }

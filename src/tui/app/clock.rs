@@ -33,7 +33,8 @@ pub struct Clock {
     generation: u64,
     /// Simulated seconds owed to the run by wall-clock time.
     accumulator: f64,
-    /// Whether the last tick hit the step budget (the shown speed is then not reached).
+    /// Whether the last tick hit the step budget or ran out of time (the shown speed is then not
+    /// reached).
     throttled: bool,
     paused: bool,
 }
@@ -91,7 +92,8 @@ impl Clock {
         self.generation
     }
 
-    /// Whether the last tick hit the step budget (the shown speed is then not reached).
+    /// Whether the last tick hit the step budget or ran out of time (the shown speed is then not
+    /// reached).
     pub fn throttled(&self) -> bool {
         self.throttled
     }
@@ -162,6 +164,13 @@ impl Clock {
     /// The run stopped within a tick: what the tick still owed is dropped.
     pub fn forgive(&mut self) {
         self.accumulator = 0.0;
+    }
+
+    /// The tick ran out of time before it took the steps it owed: they are forgiven, and the
+    /// shown speed is not reached.
+    pub fn throttle(&mut self) {
+        self.forgive();
+        self.throttled = true;
     }
 
     /// Counts a step taken; at the end of the lesson's duration the clock pauses, and says so.

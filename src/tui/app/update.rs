@@ -1,7 +1,7 @@
 //! The only code that changes the app: an [`Action`] applied, time passing, a step taken. Each
 //! part keeps its own invariants; what is here ties them together and says what happened.
 
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use ratatui::crossterm::event::Event;
 use ratatui::layout::Rect;
@@ -124,12 +124,23 @@ impl App {
     /// Advances the simulation by the steps that `elapsed` wall-clock time owes it, and takes in
     /// the report's progress.
     pub fn tick(&mut self, elapsed: Duration) {
+        self.tick_until(elapsed, None);
+    }
+
+    /// [`App::tick`], stopping once `deadline` has passed (looked at before every step), so that
+    /// a tick fits its frame whatever a step costs on this machine: what it still owed is
+    /// forgiven and the clock shows as throttled, as at the step budget.
+    pub fn tick_until(&mut self, elapsed: Duration, deadline: Option<Instant>) {
         self.lessons.poll_report();
         if self.clock.paused() {
             return;
         }
         let steps = self.clock.owed_steps(elapsed, self.lanes.steps_per_tick());
         for _ in 0..steps {
+            if deadline.is_some_and(|deadline| Instant::now() >= deadline) {
+                self.clock.throttle();
+                break;
+            }
             self.step();
             if self.clock.paused() {
                 self.clock.forgive();
