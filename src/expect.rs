@@ -4,7 +4,7 @@ use std::fmt;
 use std::ops::ControlFlow;
 
 use crate::core::{EnergyTrace, Integrator};
-use crate::lesson::{Expectation, Lesson, Quantity};
+use crate::lesson::{Bound, Expectation, Lesson, Quantity};
 use crate::run::Run;
 use crate::scene::Scene;
 use crate::stability::{Analysis, Criterion, Theory, limits};
@@ -37,6 +37,13 @@ impl fmt::Display for Failure {
             e.dt
         )?;
         match &self.measured {
+            Ok(value) if e.bound.holds(*value) => write!(
+                f,
+                "measured {value:e}, expected {}: it holds by less than {ROUNDOFF_MARGIN:e} of \
+                 the bound, which is roundoff, not a claim (state a value with a tolerance, or a \
+                 bound with a margin)",
+                e.bound
+            ),
             Ok(value) => write!(f, "measured {value:e}, expected {}", e.bound),
             Err(why) => write!(f, "{why}, expected {}", e.bound),
         }
@@ -118,7 +125,9 @@ pub fn check(lesson: &Lesson) -> Result<Vec<Failure>, TooMuchWork> {
         .flat_map(|e| e.integrators.iter().map(move |&i| (e, i)))
         .filter_map(|(e, integrator)| {
             let measured = stability.measure(lesson, e, integrator);
-            let holds = measured.as_ref().is_ok_and(|&value| e.bound.holds(value));
+            let holds = measured
+                .as_ref()
+                .is_ok_and(|&value| e.bound.holds(value) && !within_roundoff(e.bound, value));
             (!holds).then(|| Failure {
                 origin: lesson.origin.clone(),
                 expectation: e.clone(),
@@ -127,6 +136,23 @@ pub fn check(lesson: &Lesson) -> Result<Vec<Failure>, TooMuchWork> {
             })
         })
         .collect())
+}
+
+/// How close to an `above` or `below` bound, relative to it, a measured value may not be: the
+/// roundoff of the millions of steps a claim runs (the oscillator's Verlet reaches its exact
+/// maximum error of 0.0025 to 10⁻¹⁴ after 31,416 s).
+pub const ROUNDOFF_MARGIN: f64 = 1e-9;
+
+/// Whether `measured` lies within [`ROUNDOFF_MARGIN`] of one of the bound's ends (a `value`
+/// states its own tolerance, a flag has none).
+fn within_roundoff(bound: Bound, measured: f64) -> bool {
+    match bound {
+        Bound::Between { above, below } => above
+            .into_iter()
+            .chain(below)
+            .any(|end| (measured - end).abs() <= ROUNDOFF_MARGIN * end.abs()),
+        Bound::Near { .. } | Bound::Is(_) => false,
+    }
 }
 
 /// The stability quantities of one lesson measured so far, by quantity and method: each is asked
@@ -230,4 +256,25 @@ fn run_measure<const D: usize>(
             unreachable!("measured above")
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bound_met_within_roundoff_is_no_claim() {
+        let below = Bound::Between {
+            above: None,
+            below: Some(0.0025),
+        };
+        // The oscillator's Verlet after 31,416 s.
+        assert!(within_roundoff(below, 0.0024999999999896216));
+        assert!(!within_roundoff(below, 0.00249));
+        let value = Bound::Near {
+            value: 0.0025,
+            tolerance: 1e-9,
+        };
+        assert!(!within_roundoff(value, 0.0025));
+    }
 }

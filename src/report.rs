@@ -330,9 +330,10 @@ fn verdict(duration: f64, bodies: usize, rows: &[Row], target: f64) -> String {
             .into_iter()
             .map(|(why, labels)| format!("{}: {why}", labels.join(", "))),
     );
+    // The rows' own end (14.98 s for a 15 s lesson at dt = 0.02 doubled), not a rounding of it.
     format!(
         "energy error ≤ {target:e} over {} s: {}",
-        units::number(duration),
+        units::precise(duration),
         parts.join("; ")
     )
 }
@@ -340,6 +341,14 @@ fn verdict(duration: f64, bodies: usize, rows: &[Row], target: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_verdict_names_the_time_its_rows_end_at() {
+        assert_eq!(
+            verdict(14.98, 1, &[], 1e-3),
+            "energy error ≤ 1e-3 over 14.98 s: "
+        );
+    }
 
     /// The reference's tag in JSON is the method's contract name, as every row's method is.
     #[test]

@@ -163,12 +163,17 @@ fn check_lesson<'s, const D: usize>(
                     );
                     Ok::<_, SweepError>(rows)
                 },
-                // The stability column is linear theory, the same numbers `ruch stability` prints.
+                // The stability column is linear theory, the same numbers `ruch stability` prints;
+                // a cancelled sweep starts no method's search (one already started ends, bounded
+                // by the theory's size limit).
                 || {
                     let analysis = Analysis::of(&scene);
                     methods
                         .par_iter()
-                        .map(|&integrator| analysis.theory(integrator, lesson.dt).dt())
+                        .map(|&integrator| {
+                            tracker.check().ok()?;
+                            analysis.theory(integrator, lesson.dt).dt()
+                        })
                         .collect::<Vec<_>>()
                 },
             )
