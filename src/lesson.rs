@@ -1,8 +1,10 @@
 //! Lesson files: the TOML schema, its validation (every error names file, line and column), the
 //! built-in lessons, and the step from a lesson to a [`Scene`].
 
+mod budget;
 mod builtin;
 mod expectation;
+mod printable;
 mod scene;
 mod schema;
 mod source;
@@ -14,10 +16,12 @@ use std::path::Path;
 
 use serde::Deserialize;
 
+pub use budget::{LIST_COST, PARSE_BUDGET, TABLE_COST};
 pub use builtin::{BUILTIN, builtin};
 pub use expectation::{Bound, Expectation, Quantity};
+pub use printable::{escape_controls, escape_path};
 pub use scene::{NoCriticalDamping, SceneOverride};
-pub use source::escape_controls;
+pub use source::irregular;
 
 /// Lesson files larger than this are refused: parsing takes about 75 bytes of memory per byte of
 /// a file of dense arrays (see docs/lessons.md, "Limits").
@@ -35,7 +39,8 @@ pub struct Lesson {
     pub title: String,
     pub summary: String,
     pub text: String,
-    /// The file it came from, or `builtin:ID`.
+    /// The file it came from, its control and format characters escaped (as in every message
+    /// that names it: see [`escape_controls`]), or `builtin:ID`.
     pub origin: String,
     pub dimensions: usize,
     pub dt: f64,
@@ -109,8 +114,8 @@ pub struct LessonError {
 }
 
 impl LessonError {
-    /// An error whose text can be printed safely: every control character of the origin and the
-    /// message (which may quote keys, variants or names from the file) is escaped.
+    /// An error whose text can be printed safely: every control and format character of the
+    /// origin and the message (which may quote keys, variants or names from the file) is escaped.
     pub fn new(origin: &str, location: Option<(usize, usize)>, message: impl AsRef<str>) -> Self {
         Self {
             origin: escape_controls(origin),

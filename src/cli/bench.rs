@@ -34,13 +34,13 @@ pub struct BenchArgs {
     #[arg(long, value_name = "T", default_value_t = 1, value_parser = clap::value_parser!(u16).range(1..=256))]
     pub threads: u16,
     /// Vector instructions: the widest this CPU has, or the baseline ones (SSE2 on x86-64), for comparison.
-    #[arg(long, value_enum, default_value_t = SimdArg::Auto)]
+    #[arg(long, value_enum, value_parser = values::choice::<SimdArg>(), default_value_t = SimdArg::Auto)]
     pub simd: SimdArg,
     /// Sum the work of the dampers as the app and `ruch run` step, instead of timing the method alone.
     #[arg(long)]
     pub bookkeeping: bool,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = TableFormat::Text)]
+    #[arg(long, value_enum, value_parser = values::choice::<TableFormat>(), default_value_t = TableFormat::Text)]
     pub format: TableFormat,
 }
 

@@ -15,8 +15,8 @@ pub enum Error {
     Diverged(Vec<String>),
     /// Writing the output failed.
     Io(io::Error),
-    /// SIGINT or SIGTERM stopped a run after `step` (exit 128 + the signal); its output was
-    /// closed on a whole row.
+    /// SIGINT, SIGTERM, SIGHUP or SIGQUIT stopped a run after `step` (exit 128 + the signal);
+    /// its output was closed on a whole row.
     Interrupted { signal: i32, step: u64 },
 }
 

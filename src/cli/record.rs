@@ -46,6 +46,11 @@ pub struct RecordArgs {
 /// The longest slice of time the app is advanced by at once, within its own catch-up limit.
 const TICK: f64 = 0.05;
 
+/// The most cells (frames × columns × rows) a recording draws: each costs the drawing and
+/// the diff of a cell, and at most a few bytes of output (docs/cli.md gives the time and the
+/// size at the limit).
+const MAX_RECORDED_CELLS: u64 = 100_000_000;
+
 /// The first line of an asciicast v2 file.
 #[derive(Serialize)]
 struct Header<'a> {
@@ -135,7 +140,36 @@ pub fn parse_keys(text: &str) -> Result<Keys, String> {
     Ok(Keys(keys))
 }
 
+/// The frames of a recording after the first, refused before any work when there are none
+/// (for a time > 0) or when all of them hold more than [`MAX_RECORDED_CELLS`].
+fn frames(args: &RecordArgs) -> Result<u64, Error> {
+    let frames = (args.time * f64::from(args.fps)).round() as u64;
+    if args.time > 0.0 && frames == 0 {
+        return Err(Error::Invalid(format!(
+            "--time {} s at {} frames per second records no frame after the first",
+            short(args.time),
+            args.fps
+        )));
+    }
+    let (width, height) = args.size;
+    let cells = (frames + 1) * u64::from(width) * u64::from(height);
+    if cells > MAX_RECORDED_CELLS {
+        return Err(Error::Invalid(format!(
+            "--time {} --fps {} --size {width}x{height}: {} frames of {} cells are {} cells; a \
+             recording draws at most {MAX_RECORDED_CELLS:e} (a shorter time, fewer frames per \
+             second or a smaller size)",
+            short(args.time),
+            args.fps,
+            frames + 1,
+            u32::from(width) * u32::from(height),
+            crate::units::significant(cells as f64, 3)
+        )));
+    }
+    Ok(frames)
+}
+
 pub(super) fn record(args: &RecordArgs, out: &mut impl Write) -> Result<(), Error> {
+    let frames = frames(args)?;
     let extra = crate::lesson::Lesson::find(&args.lesson)?;
     let (lessons, current) = lessons_with(Some(extra));
     let (width, height) = args.size;
@@ -148,6 +182,11 @@ pub(super) fn record(args: &RecordArgs, out: &mut impl Write) -> Result<(), Erro
         },
         args.size,
     );
+    // At speed ×1 and the lesson's dt, as the recording starts; keys that speed the run up are
+    // held to the app's own budget of work a tick.
+    let steps = crate::scene::steps_for(args.time, app.dt()).unwrap_or(u64::MAX);
+    let asked = format!("--time {}", short(args.time));
+    super::screen::within_work(&app, steps, &asked, "a recording")?;
     let header = Header {
         version: 2,
         width,
@@ -174,7 +213,6 @@ pub(super) fn record(args: &RecordArgs, out: &mut impl Write) -> Result<(), Erro
     // cursor is, and there is no terminal).
     terminal.hide_cursor()?;
     terminal.backend_mut().write_all(b"\x1b[2J\x1b[H")?;
-    let frames = (args.time * f64::from(args.fps)).round() as u64;
     let mut keys = args.keys.0.iter().peekable();
     for frame in 0..=frames {
         let t = frame as f64 / f64::from(args.fps);
@@ -204,13 +242,6 @@ pub(super) fn record(args: &RecordArgs, out: &mut impl Write) -> Result<(), Erro
         if app.quit() {
             break;
         }
-    }
-    if args.time > 0.0 && frames == 0 {
-        return Err(Error::Invalid(format!(
-            "--time {} s at {} frames per second records no frame after the first",
-            short(args.time),
-            args.fps
-        )));
     }
     Ok(())
 }

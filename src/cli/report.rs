@@ -10,7 +10,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use super::Error;
 use super::values::{self, MethodChoice};
 use crate::core::VerletStart;
-use crate::lesson::{BUILTIN, SceneOverride};
+use crate::lesson::{BUILTIN, SceneOverride, escape_path, irregular};
 use crate::report::{self, format};
 
 #[derive(Debug, Args)]
@@ -18,7 +18,7 @@ pub struct ReportArgs {
     /// Lessons to measure (built-in ids or paths; default: every built-in lesson).
     pub lessons: Vec<String>,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = ReportFormat::Md)]
+    #[arg(long, value_enum, value_parser = values::choice::<ReportFormat>(), default_value_t = ReportFormat::Md)]
     pub format: ReportFormat,
     /// Also write the work-precision diagram to this SVG file.
     #[arg(long, value_name = "FILE.svg")]
@@ -80,7 +80,7 @@ pub(super) fn report<W: Write>(args: &ReportArgs, out: &mut W) -> Result<(), Err
     {
         return Err(Error::Invalid(format!(
             "--plot {}: the plot is an SVG file; name it *.svg",
-            path.display()
+            escape_path(path)
         )));
     }
     // The destination is opened before the sweep, which can take minutes, not after it.
@@ -198,14 +198,25 @@ struct Plot<'a> {
 }
 
 impl<'a> Plot<'a> {
+    /// Only a regular file, or a new one: opening a FIFO for writing waits for a reader, and
+    /// a device is no plot.
     fn open(path: &'a Path) -> Result<Self, Error> {
-        let created = !path.exists();
+        let existing = std::fs::metadata(path).ok();
+        if let Some(kind) = existing.as_ref().and_then(irregular) {
+            return Err(Error::Invalid(format!(
+                "--plot {}: it is {kind}; the plot is written to a file",
+                escape_path(path)
+            )));
+        }
+        let created = existing.is_none();
         let file = OpenOptions::new()
             .write(true)
             .create(true)
             .truncate(false)
             .open(path)
-            .map_err(|e| Error::Invalid(format!("--plot {}: cannot write: {e}", path.display())))?;
+            .map_err(|e| {
+                Error::Invalid(format!("--plot {}: cannot write: {e}", escape_path(path)))
+            })?;
         Ok(Self {
             path,
             file,
@@ -222,7 +233,7 @@ impl<'a> Plot<'a> {
 
     fn write(mut self, svg: &[u8]) -> Result<(), Error> {
         let fail = |e: std::io::Error| {
-            Error::Invalid(format!("cannot write {}: {e}", self.path.display()))
+            Error::Invalid(format!("cannot write {}: {e}", escape_path(self.path)))
         };
         self.file.set_len(0).map_err(fail)?;
         self.file.write_all(svg).map_err(fail)

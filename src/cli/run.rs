@@ -41,7 +41,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub compensated: bool,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = FormatArg::Csv)]
+    #[arg(long, value_enum, value_parser = values::choice::<FormatArg>(), default_value_t = FormatArg::Csv)]
     pub format: FormatArg,
 }
 

@@ -49,6 +49,30 @@ pub struct SnapshotArgs {
 /// The most steps before a snapshot: the app records every step, so this bounds its time.
 const MAX_SNAPSHOT_STEPS: u64 = 100_000_000;
 
+/// The most body evaluations (steps × bodies × the force evaluations of a step of every
+/// method the app runs) that `snapshot` and `record` ask of the app: the work of 10⁸ steps of
+/// the oscillator, about 30 s on the machine of docs/performance.md (see docs/cli.md).
+const MAX_APP_WORK: u64 = 2_000_000_000;
+
+/// Refuses, before any work, `steps` of the app's run beyond [`MAX_APP_WORK`]; `asked` names
+/// the flag that asks for them and `what` the command.
+pub(super) fn within_work(app: &App, steps: u64, asked: &str, what: &str) -> Result<(), Error> {
+    let sim = app.sim();
+    let evaluations: u64 = (0..sim.lane_count())
+        .map(|lane| u64::from(sim.method(lane).force_evaluations()))
+        .sum();
+    let bodies = sim.body_count() as u64;
+    let work = u128::from(steps) * u128::from(evaluations * bodies);
+    if work <= u128::from(MAX_APP_WORK) {
+        return Ok(());
+    }
+    Err(Error::Invalid(format!(
+        "{asked}: {steps} steps of {bodies} bodies, {evaluations} force evaluations a step (one \
+         lane a method), are {} body evaluations; {what} takes at most {MAX_APP_WORK:e}",
+        crate::units::significant(work as f64, 3)
+    )))
+}
+
 fn lessons(name: Option<&str>) -> Result<(Vec<Lesson>, usize), Error> {
     let extra = name.map(super::find_lesson).transpose()?;
     Ok(tui::lessons_with(extra))
@@ -101,6 +125,11 @@ pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), 
             MAX_SNAPSHOT_STEPS
         )));
     }
+    let asked = match args.steps {
+        Some(steps) => format!("--steps {steps}"),
+        None => format!("--time {}", crate::units::short(args.time.unwrap_or(0.0))),
+    };
+    within_work(&app, steps, &asked, "a snapshot")?;
     for _ in 0..steps {
         app.step();
     }

@@ -19,7 +19,7 @@ pub struct StabilityArgs {
     #[arg(long, value_delimiter = ',', default_value = Integrator::THREE_NAME, value_parser = values::method_choice())]
     pub integrator: Vec<MethodChoice>,
     /// Output format.
-    #[arg(long, value_enum, default_value_t = TableFormat::Text)]
+    #[arg(long, value_enum, value_parser = values::choice::<TableFormat>(), default_value_t = TableFormat::Text)]
     pub format: TableFormat,
 }
 

@@ -4,7 +4,9 @@
 use std::sync::LazyLock;
 
 use clap::ValueEnum;
-use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use clap::builder::{
+    EnumValueParser, PossibleValue, PossibleValuesParser, StringValueParser, TypedValueParser,
+};
 
 use crate::core::{Integrator, VerletStart};
 use crate::lesson::{MAX_BODIES, SMALLEST_POSITIVE};
@@ -60,8 +62,10 @@ const LISTED: &str = "the parser admits only listed names";
 
 /// A method by its contract name.
 pub(super) fn method() -> impl TypedValueParser<Value = Integrator> {
-    PossibleValuesParser::new(Integrator::EVERY.map(Integrator::name))
-        .map(|name| Integrator::from_name(&name).expect(LISTED))
+    Named(
+        PossibleValuesParser::new(Integrator::EVERY.map(Integrator::name))
+            .map(|name| Integrator::from_name(&name).expect(LISTED)),
+    )
 }
 
 /// A method by its contract name, or `all` (the three).
@@ -70,15 +74,56 @@ pub(super) fn method_choice() -> impl TypedValueParser<Value = MethodChoice> {
         .map(Integrator::name)
         .into_iter()
         .chain([Integrator::THREE_NAME]);
-    PossibleValuesParser::new(names)
-        .map(|name| Integrator::from_name(&name).map_or(MethodChoice::All, MethodChoice::One))
+    Named(
+        PossibleValuesParser::new(names)
+            .map(|name| Integrator::from_name(&name).map_or(MethodChoice::All, MethodChoice::One)),
+    )
 }
 
 /// How Verlet starts, by name, each described in `--help`.
 pub(super) fn verlet_start() -> impl TypedValueParser<Value = VerletStart> {
     let starts =
         VerletStart::ALL.map(|start| PossibleValue::new(start.name()).help(start.summary()));
-    PossibleValuesParser::new(starts).map(|name| VerletStart::from_name(&name).expect(LISTED))
+    Named(
+        PossibleValuesParser::new(starts).map(|name| VerletStart::from_name(&name).expect(LISTED)),
+    )
+}
+
+/// A parser of names, for which an empty value (`--integrator verlet,` has one after its
+/// comma, `--integrator=` is one) is a bad value like an unknown name (exit 1), where clap's
+/// own parser of names takes it for a missing value (exit 2).
+#[derive(Clone)]
+pub(super) struct Named<P>(P);
+
+/// A choice among a value enum's names, an empty one a bad value (see [`Named`]).
+pub(super) fn choice<E: ValueEnum + Clone + Send + Sync + 'static>() -> Named<EnumValueParser<E>> {
+    Named(EnumValueParser::new())
+}
+
+impl<P: TypedValueParser> TypedValueParser for Named<P> {
+    type Value = P::Value;
+
+    fn parse_ref(
+        &self,
+        command: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<Self::Value, clap::Error> {
+        if value.is_empty() {
+            // Said as every other bad value is: "invalid value '' for '--flag': …".
+            let empty = |_: String| {
+                Err::<Self::Value, _>("expected a name, not an empty one (a stray comma?)")
+            };
+            return StringValueParser::new()
+                .try_map(empty)
+                .parse_ref(command, arg, value);
+        }
+        self.0.parse_ref(command, arg, value)
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        self.0.possible_values()
+    }
 }
 
 pub(super) fn step_count(text: &str) -> Result<u64, String> {

@@ -1,35 +1,83 @@
 //! A lesson's source text, and the checks of single values that point an error at the value.
 
+use std::cell::Cell;
 use std::io::Read;
 use std::ops::Range;
 use std::path::Path;
 
 use toml::Spanned;
 
-use super::{LessonError, SMALLEST_POSITIVE};
+use super::{LessonError, SMALLEST_POSITIVE, printable};
 use crate::core::DIVERGED_BEYOND;
 
 /// Builds errors that point into one source text.
 pub(super) struct Source<'a> {
     pub text: &'a str,
     pub origin: &'a str,
+    /// The last place located, from which the next one is counted when it lies further on:
+    /// the claims of a file are located in file order, each counted from the one before, so
+    /// locating all of them reads the file once (counting from the start each time was
+    /// quadratic: 59,040 `[[expect]]` tables took minutes).
+    last: Cell<Place>,
 }
 
-impl Source<'_> {
+/// A byte offset with its 1-based line and column (in characters).
+#[derive(Clone, Copy)]
+struct Place {
+    offset: usize,
+    line: usize,
+    column: usize,
+}
+
+impl Place {
+    const START: Self = Self {
+        offset: 0,
+        line: 1,
+        column: 1,
+    };
+}
+
+impl<'a> Source<'a> {
+    pub(super) fn new(text: &'a str, origin: &'a str) -> Self {
+        Self {
+            text,
+            origin,
+            last: Cell::new(Place::START),
+        }
+    }
+
+    /// The line and column of byte `offset` (clamped to the text, and to a character
+    /// boundary), counted on from the last place located unless that lies beyond `offset`.
+    pub(super) fn locate(&self, offset: usize) -> (usize, usize) {
+        let offset = self.text.floor_char_boundary(offset.min(self.text.len()));
+        let mut place = self.last.get();
+        if place.offset > offset {
+            place = Place::START;
+        }
+        for c in self.text[place.offset..offset].chars() {
+            if c == '\n' {
+                place.line += 1;
+                place.column = 1;
+            } else {
+                place.column += 1;
+            }
+        }
+        place.offset = offset;
+        self.last.set(place);
+        (place.line, place.column)
+    }
+
     pub(super) fn error(&self, span: Range<usize>, message: impl AsRef<str>) -> LessonError {
-        let offset = span.start.min(self.text.len());
-        let before = &self.text[..self.text.floor_char_boundary(offset)];
-        let line = before.matches('\n').count() + 1;
-        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        LessonError::new(self.origin, Some((line, column)), message)
+        LessonError::new(self.origin, Some(self.locate(span.start)), message)
     }
 
     pub(super) fn at<T>(&self, value: &Spanned<T>, message: impl AsRef<str>) -> LessonError {
         self.error(value.span(), message)
     }
 
-    /// Text shown to people (title, summary, text): no control character, which could steer the
-    /// terminal (ESC, BEL), but the newlines and tabs of `multiline` text.
+    /// Text shown to people (title, summary, text): no control or format character, which could
+    /// steer the terminal (ESC, BEL) or reorder and hide text (U+202E), but the newlines and tabs
+    /// of `multiline` text and the joiners of emoji (see [`printable`]).
     pub(super) fn printable(
         &self,
         value: &Spanned<String>,
@@ -37,19 +85,13 @@ impl Source<'_> {
         multiline: bool,
     ) -> Result<(), LessonError> {
         let text = value.get_ref();
-        // A CRLF file keeps its "\r\n" in multi-line strings: that CR is part of a newline.
-        let allowed = |i: usize, c: char| {
-            multiline && (c == '\n' || c == '\t' || (c == '\r' && text[i + 1..].starts_with('\n')))
-        };
-        match text
-            .char_indices()
-            .find(|&(i, c)| c.is_control() && !allowed(i, c))
-        {
+        match printable::first_unprintable(text, multiline) {
             None => Ok(()),
             Some((i, c)) => Err(self.at(
                 value,
                 format!(
-                    "{what} holds the control character U+{:04X} at character {}; {}",
+                    "{what} holds the {} U+{:04X} at character {}; {}",
+                    printable::kind(c),
                     c as u32,
                     text[..i].chars().count() + 1,
                     if multiline {
@@ -177,12 +219,7 @@ impl Source<'_> {
 pub(super) fn read_bounded(path: &Path, limit: u64) -> Result<Vec<u8>, String> {
     let cannot = |e: std::io::Error| format!("cannot read: {e}");
     let metadata = std::fs::metadata(path).map_err(cannot)?;
-    if !metadata.is_file() {
-        let kind = if metadata.is_dir() {
-            "a directory"
-        } else {
-            "not a regular file (a FIFO, a socket or a device)"
-        };
+    if let Some(kind) = irregular(&metadata) {
         return Err(format!(
             "cannot read: it is {kind}; lessons are read from files"
         ));
@@ -206,16 +243,24 @@ pub(super) fn read_bounded(path: &Path, limit: u64) -> Result<Vec<u8>, String> {
     Ok(bytes)
 }
 
+/// What a path that is no regular file is ("a directory", "not a regular file (a FIFO, …)"),
+/// or `None` for a regular file: lessons are read, and plots written, only to regular files.
+pub fn irregular(metadata: &std::fs::Metadata) -> Option<&'static str> {
+    if metadata.is_file() {
+        None
+    } else if metadata.is_dir() {
+        Some("a directory")
+    } else {
+        Some("not a regular file (a FIFO, a socket or a device)")
+    }
+}
+
 /// The file's bytes as text, or an error at the first byte that is not UTF-8.
 pub(super) fn utf8<'a>(bytes: &'a [u8], origin: &str) -> Result<&'a str, LessonError> {
     std::str::from_utf8(bytes).map_err(|e| {
         let offset = e.valid_up_to();
         let valid = std::str::from_utf8(&bytes[..offset]).expect("valid up to the offset");
-        Source {
-            text: valid,
-            origin,
-        }
-        .error(
+        Source::new(valid, origin).error(
             offset..offset,
             format!(
                 "the file is not UTF-8 text: invalid byte 0x{:02X} at byte offset {offset}",
@@ -223,18 +268,4 @@ pub(super) fn utf8<'a>(bytes: &'a [u8], origin: &str) -> Result<&'a str, LessonE
             ),
         )
     })
-}
-
-/// `text` with every control character escaped (`\u{1b}`, `\n`): lesson content quoted in a
-/// message (a key, a variant, a name) can then never steer the terminal it is printed on.
-pub fn escape_controls(text: &str) -> String {
-    let mut escaped = String::with_capacity(text.len());
-    for c in text.chars() {
-        if c.is_control() {
-            escaped.extend(c.escape_debug());
-        } else {
-            escaped.push(c);
-        }
-    }
-    escaped
 }

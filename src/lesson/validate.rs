@@ -4,12 +4,14 @@ use std::collections::HashMap;
 
 use toml::Spanned;
 
+use super::budget::{self, LIST_COST, PARSE_BUDGET, TABLE_COST};
+use super::printable::first_unprintable;
 use super::schema::{self, LessonFile};
 use super::source::Source;
 use super::wording;
 use super::{
     BodyDef, Bound, ExactFit, ExactKind, Expectation, Lesson, LessonError, MAX_BODIES, Quantity,
-    SpringDef, View,
+    SpringDef, View, escape_controls,
 };
 use crate::units;
 
@@ -36,7 +38,7 @@ struct Sim {
 
 /// Validates lesson text table by table, in the order its errors are reported.
 pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
-    let src = Source { text, origin };
+    let src = Source::new(text, origin);
     let file = parse(&src)?;
     meta(&src, &file.lesson)?;
     let sim = sim(&src, file.sim.get_ref())?;
@@ -66,7 +68,7 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
         title: meta.title.into_inner(),
         summary: meta.summary.into_inner(),
         text: meta.text.map(Spanned::into_inner).unwrap_or_default(),
-        origin: origin.to_owned(),
+        origin: escape_controls(origin),
         dimensions: sim.dimensions,
         dt: sim.dt,
         duration: sim.duration,
@@ -80,9 +82,20 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
     })
 }
 
-/// The TOML text as the schema's tables: bad syntax, unknown keys and wrong types end here, a
+/// The TOML text as the schema's tables, refused beyond [`PARSE_BUDGET`] before toml builds
+/// them: bad syntax, unknown keys and wrong types end here, a
 /// wrong type said in the lesson's words (see [`wording`]).
 fn parse(src: &Source) -> Result<LessonFile, LessonError> {
+    if let Some(offset) = budget::beyond_the_budget(src.text) {
+        return Err(src.error(
+            offset..offset,
+            format!(
+                "the file holds more than a lesson file may: {PARSE_BUDGET} numbers, a list \
+                 counting as {LIST_COST} and a table as {TABLE_COST} (a [header], an inline table, \
+                 each dot of a dotted key); this is the first beyond"
+            ),
+        ));
+    }
     toml::from_str(src.text).map_err(|e| {
         let message = e.message().trim_end();
         match e.span() {
@@ -389,7 +402,7 @@ fn any_movable(
 
 fn check_name(src: &Source, name: &Spanned<String>) -> Result<(), LessonError> {
     let n = name.get_ref();
-    if n.trim().is_empty() || n.chars().any(char::is_control) {
+    if n.trim().is_empty() || first_unprintable(n, false).is_some() {
         return Err(src.at(
             name,
             format!("body name {n:?} must be non-empty and printable"),

@@ -18,7 +18,12 @@ enum Step<'a> {
 /// The message for a wrong type at `span`, or `None` when `message` is not a type error or the
 /// value cannot be found (then toml's message stands).
 pub(super) fn wrong_type(text: &str, span: &Range<usize>, message: &str) -> Option<String> {
-    if !message.starts_with("invalid type:") && message != "wanted string or table" {
+    // Serde's words for a wrong type: a field's, an enum's given no string, an untagged enum's
+    // (`value`) given neither of its kinds.
+    let wrong = message.starts_with("invalid type:")
+        || message == "wanted string or table"
+        || message.starts_with("data did not match any variant of untagged enum");
+    if !wrong {
         return None;
     }
     let document = DeTable::parse(text).ok()?;
@@ -52,7 +57,7 @@ fn within<'t, 'i>(
         DeValue::Table(table) => table
             .iter()
             .find_map(|(k, v)| within(k.get_ref(), v, span, path)),
-        DeValue::Array(items) if is_list(key) || matches!(key, "body" | "spring" | "chain") => {
+        DeValue::Array(items) if is_list(key) || is_array_of_tables(key) => {
             items.iter().enumerate().find_map(|(i, item)| {
                 path.push(Step::Item(i));
                 let found = match item.get_ref() {
@@ -81,21 +86,27 @@ fn holds(value: &Spanned<DeValue>, span: &Range<usize>) -> bool {
     value.span().start <= span.start && span.end <= value.span().end
 }
 
+/// The schema's arrays of tables.
+fn is_array_of_tables(key: &str) -> bool {
+    matches!(key, "body" | "spring" | "chain" | "expect")
+}
+
 /// Keys whose value is a list, so that an item of theirs is named as an item.
 fn is_list(key: &str) -> bool {
     matches!(key, "position" | "velocity" | "gravity" | "between")
 }
 
-/// "body \"bob\": ", "spring \"a\"–\"b\": ", "chain \"a\"–\"b\": ": the words validation uses.
+/// "body \"bob\": ", "spring \"a\"–\"b\": ", "chain \"a\"–\"b\": ", "expectation: ": the words
+/// validation uses.
 fn owner(document: &DeTable, path: &[Step]) -> Option<String> {
-    let [
-        Step::Key(table @ ("body" | "spring" | "chain")),
-        Step::Item(i),
-        ..,
-    ] = path
-    else {
+    let [Step::Key(table), Step::Item(i), ..] = path else {
         return None;
     };
+    match *table {
+        "body" | "spring" | "chain" => {}
+        "expect" => return Some("expectation: ".into()),
+        _ => return None,
+    }
     let entry = document
         .iter()
         .find(|(k, _)| k.get_ref() == table)?
@@ -123,8 +134,13 @@ fn owner(document: &DeTable, path: &[Step]) -> Option<String> {
 /// What a key of the schema holds, in the words of docs/lessons.md.
 fn expected(key: &str) -> Option<&'static str> {
     Some(match key {
-        "dt" | "duration" | "drag" | "mass" | "stiffness" | "rest_length" | "damping" => "a number",
-        "dimensions" | "count" => "a whole number",
+        "dt" | "duration" | "drag" | "mass" | "stiffness" | "rest_length" | "damping" | "at"
+        | "tolerance" | "below" | "above" => "a number",
+        "dimensions" | "count" | "steps" => "a whole number",
+        "integrator" => "a method's name or \"all\", a string",
+        "versus" => "a method's name, a string",
+        "quantity" => "a quantity's name, a string",
+        "value" => "a number, or true or false for quantity \"overflowed\"",
         "position" | "velocity" | "gravity" => "a list of numbers",
         "between" => "a list of two body names",
         "id" | "title" | "summary" | "text" | "name" | "from" | "to" => "a string",
@@ -132,7 +148,7 @@ fn expected(key: &str) -> Option<&'static str> {
         "view" => "one of \"xy\", \"phase\" and \"xt\"",
         "exact" => "\"free-fall\" or \"harmonic\"",
         "lesson" | "sim" => "one table ([lesson], [sim])",
-        "body" | "spring" | "chain" => "an array of tables",
+        "body" | "spring" | "chain" | "expect" => "an array of tables",
         _ => return None,
     })
 }

@@ -264,6 +264,17 @@ fn bad_values_name_the_flag_and_exit_1() {
             "--integrator",
         ),
         (&["run", "oscillator", "--format", "xml"], "--format"),
+        // An empty name in a list is a bad value like an unknown one (it was a usage error).
+        (
+            &["run", "oscillator", "--integrator", "verlet,"],
+            "--integrator",
+        ),
+        (
+            &["snapshot", "oscillator", "--integrator", "verlet,,euler"],
+            "--integrator",
+        ),
+        (&["run", "oscillator", "--verlet-start="], "--verlet-start"),
+        (&["stability", "oscillator", "--format="], "--format"),
     ] {
         let o = ruch(args);
         assert_eq!(o.status.code(), Some(1), "{args:?}");
@@ -282,6 +293,7 @@ fn usage_errors_exit_2() {
         &["run", "oscillator", "--steps", "3", "--duration", "1"],
         &["check"],
         &["run", "oscillator", "--dt"],
+        &["run", "oscillator", "--integrator"],
     ] {
         assert_eq!(ruch(args).status.code(), Some(2), "{args:?}");
     }

@@ -10,14 +10,14 @@ use std::time::{Duration, Instant};
 const RUCH: &str = env!("CARGO_BIN_EXE_ruch");
 
 /// What a finished command left.
-struct Finished {
-    status: ExitStatus,
-    stdout: String,
-    stderr: String,
+pub(super) struct Finished {
+    pub status: ExitStatus,
+    pub stdout: String,
+    pub stderr: String,
 }
 
 /// Waits for `child` at most `seconds`; kills it (by its PID) and fails the test on timeout.
-fn within(mut child: Child, seconds: u64, what: &str) -> Finished {
+pub(super) fn within(mut child: Child, seconds: u64, what: &str) -> Finished {
     let deadline = Instant::now() + Duration::from_secs(seconds);
     // Read both pipes on threads so that a full pipe cannot stall the child.
     let read = |pipe: Option<Box<dyn Read + Send>>| {
@@ -49,7 +49,7 @@ fn within(mut child: Child, seconds: u64, what: &str) -> Finished {
     }
 }
 
-fn ruch(args: &[&str]) -> Finished {
+pub(super) fn ruch(args: &[&str]) -> Finished {
     let child = Command::new(RUCH)
         .args(args)
         .stdin(Stdio::null())
@@ -60,30 +60,30 @@ fn ruch(args: &[&str]) -> Finished {
     within(child, 60, &format!("ruch {}", args.join(" ")))
 }
 
-fn temp_dir() -> PathBuf {
+pub(super) fn temp_dir() -> PathBuf {
     let dir = std::env::temp_dir().join(format!("ruch-hostile-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
 
-fn temp_lesson(name: &str, text: &str) -> String {
+pub(super) fn temp_lesson(name: &str, text: &str) -> String {
     let path = temp_dir().join(name);
     std::fs::write(&path, text).unwrap();
     path.display().to_string()
 }
 
-const HEAD: &str =
+pub(super) const HEAD: &str =
     "[lesson]\nid = \"x\"\ntitle = \"t\"\nsummary = \"s\"\n[sim]\ndimensions = 1\ndt = 0.01\n";
 
 /// One movable body "bob" at `position` with `velocity` and `mass`, after [`HEAD`] and `sim`.
-fn bob(sim: &str, mass: &str, position: &str, velocity: &str) -> String {
+pub(super) fn bob(sim: &str, mass: &str, position: &str, velocity: &str) -> String {
     format!(
         "{HEAD}{sim}[[body]]\nname = \"bob\"\nmass = {mass}\nposition = [{position}]\nvelocity = [{velocity}]\n"
     )
 }
 
 /// `ruch check` on `text`: its one line of output, which must say the file is invalid.
-fn refused(name: &str, text: &str) -> String {
+pub(super) fn refused(name: &str, text: &str) -> String {
     let path = temp_lesson(name, text);
     let o = ruch(&["check", &path]);
     assert_eq!(o.status.code(), Some(1), "{}{}", o.stdout, o.stderr);
@@ -489,6 +489,11 @@ fn rows_have_no_negative_zero_and_huge_values_in_exponent_form() {
 /// run loop, not the start-up, hears it); returns what it wrote and how it ended. Fails, killing
 /// it, if no output arrives within 30 s.
 fn terminated(args: &[&str]) -> Finished {
+    signalled(args, "TERM")
+}
+
+/// [`terminated`] by `signal` ("HUP", "QUIT").
+fn signalled(args: &[&str], signal: &str) -> Finished {
     let mut child = Command::new(RUCH)
         .args(args)
         .stdout(Stdio::piped())
@@ -511,7 +516,7 @@ fn terminated(args: &[&str]) -> Finished {
         panic!("ruch {}: no output within 30 s", args.join(" "));
     }
     let status = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
+        .args([&format!("-{signal}"), &child.id().to_string()])
         .status()
         .unwrap();
     assert!(status.success());
@@ -559,6 +564,30 @@ fn a_signal_leaves_whole_rows_and_a_closed_document() {
     assert_eq!(o.status.code(), Some(143), "{}", o.stderr);
     let doc: serde_json::Value = serde_json::from_str(&o.stdout).expect("a valid document");
     assert!(!doc["rows"].as_array().unwrap().is_empty());
+}
+
+#[test]
+fn a_closed_terminal_or_a_quit_ends_a_run_as_a_termination_does() {
+    // SIGHUP comes when the terminal of `ruch run … > out.json` closes; SIGQUIT from Ctrl-\.
+    for (signal, code, name) in [("HUP", 129, "SIGHUP"), ("QUIT", 131, "SIGQUIT")] {
+        let args = [
+            "run",
+            "oscillator",
+            "--steps",
+            "1000000000000",
+            "--format",
+            "json",
+        ];
+        let o = signalled(&args, signal);
+        assert_eq!(o.status.code(), Some(code), "{signal}: {}", o.stderr);
+        assert!(
+            o.stderr.contains(&format!("stopped by {name} after step")),
+            "{}",
+            o.stderr
+        );
+        let doc: serde_json::Value = serde_json::from_str(&o.stdout).expect("a valid document");
+        assert!(!doc["rows"].as_array().unwrap().is_empty());
+    }
 }
 
 #[test]

@@ -14,9 +14,12 @@ mod fuzz;
 mod hard_cases;
 mod hostile;
 mod lessons;
+mod limits;
 mod numerics;
 mod record;
+
 mod report;
+mod shown;
 mod simd;
 mod terminal;
 mod ui;

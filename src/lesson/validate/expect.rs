@@ -17,24 +17,28 @@ pub(super) fn expectation(
     use schema::ExpectValue;
     let e = spanned.get_ref();
     let fail = |message: String| src.at(spanned, format!("expectation: {message}"));
-    let method = |name: &Spanned<String>| {
-        Integrator::from_name(name.get_ref()).ok_or_else(|| {
-            src.at(
-                name,
-                format!(
-                    "expectation: integrator {:?} must be {} or all",
-                    name.get_ref(),
-                    Integrator::EVERY.map(Integrator::name).join(", ")
-                ),
-            )
-        })
+    let names = Integrator::EVERY.map(Integrator::name).join(", ");
+    // `integrator` names a method or `all`; `versus` one method, never `all`.
+    let method = |name: &Spanned<String>, rule: &str| {
+        Integrator::from_name(name.get_ref())
+            .ok_or_else(|| src.at(name, format!("expectation: {rule}")))
     };
     let integrators = match e.integrator.get_ref().as_str() {
         name if name == Integrator::THREE_NAME => Integrator::THREE.to_vec(),
-        _ => vec![method(&e.integrator)?],
+        name => vec![method(
+            &e.integrator,
+            &format!("integrator {name:?} must be {names} or all"),
+        )?],
     };
     let quantity = *e.quantity.get_ref();
-    let versus = e.versus.as_ref().map(method).transpose()?;
+    let versus = e
+        .versus
+        .as_ref()
+        .map(|v| {
+            let rule = format!("versus {:?} must be one method: {names}", v.get_ref());
+            method(v, &rule)
+        })
+        .transpose()?;
     if (quantity == Quantity::Distance) != versus.is_some() {
         return Err(fail(
             "`versus` (a second method) goes with quantity \"distance\" and only with it".into(),
@@ -117,8 +121,6 @@ pub(super) fn expectation(
             )));
         }
     };
-    // The claim is named by its quantity, where the reader's eye goes.
-    let span = src.at(&e.quantity, "");
     Ok(Expectation {
         integrators,
         versus,
@@ -126,6 +128,7 @@ pub(super) fn expectation(
         steps,
         quantity,
         bound,
-        location: span.location.unwrap_or((0, 0)),
+        // The claim is named by its quantity, where the reader's eye goes.
+        location: src.locate(e.quantity.span().start),
     })
 }
