@@ -170,8 +170,13 @@ fn frames(args: &RecordArgs) -> Result<u64, Error> {
 
 pub(super) fn record(args: &RecordArgs, out: &mut impl Write) -> Result<(), Error> {
     let frames = frames(args)?;
-    let extra = crate::lesson::Lesson::find(&args.lesson)?;
-    let (lessons, current) = lessons_with(Some(extra));
+    let lesson = crate::lesson::Lesson::find(&args.lesson)?;
+    // At speed ×1 and the lesson's dt, as the recording starts; keys that speed the run up are
+    // held to the app's own budget of work a tick.
+    let steps = crate::scene::steps_for(args.time, lesson.dt).unwrap_or(u64::MAX);
+    let asked = format!("--time {}", short(args.time));
+    super::screen::within_work(&lesson, steps, &asked, "a recording")?;
+    let (lessons, current) = lessons_with(Some(lesson));
     let (width, height) = args.size;
     let mut app = App::new(
         lessons,
@@ -182,11 +187,6 @@ pub(super) fn record(args: &RecordArgs, out: &mut impl Write) -> Result<(), Erro
         },
         args.size,
     );
-    // At speed ×1 and the lesson's dt, as the recording starts; keys that speed the run up are
-    // held to the app's own budget of work a tick.
-    let steps = crate::scene::steps_for(args.time, app.dt()).unwrap_or(u64::MAX);
-    let asked = format!("--time {}", short(args.time));
-    super::screen::within_work(&app, steps, &asked, "a recording")?;
     let header = Header {
         version: 2,
         width,

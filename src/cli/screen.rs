@@ -54,14 +54,21 @@ const MAX_SNAPSHOT_STEPS: u64 = 100_000_000;
 /// the oscillator, about 30 s on the machine of docs/performance.md (see docs/cli.md).
 const MAX_APP_WORK: u64 = 2_000_000_000;
 
-/// Refuses, before any work, `steps` of the app's run beyond [`MAX_APP_WORK`]; `asked` names
-/// the flag that asks for them and `what` the command.
-pub(super) fn within_work(app: &App, steps: u64, asked: &str, what: &str) -> Result<(), Error> {
-    let sim = app.sim();
-    let evaluations: u64 = (0..sim.lane_count())
-        .map(|lane| u64::from(sim.method(lane).force_evaluations()))
+/// Refuses `steps` of `lesson` in the app beyond [`MAX_APP_WORK`], before the app is made (its
+/// first look at a big lesson takes seconds); `asked` names the flag that asks for them and
+/// `what` the command.
+pub(super) fn within_work(
+    lesson: &Lesson,
+    steps: u64,
+    asked: &str,
+    what: &str,
+) -> Result<(), Error> {
+    // The app runs every method, a lane each, whichever panes are shown.
+    let evaluations: u64 = Integrator::EVERY
+        .iter()
+        .map(|m| u64::from(m.force_evaluations()))
         .sum();
-    let bodies = sim.body_count() as u64;
+    let bodies = lesson.bodies.len() as u64;
     let work = u128::from(steps) * u128::from(evaluations * bodies);
     if work <= u128::from(MAX_APP_WORK) {
         return Ok(());
@@ -104,19 +111,11 @@ pub(super) fn tui(args: &TuiArgs) -> Result<(), Error> {
 }
 
 pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), Error> {
-    let (lessons, current) = lessons(Some(&args.lesson))?;
-    let mut app = App::new(
-        lessons,
-        current,
-        Options {
-            ascii: args.ascii,
-            panes: args.integrator.clone(),
-        },
-        args.size,
-    );
+    let lesson = super::find_lesson(&args.lesson)?;
+    // The app starts at the lesson's dt.
     let steps = match (args.steps, args.time) {
         (Some(steps), _) => steps,
-        (None, time) => crate::scene::steps_for(time.unwrap_or(0.0), app.dt())
+        (None, time) => crate::scene::steps_for(time.unwrap_or(0.0), lesson.dt)
             .map_err(|e| Error::Invalid(e.to_string()))?,
     };
     if steps > MAX_SNAPSHOT_STEPS {
@@ -129,7 +128,17 @@ pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), 
         Some(steps) => format!("--steps {steps}"),
         None => format!("--time {}", crate::units::short(args.time.unwrap_or(0.0))),
     };
-    within_work(&app, steps, &asked, "a snapshot")?;
+    within_work(&lesson, steps, &asked, "a snapshot")?;
+    let (lessons, current) = tui::lessons_with(Some(lesson));
+    let mut app = App::new(
+        lessons,
+        current,
+        Options {
+            ascii: args.ascii,
+            panes: args.integrator.clone(),
+        },
+        args.size,
+    );
     for _ in 0..steps {
         app.step();
     }

@@ -8,8 +8,8 @@ use toml_parser::{ErrorSink, Source, Span};
 
 /// The most a lesson file may hold, counting each number, string, boolean or date as 1, each
 /// list as [`LIST_COST`] and each table as [`TABLE_COST`]: as many numbers as a 4 MiB file of
-/// one dense array holds, whose parse peaks at 312 MiB, the most of any shape measured within
-/// this budget (docs/lessons.md, "Limits"). A 4 MiB file of the shortest bodies counts 1.7 M.
+/// one dense array holds, whose parse peaks at 314 MiB, the most of any shape measured within
+/// this budget (docs/lessons.md, "Limits"). A 4 MiB file of the shortest bodies counts 1.4 M.
 pub const PARSE_BUDGET: usize = 1 << 21;
 
 /// A list costs about three numbers.

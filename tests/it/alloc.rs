@@ -106,7 +106,7 @@ fn parsing_a_hostile_file_holds_no_more_than_the_documented_worst_case() {
         held
     };
     // docs/lessons.md, "Limits": the worst case, a 4 MiB file of one dense array, peaks at
-    // 312 MiB of resident memory (a little less than the blocks asked for).
+    // 314 MiB of resident memory (a little less than the blocks asked for).
     let worst = held("1,");
     assert!(worst < 330 << 20, "{} MiB", worst >> 20);
     // Each of these once held up to 2 GB.

@@ -553,23 +553,9 @@ fn a_signal_leaves_whole_rows_and_a_closed_document() {
     assert_eq!(o.status.code(), Some(143), "{}", o.stderr);
     assert!(o.stdout.ends_with('\n'));
     assert!(o.stdout.lines().skip(1).all(|l| l.split(',').count() == 13));
-    let o = terminated(&[
-        "run",
-        "oscillator",
-        "--steps",
-        "1000000000000",
-        "--format",
-        "json",
-    ]);
-    assert_eq!(o.status.code(), Some(143), "{}", o.stderr);
-    let doc: serde_json::Value = serde_json::from_str(&o.stdout).expect("a valid document");
-    assert!(!doc["rows"].as_array().unwrap().is_empty());
-}
-
-#[test]
-fn a_closed_terminal_or_a_quit_ends_a_run_as_a_termination_does() {
-    // SIGHUP comes when the terminal of `ruch run … > out.json` closes; SIGQUIT from Ctrl-\.
-    for (signal, code, name) in [("HUP", 129, "SIGHUP"), ("QUIT", 131, "SIGQUIT")] {
+    // SIGHUP comes when the terminal of `ruch run … > out.json` closes, SIGQUIT from Ctrl-\:
+    // each ends the run as SIGTERM does.
+    for (signal, code) in [("TERM", 143), ("HUP", 129), ("QUIT", 131)] {
         let args = [
             "run",
             "oscillator",
@@ -581,7 +567,8 @@ fn a_closed_terminal_or_a_quit_ends_a_run_as_a_termination_does() {
         let o = signalled(&args, signal);
         assert_eq!(o.status.code(), Some(code), "{signal}: {}", o.stderr);
         assert!(
-            o.stderr.contains(&format!("stopped by {name} after step")),
+            o.stderr
+                .contains(&format!("stopped by SIG{signal} after step")),
             "{}",
             o.stderr
         );
