@@ -51,7 +51,8 @@ const MAX_SNAPSHOT_STEPS: u64 = 100_000_000;
 
 /// The most body evaluations (steps × bodies × the force evaluations of a step of every
 /// method the app runs) that `snapshot` and `record` ask of the app: the work of 10⁸ steps of
-/// the oscillator, about 30 s on the machine of docs/performance.md (see docs/cli.md).
+/// the oscillator (63 s on the machine of docs/performance.md, its bookkeeping a step the most
+/// of it), or of 2,000 steps of a 10⁵-bead rope (28 s; see docs/cli.md).
 const MAX_APP_WORK: u64 = 2_000_000_000;
 
 /// Refuses `steps` of `lesson` in the app beyond [`MAX_APP_WORK`], before the app is made (its

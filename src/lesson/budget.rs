@@ -4,7 +4,10 @@
 //! (`{a.b.c.d.e.f.g.h.i.j=1}`: 10 tables in 24 bytes), so that 4 MiB of them once took 2 GB.
 
 use toml_parser::parser::{EventReceiver, parse_document};
-use toml_parser::{ErrorSink, Source, Span};
+use toml_parser::{ErrorSink, Span};
+
+use super::LessonError;
+use super::source::Source;
 
 /// The most a lesson file may hold, counting each number, string, boolean or date as 1, each
 /// list as [`LIST_COST`] and each table as [`TABLE_COST`]: as many numbers as a 4 MiB file of
@@ -19,14 +22,24 @@ pub const LIST_COST: usize = 3;
 /// last) costs about nine numbers.
 pub const TABLE_COST: usize = 9;
 
-/// Counts what `text` holds; gives the byte offset of the first value or table beyond
+/// Counts what the source holds; refuses it at the first value or table beyond
 /// [`PARSE_BUDGET`]. Syntax errors are left to toml, whose messages say them.
-pub(super) fn beyond_the_budget(text: &str) -> Option<usize> {
-    counted(text).beyond
+pub(super) fn within(src: &Source) -> Result<(), LessonError> {
+    match counted(src.text).beyond {
+        None => Ok(()),
+        Some(offset) => Err(src.error(
+            offset..offset,
+            format!(
+                "the file holds more than a lesson file may: {PARSE_BUDGET} numbers, a list \
+                 counting as {LIST_COST} and a table as {TABLE_COST} (a [header], an inline table, \
+                 each dot of a dotted key); this is the first beyond"
+            ),
+        )),
+    }
 }
 
 fn counted(text: &str) -> Count {
-    let tokens = Source::new(text).lex().into_vec();
+    let tokens = toml_parser::Source::new(text).lex().into_vec();
     let mut count = Count {
         spent: 0,
         beyond: None,
@@ -110,8 +123,8 @@ mod tests {
     fn the_first_value_beyond_the_budget_is_located() {
         let numbers = PARSE_BUDGET - LIST_COST;
         let text = "x = [".to_owned() + &"1,".repeat(numbers + 1) + "]";
-        assert_eq!(beyond_the_budget(&text), Some(5 + 2 * numbers));
+        assert_eq!(counted(&text).beyond, Some(5 + 2 * numbers));
         let text = "x = [".to_owned() + &"1,".repeat(numbers) + "]";
-        assert_eq!(beyond_the_budget(&text), None);
+        assert_eq!(counted(&text).beyond, None);
     }
 }

@@ -4,7 +4,7 @@ use std::collections::HashMap;
 
 use toml::Spanned;
 
-use super::budget::{self, LIST_COST, PARSE_BUDGET, TABLE_COST};
+use super::budget;
 use super::printable::first_unprintable;
 use super::schema::{self, LessonFile};
 use super::source::Source;
@@ -82,20 +82,11 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
     })
 }
 
-/// The TOML text as the schema's tables, refused beyond [`PARSE_BUDGET`] before toml builds
-/// them: bad syntax, unknown keys and wrong types end here, a
-/// wrong type said in the lesson's words (see [`wording`]).
+/// The TOML text as the schema's tables, refused beyond [`budget::PARSE_BUDGET`] before toml
+/// builds them: bad syntax, unknown keys and wrong types end here, a wrong type said in the
+/// lesson's words (see [`wording`]).
 fn parse(src: &Source) -> Result<LessonFile, LessonError> {
-    if let Some(offset) = budget::beyond_the_budget(src.text) {
-        return Err(src.error(
-            offset..offset,
-            format!(
-                "the file holds more than a lesson file may: {PARSE_BUDGET} numbers, a list \
-                 counting as {LIST_COST} and a table as {TABLE_COST} (a [header], an inline table, \
-                 each dot of a dotted key); this is the first beyond"
-            ),
-        ));
-    }
+    budget::within(src)?;
     toml::from_str(src.text).map_err(|e| {
         let message = e.message().trim_end();
         match e.span() {
