@@ -49,6 +49,38 @@ pub struct SnapshotArgs {
 /// The most steps before a snapshot: the app records every step, so this bounds its time.
 const MAX_SNAPSHOT_STEPS: u64 = 100_000_000;
 
+/// The most body evaluations (steps × bodies × the force evaluations of a step of every
+/// method the app runs) that `snapshot` and `record` ask of the app: the work of 10⁸ steps of
+/// the oscillator (63 s on the machine of docs/performance.md, its bookkeeping a step the most
+/// of it), or of 2,000 steps of a 10⁵-bead rope (28 s; see docs/cli.md).
+const MAX_APP_WORK: u64 = 2_000_000_000;
+
+/// Refuses `steps` of `lesson` in the app beyond [`MAX_APP_WORK`], before the app is made (its
+/// first look at a big lesson takes seconds); `asked` names the flag that asks for them and
+/// `what` the command.
+pub(super) fn within_work(
+    lesson: &Lesson,
+    steps: u64,
+    asked: &str,
+    what: &str,
+) -> Result<(), Error> {
+    // The app runs every method, a lane each, whichever panes are shown.
+    let evaluations: u64 = Integrator::EVERY
+        .iter()
+        .map(|m| u64::from(m.force_evaluations()))
+        .sum();
+    let bodies = lesson.bodies.len() as u64;
+    let work = u128::from(steps) * u128::from(evaluations * bodies);
+    if work <= u128::from(MAX_APP_WORK) {
+        return Ok(());
+    }
+    Err(Error::Invalid(format!(
+        "{asked}: {steps} steps of {bodies} bodies, {evaluations} force evaluations a step (one \
+         lane a method), are {} body evaluations; {what} takes at most {MAX_APP_WORK:e}",
+        crate::units::significant(work as f64, 3)
+    )))
+}
+
 fn lessons(name: Option<&str>) -> Result<(Vec<Lesson>, usize), Error> {
     let extra = name.map(super::find_lesson).transpose()?;
     Ok(tui::lessons_with(extra))
@@ -80,7 +112,25 @@ pub(super) fn tui(args: &TuiArgs) -> Result<(), Error> {
 }
 
 pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), Error> {
-    let (lessons, current) = lessons(Some(&args.lesson))?;
+    let lesson = super::find_lesson(&args.lesson)?;
+    // The app starts at the lesson's dt.
+    let steps = match (args.steps, args.time) {
+        (Some(steps), _) => steps,
+        (None, time) => crate::scene::steps_for(time.unwrap_or(0.0), lesson.dt)
+            .map_err(|e| Error::Invalid(e.to_string()))?,
+    };
+    if steps > MAX_SNAPSHOT_STEPS {
+        return Err(Error::Invalid(format!(
+            "a snapshot may be taken after at most {} steps; this asks for {steps}",
+            MAX_SNAPSHOT_STEPS
+        )));
+    }
+    let asked = match args.steps {
+        Some(steps) => format!("--steps {steps}"),
+        None => format!("--time {}", crate::units::short(args.time.unwrap_or(0.0))),
+    };
+    within_work(&lesson, steps, &asked, "a snapshot")?;
+    let (lessons, current) = tui::lessons_with(Some(lesson));
     let mut app = App::new(
         lessons,
         current,
@@ -90,17 +140,6 @@ pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), 
         },
         args.size,
     );
-    let steps = match (args.steps, args.time) {
-        (Some(steps), _) => steps,
-        (None, time) => crate::scene::steps_for(time.unwrap_or(0.0), app.dt())
-            .map_err(|e| Error::Invalid(e.to_string()))?,
-    };
-    if steps > MAX_SNAPSHOT_STEPS {
-        return Err(Error::Invalid(format!(
-            "a snapshot may be taken after at most {} steps; this asks for {steps}",
-            MAX_SNAPSHOT_STEPS
-        )));
-    }
     for _ in 0..steps {
         app.step();
     }
