@@ -87,6 +87,10 @@ impl fmt::Display for TooMuchWork {
 
 impl std::error::Error for TooMuchWork {}
 
+/// How far `nudged_distance`'s twin starts from the run: every movable body 10⁻⁹ m further along
+/// the first axis.
+pub const NUDGE: f64 = 1e-9;
+
 /// The work of `e`'s runs (0 for a stability claim): see [`MAX_CHECK_WORK`].
 pub fn work(lesson: &Lesson, e: &Expectation) -> u128 {
     if matches!(e.quantity, Quantity::StableDt | Quantity::TheoryDt) {
@@ -94,9 +98,14 @@ pub fn work(lesson: &Lesson, e: &Expectation) -> u128 {
     }
     let terms = (lesson.bodies.len() + lesson.springs.len()) as u128;
     let versus = e.versus.map_or(0, |v| v.force_evaluations());
+    let twins = if e.quantity == Quantity::NudgedDistance {
+        2
+    } else {
+        1
+    };
     e.integrators
         .iter()
-        .map(|i| u128::from(i.force_evaluations() + versus))
+        .map(|i| u128::from(twins * i.force_evaluations() + versus))
         .sum::<u128>()
         * terms
         * u128::from(e.steps)
@@ -209,6 +218,15 @@ fn run_measure<const D: usize>(
     integrator: Integrator,
 ) -> Result<f64, String> {
     let methods: Vec<Integrator> = [integrator].into_iter().chain(e.versus).collect();
+    let mut twin = (e.quantity == Quantity::NudgedDistance).then(|| {
+        let mut nudged = scene.clone();
+        for (b, r) in nudged.position.iter_mut().enumerate() {
+            if !nudged.bodies.is_fixed(b) {
+                r[0] += NUDGE;
+            }
+        }
+        Run::new(nudged, &[integrator], e.dt)
+    });
     let mut run = Run::new(scene, &methods, e.dt);
     let initial = run.energy(&run.lanes[0]);
     let mut trace = EnergyTrace::new(initial, run.scene.energy_scale(), 2);
@@ -220,14 +238,22 @@ fn run_measure<const D: usize>(
         trace.push(run.energy(&run.lanes[0]));
         if let [lane, other] = &run.lanes[..] {
             if !other.is_running() {
-                return ControlFlow::Break(Some(other.integrator));
+                return ControlFlow::Break(Some(format!("{} overflowed", other.integrator.name())));
             }
             distance = distance.max(lane.state.largest_distance(other.state.position()));
         }
+        if let Some(twin) = &mut twin {
+            twin.step();
+            let other = &twin.lanes[0];
+            if !other.is_running() {
+                return ControlFlow::Break(Some("the nudged twin overflowed".into()));
+            }
+            distance = distance.max(run.lanes[0].state.largest_distance(other.state.position()));
+        }
         ControlFlow::Continue(())
     });
-    if let Some(Some(other)) = other_overflowed {
-        return Err(format!("{} overflowed", other.name()));
+    if let Some(Some(why)) = other_overflowed {
+        return Err(why);
     }
     let lane = &run.lanes[0];
     if e.quantity == Quantity::Overflowed {
@@ -241,7 +267,7 @@ fn run_measure<const D: usize>(
         Quantity::EnergyRatio => end.total() / initial.total(),
         Quantity::EnergyError => trace.worst_error(),
         Quantity::KineticEnergy => end.kinetic,
-        Quantity::Distance => distance,
+        Quantity::Distance | Quantity::NudgedDistance => distance,
         Quantity::PositionError => {
             let exact = run.scene.exact.as_ref().ok_or("no exact solution")?;
             let t = run.time(lane.state.step());

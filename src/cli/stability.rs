@@ -73,29 +73,34 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
             )?;
         }
         TableFormat::Text => {
+            // Theory's limit first: it is the largest stable dt. A run can only show that it
+            // stayed bounded for so many steps, which an instability too slow for them (Euler's
+            // on an undamped mode) passes.
             writeln!(
                 out,
-                "{}: the largest dt at which each run stays bounded, and linear theory (spectral radius \
-                 of the integrator's own step, linearised about the static equilibrium, at most 1)",
-                lesson.id
+                "{}: the largest stable dt of linear theory (spectral radius of the integrator's own \
+                 step, linearised about the static equilibrium, at most 1), and the largest dt at \
+                 which a measured run stays bounded for {} steps",
+                lesson.id, criterion.steps
             )?;
             writeln!(out, "criterion: {}\n", criterion.describe())?;
+            let bounded = format!("bounded {} steps", criterion.steps);
             writeln!(
                 out,
-                "{:<14}{:>18}{:>18}{:>12}",
-                "integrator", "largest stable dt", "theory", "ratio"
+                "{:<14}{:>18}{bounded:>28}{:>12}",
+                "integrator", "largest stable dt", "ratio"
             )?;
             for l in &found {
-                let measured = match (l.max_stable_dt, l.theory) {
-                    (_, Theory::NoEquilibrium) => "—".to_owned(),
-                    (None, _) => "every dt tried".to_owned(),
-                    (Some(dt), _) => format!("{} s", significant(dt, 6)),
-                };
                 let theory = match l.theory {
                     Theory::Never => "never stable".to_owned(),
                     t => t
                         .dt()
                         .map_or("—".to_owned(), |dt| format!("{} s", significant(dt, 6))),
+                };
+                let measured = match (l.max_stable_dt, l.theory) {
+                    (_, Theory::NoEquilibrium) => "—".to_owned(),
+                    (None, _) => "every dt tried".to_owned(),
+                    (Some(dt), _) => format!("{} s", significant(dt, 6)),
                 };
                 let ratio = match (l.max_stable_dt, l.theory_dt()) {
                     (Some(m), Some(t)) if t > 0.0 => format!("{:.5}", m / t),
@@ -103,7 +108,7 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
                 };
                 writeln!(
                     out,
-                    "{:<14}{measured:>18}{theory:>18}{ratio:>12}",
+                    "{:<14}{theory:>18}{measured:>28}{ratio:>12}",
                     l.integrator.name()
                 )?;
             }

@@ -35,6 +35,11 @@ pub enum Quantity {
     PositionError,
     /// Largest distance of a body from the same body under `versus`, over the whole run.
     Distance,
+    /// Largest distance of a body from the same body in a twin run of the same method whose
+    /// movable bodies start 10⁻⁹ m further along the first axis, over
+    /// the whole run: how a tiny difference of the start grows (exponentially where the motion
+    /// is chaotic).
+    NudgedDistance,
     /// Kinetic energy at the end, in joules.
     KineticEnergy,
     /// Whether the state overflowed (the run stopped).
@@ -52,6 +57,7 @@ impl Quantity {
             Self::EnergyError => "energy_error",
             Self::PositionError => "position_error",
             Self::Distance => "distance",
+            Self::NudgedDistance => "nudged_distance",
             Self::KineticEnergy => "kinetic_energy",
             Self::Overflowed => "overflowed",
             Self::TheoryDt => "theory_dt",
