@@ -157,7 +157,17 @@ impl EnergyTrace {
 
     /// The error of a value of total + dissipated, as [`EnergyTrace::error`] measures it.
     pub fn error_of(&self, conserved: f64) -> f64 {
-        (conserved - self.initial.conserved()).abs() / self.reference
+        self.drift_of(conserved).abs()
+    }
+
+    /// (E − E₀) of total + dissipated with its sign, relative as [`EnergyTrace::error`]: positive
+    /// when the method gained energy, negative when it lost some.
+    pub fn drift(&self, sample: &EnergySample) -> f64 {
+        self.drift_of(sample.conserved())
+    }
+
+    fn drift_of(&self, conserved: f64) -> f64 {
+        (conserved - self.initial.conserved()) / self.reference
     }
 
     /// Whether [`EnergyTrace::error`] is relative to E₀ (rather than to the scene's scale).

@@ -271,9 +271,17 @@ impl App {
             .map_or(0, |area| scroll_limit(&self.lesson_text(), area))
     }
 
-    /// ` (ω·dt = 0.10)`, or nothing for a lesson without springs.
+    /// ω·dt with its name (ω_max·dt for more than one movable body), for a lesson with springs.
+    pub fn omega_dt(&self) -> Option<(&'static str, f64)> {
+        self.lessons.omega_dt(self.dt())
+    }
+
+    /// ` (ω·dt = 0.100)`, or nothing for a lesson without springs.
     pub fn omega_dt_text(&self) -> String {
-        self.lessons.omega_dt_text(self.dt())
+        self.omega_dt().map_or_else(String::new, |(name, x)| {
+            let x = crate::units::ratio_within(x, usize::MAX).unwrap_or_default();
+            format!(" ({name} = {x})")
+        })
     }
 
     /// What depends on the lesson but not on dt: the camera over the lesson's extent, and ω_max.

@@ -5,6 +5,7 @@ mod energy;
 mod overlay;
 mod pane;
 pub mod plot;
+pub mod reading;
 mod trajectory;
 
 use ratatui::buffer::Buffer;
@@ -16,9 +17,10 @@ use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 use super::app::{App, Overlay};
 use super::layout::{MIN_SIZE, text_paragraph};
 use crate::core::Integrator;
-use crate::units::short;
+use crate::units::{decimals_within, ratio_within};
+use reading::{Reading, fit};
 
-pub use pane::Pane;
+pub use pane::{Pane, ReadoutLine, readout};
 
 /// A method's colour in the terminal: the ANSI colour its swatch names, so the theme picks the
 /// shade.
@@ -85,8 +87,9 @@ impl Widget for &App {
 
 /// The header: what runs on the left, how it runs on the right. When the row is short the
 /// title gives way first, then the help hint, the speed, the run state and the badge: t, dt and
-/// ω·dt always stay.
+/// ω·dt always stay, with fewer digits if they must (then ω·dt, then dt, give way whole).
 fn header(app: &App, area: Rect, buf: &mut Buffer) {
+    let width = usize::from(area.width);
     let speed = match app.speed_doublings() {
         d if d >= 0 => format!("×{}", 1u32 << d),
         d => format!("×1/{}", 1u32 << -d),
@@ -97,15 +100,25 @@ fn header(app: &App, area: Rect, buf: &mut Buffer) {
     } else {
         Span::from(" ▶ running ").green()
     };
-    let clock = Span::from(format!("│ t = {:.2} s ", app.time()));
-    let step = Span::from(format!(
-        "│ dt = {} s{} ",
-        short(app.dt()),
-        app.omega_dt_text()
-    ));
-    let damping = app
-        .critical_damping()
-        .map(|c| Span::from(format!("│ critical damping, c = {} N·s/m ", short(c))).cyan());
+    let mut clock = vec![
+        Reading {
+            number: |t, width| decimals_within(t, 2, width),
+            ..Reading::new("│ t = ", app.time(), " s ")
+        },
+        Reading::new("│ dt = ", app.dt(), " s"),
+    ];
+    if let Some((name, omega_dt)) = app.omega_dt() {
+        clock.push(Reading {
+            number: ratio_within,
+            ..Reading::new(format!(" ({name} = "), omega_dt, ")")
+        });
+    }
+    let clock = Span::from(format!("{} ", fit(&clock, width.saturating_sub(1))));
+    let damping = app.critical_damping().map(|c| {
+        let room = width.saturating_sub(clock.width());
+        let reading = Reading::new("│ critical damping, c = ", c, " N·s/m ");
+        Span::from(fit(&[reading], room)).cyan()
+    });
     let speed = Span::from(format!(
         "│ speed {speed}{} ",
         if app.throttled() { " (max)" } else { "" }
@@ -118,32 +131,25 @@ fn header(app: &App, area: Rect, buf: &mut Buffer) {
         optional.iter().flatten().map(Span::width).sum::<usize>()
             + usize::from(optional[1].is_some()) // the "│" before the state
             + clock.width()
-            + step.width()
             + damping.as_ref().map_or(0, Span::width)
     };
     let mut drop = optional.len();
-    while kept(&optional) > area.width as usize && drop > 0 {
+    while kept(&optional) > width && drop > 0 {
         drop -= 1;
         optional[drop] = None;
     }
     let [badge, state, speed, help] = optional;
-    let room = (area.width as usize).saturating_sub(kept(&[
+    let room = width.saturating_sub(kept(&[
         badge.clone(),
         state.clone(),
         speed.clone(),
         help.clone(),
     ]));
     let title = truncated(&format!(" {} ", app.lesson().title), room);
-    let left: Vec<Span> = [
-        badge,
-        Some(Span::from(title).bold()),
-        Some(clock),
-        Some(step),
-        damping,
-    ]
-    .into_iter()
-    .flatten()
-    .collect();
+    let left: Vec<Span> = [badge, Some(Span::from(title).bold()), Some(clock), damping]
+        .into_iter()
+        .flatten()
+        .collect();
     let right: Vec<Span> = [
         speed,
         Some(Span::from("│")).filter(|_| state.is_some()),

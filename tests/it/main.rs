@@ -9,6 +9,7 @@ mod common;
 mod alloc;
 mod architecture;
 mod cli;
+mod digits;
 mod docs;
 mod fuzz;
 mod hard_cases;

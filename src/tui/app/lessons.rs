@@ -157,18 +157,14 @@ impl Lessons {
             .replace("{duration}", &short(lesson.duration))
     }
 
-    /// ` (ω·dt = 0.10)` at `dt`, or nothing for a lesson without springs.
-    pub fn omega_dt_text(&self, dt: f64) -> String {
-        match self.omega {
-            Some(omega) => {
-                let name = if self.lesson().movable_bodies() == 1 {
-                    "ω·dt"
-                } else {
-                    "ω_max·dt"
-                };
-                format!(" ({name} = {:.3})", omega * dt)
-            }
-            None => String::new(),
-        }
+    /// ω·dt at `dt` with its name (ω_max·dt for more than one movable body), for a lesson with
+    /// springs.
+    pub fn omega_dt(&self, dt: f64) -> Option<(&'static str, f64)> {
+        let name = if self.lesson().movable_bodies() == 1 {
+            "ω·dt"
+        } else {
+            "ω_max·dt"
+        };
+        self.omega.map(|omega| (name, omega * dt))
     }
 }

@@ -8,12 +8,10 @@ use ratatui::widgets::{Block, Paragraph, Widget};
 
 use super::color;
 use super::energy::EnergyPlot;
+use super::reading::{Reading, fit};
 use super::trajectory::{Trajectory, exact_bodies};
-use crate::core::Integrator;
 use crate::tui::app::App;
-use crate::tui::history::LaneHistory;
 use crate::tui::layout::PaneRects;
-use crate::units::short;
 
 /// One lane drawn from the app's state.
 pub struct Pane<'a> {
@@ -41,16 +39,13 @@ impl Widget for Pane<'_> {
         let history = &self.app.histories()[self.lane];
         match self.app.sim().diverged_at(self.lane) {
             Some(step) => {
-                let text = format!(
-                    "overflowed at t = {} s",
-                    short(self.app.sim().dt() * step as f64)
-                );
                 let [_, middle, _] = Layout::vertical([
                     Constraint::Fill(1),
                     Constraint::Length(1),
                     Constraint::Fill(1),
                 ])
                 .areas(rects.canvas.union(rects.chart));
+                let text = fit(&[overflow(self.app, step)], middle.width.into());
                 Paragraph::new(text)
                     .alignment(Alignment::Center)
                     .red()
@@ -71,84 +66,105 @@ impl Widget for Pane<'_> {
                 }
             }
         }
-        self.readout(history, rects.readout, buf);
+        let width = rects.readout.width.into();
+        let lines: Vec<Line> = readout(self.app, self.lane)
+            .into_iter()
+            .map(|line| Line::from(fit(&line.readings, width)).style(line.style))
+            .collect();
+        Paragraph::new(lines).render(rects.readout, buf);
     }
 }
 
 impl Pane<'_> {
-    fn integrator(&self) -> Integrator {
-        self.app.sim().method(self.lane)
-    }
-
     fn trajectory(&self) -> Trajectory<'_> {
         Trajectory {
             app: self.app,
             lane: self.lane,
         }
     }
+}
 
-    fn readout(&self, history: &LaneHistory, area: Rect, buf: &mut Buffer) {
-        let energy = &history.energy;
-        let label = if energy.is_relative() {
-            "ΔE/E₀"
-        } else {
-            "ΔE/E*"
-        };
-        let diverged = self.app.sim().diverged_at(self.lane);
-        let lines = match diverged {
-            Some(step) => vec![
-                Line::from(format!(
-                    "overflowed at t = {} s",
-                    short(self.app.sim().dt() * step as f64)
-                ))
-                .red()
-                .bold(),
-                // Short, so that a narrow pane does not cut the number (1.1e298 into 1.1e2).
-                Line::from(format!("max {label} {}", short(energy.worst_error()))),
-            ],
-            None => vec![
-                Line::from(format!(
-                    "{label} {} max {}",
-                    short(energy.error(energy.latest())),
-                    short(energy.worst_error())
-                )),
-                match (self.trajectory().off_view(), self.position_error()) {
-                    _ if energy.latest().external != 0.0 => Line::from(format!(
-                        "work by mouse {} J",
-                        short(energy.latest().external)
-                    )),
-                    (Some((count, how_far)), _) => {
-                        Line::from(format!("off view: {count}, ×{}", short(how_far)))
-                            .fg(color(self.integrator()))
-                    }
-                    (None, Some(error)) => Line::from(format!("|r − r_exact| {}", short(error))),
-                    (None, None) => {
-                        Line::from(format!("E = {} J", short(energy.latest().conserved())))
-                    }
-                },
-            ],
-        };
-        Paragraph::new(lines).render(area, buf);
-    }
+/// One row of a pane's readout: its readings, in the order they give way, and its style.
+#[derive(Clone, Debug)]
+pub struct ReadoutLine {
+    pub readings: Vec<Reading>,
+    pub style: Style,
+}
 
-    /// The largest distance of a body from its exact position now.
-    fn position_error(&self) -> Option<f64> {
-        let app = self.app;
-        let t = app.time();
-        exact_bodies(app.sim())
-            .map(|b| {
-                let (exact, _) = app.sim().exact(b, t)?;
-                let (r, _) = app.sim().body(self.lane, b);
-                Some(
-                    (0..3)
-                        .map(|k| (r[k] - exact[k]).powi(2))
-                        .sum::<f64>()
-                        .sqrt(),
-                )
-            })
-            .try_fold(None, |worst: Option<f64>, e| {
-                e.map(|e| Some(worst.map_or(e, |w| w.max(e))))
-            })
-            .flatten()
+fn overflow(app: &App, step: u64) -> Reading {
+    Reading::new("overflowed at t = ", app.sim().dt() * step as f64, " s")
+}
+
+/// The two rows under a lane's pane: its energy drift and its largest, then what else there is
+/// to say (the mouse's work, bodies off the view, the distance from the exact path, or E).
+pub fn readout(app: &App, lane: usize) -> [ReadoutLine; 2] {
+    let energy = &app.histories()[lane].energy;
+    let (label, largest) = if energy.is_relative() {
+        ("ΔE/E₀ ", "max |ΔE/E₀| ")
+    } else {
+        ("ΔE/E* ", "max |ΔE/E*| ")
+    };
+    let plain = |readings| ReadoutLine {
+        readings,
+        style: Style::new(),
+    };
+    if let Some(step) = app.sim().diverged_at(lane) {
+        return [
+            ReadoutLine {
+                readings: vec![overflow(app, step)],
+                style: Style::new().red().bold(),
+            },
+            plain(vec![Reading::new(largest, energy.worst_error(), "")]),
+        ];
     }
+    let first = plain(vec![
+        Reading::signed(label, energy.drift(energy.latest()), ""),
+        Reading::new(" |max| ", energy.worst_error(), ""),
+    ]);
+    let trajectory = Trajectory { app, lane };
+    let second = match (trajectory.off_view(), position_error(app, lane)) {
+        _ if energy.latest().external != 0.0 => plain(vec![Reading::new(
+            "work by mouse ",
+            energy.latest().external,
+            " J",
+        )]),
+        (Some((count, how_far)), _) => ReadoutLine {
+            readings: vec![
+                Reading::new(
+                    "off view: ",
+                    count as f64,
+                    if count == 1 { " body" } else { " bodies" },
+                ),
+                Reading::new(", ", how_far, "× the edge's distance"),
+            ],
+            style: Style::new().fg(color(app.sim().method(lane))),
+        },
+        (None, Some(error)) => plain(vec![Reading::new("|r − r_exact| ", error, " m")]),
+        (None, None) => plain(vec![Reading::new(
+            "E = ",
+            energy.latest().conserved(),
+            " J",
+        )]),
+    };
+    [first, second]
+}
+
+/// The largest distance of a body of `lane` from its exact position now.
+fn position_error(app: &App, lane: usize) -> Option<f64> {
+    let t = app.time();
+    exact_bodies(app.sim())
+        .map(|b| {
+            let (exact, _) = app.sim().exact(b, t)?;
+            let (r, _) = app.sim().body(lane, b);
+            Some(
+                (0..3)
+                    .map(|k| (r[k] - exact[k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt(),
+            )
+        })
+        .try_fold(None, |worst: Option<f64>, e| {
+            e.map(|e| Some(worst.map_or(e, |w| w.max(e))))
+        })
+        .flatten()
 }
