@@ -15,6 +15,15 @@ fn optional(x: Option<f64>) -> String {
     x.map_or_else(|| "—".into(), number)
 }
 
+/// A largest stable dt of linear theory in the words of `ruch stability`: "never stable" for 0,
+/// "—" without an equilibrium, else `seconds` of it.
+pub fn stable_dt_words(dt: Option<f64>, seconds: impl Fn(f64) -> String) -> String {
+    match dt {
+        Some(0.0) => "never stable".into(),
+        dt => dt.map_or_else(|| "—".into(), seconds),
+    }
+}
+
 pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
     writeln!(out, "# Speed against error\n")?;
     for report in reports {
@@ -75,10 +84,7 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
                 "| {} | {fitted} | {} | {} |",
                 order.integrator.name(),
                 pairwise.join(" "),
-                match order.max_stable_dt {
-                    Some(0.0) => "never stable".into(),
-                    dt => optional(dt),
-                }
+                stable_dt_words(order.max_stable_dt, number)
             )?;
         }
         writeln!(
@@ -312,4 +318,17 @@ pub fn long_json(reports: &[LongReport], out: &mut impl Write) -> io::Result<()>
     };
     serde_json::to_writer_pretty(&mut *out, &document)?;
     writeln!(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_zero_stable_dt_is_never_stable() {
+        let seconds = |dt: f64| format!("{} s", number(dt));
+        assert_eq!(stable_dt_words(Some(0.0), seconds), "never stable");
+        assert_eq!(stable_dt_words(None, seconds), "—");
+        assert_eq!(stable_dt_words(Some(0.02), seconds), "0.02 s");
+    }
 }

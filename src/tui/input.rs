@@ -232,6 +232,8 @@ pub const HELP_NOTES: &[&str] = &[
     " ● a body (■ fixed), ○ the exact solution, ▲▼◀▶ a body off the view (z fits it in).",
     " Energy plot: * total, k kinetic, p potential, + total + dissipated, - E₀;",
     " E [J]! a pane with a scale of its own. ΔE/E* is against the scene's energy scale when E₀ ≈ 0.",
+    " ΔE/E₀ > 0: the method gained energy, < 0: it lost some; |max| the largest |ΔE/E₀| so far.",
+    " off view: n bodies, k× edge distance: the farthest is k times as far out as the view's edge.",
     " The mouse's work is counted apart: ΔE is measured against E₀ + that work.",
 ];
 

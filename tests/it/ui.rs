@@ -99,7 +99,7 @@ fn builtin_lessons_at_80x24_and_200x60() {
             );
             assert!(text.matches("t [s]").count() >= panes, "{id} at {size:?}");
             assert!(
-                text.contains("*tot") || text.contains("* total"),
+                text.contains("* tot") || text.contains("* total") || text.contains("* k p"),
                 "{id} at {size:?}: a legend"
             );
             let header = text.lines().next().unwrap();
@@ -816,6 +816,15 @@ fn the_header_keeps_t_dt_and_omega_dt_at_any_width() {
             assert!(header.contains(part), "{width}: {header}");
         }
     }
+}
+
+/// Ten halvings of dt: ω·dt is small, not zero.
+#[test]
+fn a_small_omega_dt_keeps_its_digits() {
+    let mut app = app("oscillator");
+    press(&mut app, "----------");
+    let header = frame(&app).lines().next().unwrap().to_owned();
+    assert!(header.contains("(ω·dt = 9.77e-5)"), "{header}");
 }
 
 #[test]

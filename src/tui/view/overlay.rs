@@ -8,6 +8,7 @@ use ratatui::widgets::{Block, Clear, Gauge, Paragraph, Widget};
 
 use super::plot::{Axis, Plot, Series, Stroke};
 
+use crate::report::format::stable_dt_words;
 use crate::tui::app::App;
 use crate::tui::input::{self, Mode};
 use crate::tui::layout::{scroll_limit, text_paragraph};
@@ -155,8 +156,7 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
             format!(
                 "{} {}",
                 o.integrator.name(),
-                o.max_stable_dt
-                    .map_or("—".into(), |dt| format!("{} s", short(dt)))
+                stable_dt_words(o.max_stable_dt, |dt| format!("{} s", short(dt)))
             )
         })
         .collect();

@@ -135,7 +135,7 @@ pub fn readout(app: &App, lane: usize) -> [ReadoutLine; 2] {
                     count as f64,
                     if count == 1 { " body" } else { " bodies" },
                 ),
-                Reading::new(", ", how_far, "× the edge's distance"),
+                Reading::new(", ", how_far, "× edge distance"),
             ],
             style: Style::new().fg(color(app.sim().method(lane))),
         },

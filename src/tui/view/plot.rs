@@ -154,28 +154,36 @@ impl Widget for Plot<'_> {
 }
 
 impl Plot<'_> {
-    /// "* total  k kinetic  - E₀": each series' symbol in its colour, then its name (its short
-    /// name, or the symbol alone, where the row is narrow).
+    /// "* total  k kinetic  - E₀": each series' symbol in its colour, a space, then its name (its
+    /// short name, or the symbol alone, where the row is narrow).
     fn legend(&self, area: Rect, buf: &mut Buffer) {
-        let line = |short: bool, gap: &str| {
+        let line = |name: for<'s> fn(&Series<'s>) -> &'s str, gap: &str| {
             Line::from(
                 self.series
                     .iter()
                     .flat_map(|s| {
+                        let name = name(s);
                         [
                             Span::styled(s.symbol.to_string(), Style::new().fg(s.color).bold()),
-                            Span::from(format!("{}{gap}", if short { s.short } else { s.name })),
+                            Span::from(if name.is_empty() {
+                                gap.to_owned()
+                            } else {
+                                format!(" {name}{gap}")
+                            }),
                         ]
                     })
                     .collect::<Vec<_>>(),
             )
         };
-        let full = line(false, "  ");
-        let line = if full.width() <= area.width as usize {
-            full
-        } else {
-            line(true, " ")
-        };
+        let fits = |line: &Line| line.width() <= usize::from(area.width);
+        let line = [
+            line(|s| s.name, "  "),
+            line(|s| s.short, " "),
+            line(|_| "", " "),
+        ]
+        .into_iter()
+        .find(fits)
+        .unwrap_or_else(|| line(|_| "", ""));
         line.render(area, buf);
     }
 

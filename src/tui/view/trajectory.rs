@@ -137,13 +137,10 @@ impl Trajectory<'_> {
         match camera.view() {
             View::Xy if camera.is_rotated() => {
                 let (yaw, pitch) = camera.rotation();
+                // Yaw turns x about the vertical y, then pitch tilts y towards the viewer.
                 (
-                    format!(
-                        "turned {:.0}°/{:.0}° [m]",
-                        yaw.to_degrees(),
-                        pitch.to_degrees()
-                    ),
-                    "up [m]".to_owned(),
+                    format!("x turned {:.0}° [m]", yaw.to_degrees()),
+                    format!("y tilted {:.0}° [m]", pitch.to_degrees()),
                 )
             }
             View::Xy => ("x [m]".to_owned(), "y [m]".to_owned()),
@@ -157,8 +154,14 @@ impl Trajectory<'_> {
     fn axes(&self, over: Rect, row: Rect, (xb, yb): Bounds, buf: &mut Buffer) {
         let style = Style::new().dark_gray();
         let (across, up) = self.axis_names();
-        let up = format!("{up} {} … {}", label(yb[0]), label(yb[1]));
-        buf.set_stringn(over.x, over.y, up, over.width as usize, style);
+        // Whole or not at all, so that no number is cut at the border: the range, then the name.
+        let (low, high) = (label(yb[0]), label(yb[1]));
+        let up = [
+            format!("{up} {low} … {high}"),
+            format!("{up} {low}…{high}"),
+            up,
+        ];
+        buf.set_string(over.x, over.y, fitting(&up, over.width), style);
         let (left, right) = (label(xb[0]), label(xb[1]));
         let width = |s: &str| s.chars().count();
         let room = row.width as usize;
@@ -174,7 +177,8 @@ impl Trajectory<'_> {
                 style,
             );
         } else {
-            buf.set_stringn(row.x, row.y, format!("{left} {across}"), room, style);
+            let across = [format!("{left} {across}"), across];
+            buf.set_string(row.x, row.y, fitting(&across, row.width), style);
         }
     }
 
@@ -270,6 +274,14 @@ impl Trajectory<'_> {
             .fold((0, 0.0_f64), |(n, far), out| (n + 1, far.max(out)));
         (count > 0).then_some((count, farthest))
     }
+}
+
+/// The first of `texts` that fits in `width` cells, or nothing.
+fn fitting(texts: &[String], width: u16) -> &str {
+    texts
+        .iter()
+        .find(|text| Span::raw(text.as_str()).width() <= usize::from(width))
+        .map_or("", String::as_str)
 }
 
 /// Movable bodies that have an exact path to draw (a handful at most).
