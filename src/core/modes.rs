@@ -27,7 +27,14 @@ pub fn highest_frequency<const D: usize>(
     let mut w = vec![Vector::<D>::zeros(); z.len()];
     let mut lambda = 0.0;
     for _ in 0..400 {
-        let norm = z.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
+        let mut norm = z.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
+        if norm.is_infinite() {
+            // Stiffness beyond 1e154 makes the squares overflow: scaled down first (only then, so
+            // that every other scene keeps its bits).
+            let largest = z.iter().map(|v| v.amax()).fold(0.0, f64::max);
+            z.iter_mut().for_each(|v| *v /= largest);
+            norm = z.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
+        }
         if norm == 0.0 {
             return None;
         }
@@ -93,6 +100,26 @@ mod tests {
         )
         .unwrap();
         assert!((omega - 1.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_stiffness_whose_square_overflows_still_has_its_frequency() {
+        let bodies = Bodies::new([None, Some(1.0)]);
+        let spring = Spring {
+            a: 0,
+            b: 1,
+            law: SpringLaw {
+                stiffness: 1e200,
+                rest_length: 0.0,
+                damping: 0.0,
+            },
+        };
+        let omega = highest_frequency(
+            &bodies,
+            &[spring],
+            &[Vector::<1>::zeros(), Vector::<1>::x()],
+        );
+        assert_eq!(omega, Some(1e100));
     }
 
     #[test]

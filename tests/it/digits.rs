@@ -5,7 +5,7 @@
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::buffer::Buffer;
-use ratatui::crossterm::event::Event;
+use ratatui::crossterm::event::{Event, KeyCode, KeyEvent, KeyModifiers};
 use ruch::core::Integrator;
 use ruch::tui::view::readout;
 use ruch::tui::{App, Options, lessons_with};
@@ -155,4 +155,44 @@ fn overflowed_panes_and_huge_header_values_are_never_cut() {
     let mut app = app_with(common::lesson(&huge), 3);
     app.step();
     assert_whole_at_every_width(&mut app, "ω·dt of 10¹⁴⁷");
+}
+
+/// A lesson at the end of the doubles: t with 301 digits in full would push the title, dt and
+/// ω·dt out of the header; each is a short whole number instead.
+#[test]
+fn header_numbers_near_the_largest_double_stay_short() {
+    let text = common::oscillator_text(1.0, 1.0, 0.0, 1.0, 0.0)
+        .replace("dt = 0.01", "dt = 1e300\nduration = 1e301");
+    let mut app = app_with(common::lesson(&text), 3);
+    advance(&mut app, 3e300);
+    app.update(&Event::Resize(100, 24));
+    let buf = render(&app);
+    let header = row(&buf, 0, 0, 100);
+    for part in [
+        "oscillator",
+        "t = 3.0e300 s",
+        "dt = 1.0e300 s",
+        "(ω·dt = 1.0e300)",
+    ] {
+        assert!(header.contains(part), "{part} in {header:?}");
+    }
+    assert_whole(&app, "dt = 1e300");
+}
+
+/// `+` on a dt of 10³⁰⁸ would make it infinite (and t NaN): it is refused, and says why.
+#[test]
+fn plus_refuses_an_infinite_dt() {
+    let text = common::oscillator_text(1.0, 1.0, 0.0, 1.0, 0.0)
+        .replace("dt = 0.01", "dt = 1e308\nduration = 1.5e308");
+    let mut app = app_with(common::lesson(&text), 3);
+    app.update(&Event::Key(KeyEvent::new(
+        KeyCode::Char('+'),
+        KeyModifiers::NONE,
+    )));
+    assert_eq!(app.dt(), 1e308);
+    let message = app.message().unwrap_or_default();
+    assert!(message.contains("would be inf s"), "{message}");
+    app.step();
+    assert!(app.time().is_finite(), "t = {}", app.time());
+    assert_whole(&app, "dt = 1e308 after +");
 }

@@ -15,6 +15,15 @@ pub const MAX_DT_DOUBLINGS: i32 = 10;
 /// runs 10⁴ periods in half a minute.
 const SPEEDS: RangeInclusive<i32> = -6..=10;
 
+/// Why dt was not doubled or halved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum DtRefusal {
+    /// It would leave 2^±[`MAX_DT_DOUBLINGS`] of the lesson's dt.
+    Doublings,
+    /// It would be this: infinite, or zero.
+    NotFinite(f64),
+}
+
 /// When the run of one lesson is, and how fast it goes.
 #[derive(Clone, Debug)]
 pub struct Clock {
@@ -118,14 +127,19 @@ impl Clock {
     }
 
     /// Doubles (+1) or halves (−1) dt, unless that leaves 2^±[`MAX_DT_DOUBLINGS`] of the
-    /// lesson's; whether it did. The run must then restart.
-    pub fn scale_dt(&mut self, doubling: i32) -> bool {
+    /// lesson's or makes dt infinite or zero (a lesson's dt of 1e308 doubled); the run must then
+    /// restart.
+    pub fn scale_dt(&mut self, doubling: i32) -> Result<(), DtRefusal> {
         let next = self.dt_doublings + doubling;
         if next.abs() > MAX_DT_DOUBLINGS {
-            return false;
+            return Err(DtRefusal::Doublings);
+        }
+        let dt = self.lesson_dt * f64::powi(2.0, next);
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(DtRefusal::NotFinite(dt));
         }
         self.dt_doublings = next;
-        true
+        Ok(())
     }
 
     /// Another lesson, at its own dt (the speed stays); the run must then restart.

@@ -8,7 +8,7 @@ use ratatui::layout::Rect;
 
 use crate::units::short;
 
-use super::clock::MAX_DT_DOUBLINGS;
+use super::clock::{DtRefusal, MAX_DT_DOUBLINGS};
 use super::{App, Grab, Overlay};
 use crate::tui::camera::point_at;
 use crate::tui::input::{Action, action_for};
@@ -179,11 +179,24 @@ impl App {
     }
 
     fn scale_dt(&mut self, doubling: i32) {
-        if !self.clock.scale_dt(doubling) {
-            self.windows.say(format!(
-                "dt stays within 2^±{MAX_DT_DOUBLINGS} of the lesson's"
-            ));
-            return;
+        match self.clock.scale_dt(doubling) {
+            Ok(()) => {}
+            Err(DtRefusal::Doublings) => {
+                return self.windows.say(format!(
+                    "dt stays within 2^±{MAX_DT_DOUBLINGS} of the lesson's"
+                ));
+            }
+            Err(DtRefusal::NotFinite(dt)) => {
+                return self.windows.say(format!(
+                    "dt stays {} s: {} would be {dt} s",
+                    short(self.dt()),
+                    if doubling > 0 {
+                        "twice that"
+                    } else {
+                        "half of that"
+                    },
+                ));
+            }
         }
         self.restart();
         self.windows.say(format!(
