@@ -176,8 +176,9 @@ pub(super) fn record(args: &RecordArgs, out: &mut impl Write) -> Result<(), Erro
     terminal.backend_mut().write_all(b"\x1b[2J\x1b[H")?;
     let frames = (args.time * f64::from(args.fps)).round() as u64;
     let mut keys = args.keys.0.iter().peekable();
+    let mut t = 0.0;
     for frame in 0..=frames {
-        let t = frame as f64 / f64::from(args.fps);
+        t = frame as f64 / f64::from(args.fps);
         if frame > 0 {
             let mut owed = 1.0 / f64::from(args.fps);
             while owed > 1e-12 {
@@ -190,21 +191,16 @@ pub(super) fn record(args: &RecordArgs, out: &mut impl Write) -> Result<(), Erro
             app.update(&Event::Key(KeyEvent::new(key.code, KeyModifiers::NONE)));
         }
         terminal.draw(|f| f.render_widget(&app, f.area()))?;
-        let bytes = screen.take();
-        let event = (
-            (t * 1e6).round() / 1e6,
-            "o",
-            String::from_utf8_lossy(&bytes),
-        );
-        writeln!(
-            out,
-            "{}",
-            serde_json::to_string(&event).map_err(std::io::Error::from)?
-        )?;
+        write_event(out, t, &screen.take())?;
         if app.quit() {
             break;
         }
     }
+    // The player's terminal is left as it was found: attributes reset, the cursor shown.
+    terminal.show_cursor()?;
+    terminal.backend_mut().write_all(b"\x1b[0m")?;
+    terminal.backend_mut().flush()?;
+    write_event(out, t, &screen.take())?;
     if args.time > 0.0 && frames == 0 {
         return Err(Error::Invalid(format!(
             "--time {} s at {} frames per second records no frame after the first",
@@ -212,5 +208,16 @@ pub(super) fn record(args: &RecordArgs, out: &mut impl Write) -> Result<(), Erro
             args.fps
         )));
     }
+    Ok(())
+}
+
+/// One output event of the cast: `bytes` written at `t` seconds.
+fn write_event(out: &mut impl Write, t: f64, bytes: &[u8]) -> Result<(), Error> {
+    let event = ((t * 1e6).round() / 1e6, "o", String::from_utf8_lossy(bytes));
+    writeln!(
+        out,
+        "{}",
+        serde_json::to_string(&event).map_err(std::io::Error::from)?
+    )?;
     Ok(())
 }

@@ -61,7 +61,11 @@ fn a_recording_replays_to_the_apps_frames_with_its_keys() {
         (header["width"].as_u64(), header["height"].as_u64()),
         (Some(120), Some(40))
     );
-    assert_eq!(events.len(), 21, "frames at 0, 0.1, … 2 s");
+    assert_eq!(
+        events.len(),
+        22,
+        "frames at 0, 0.1, … 2 s, then the restoring event"
+    );
     assert_eq!(events.last().unwrap().0, 2.0);
     let size = |n| std::num::NonZeroU16::new(n).unwrap();
     let mut screen = vt100::Parser::new(size(40), size(120), 0);
@@ -75,6 +79,12 @@ fn a_recording_replays_to_the_apps_frames_with_its_keys() {
         "{text}"
     );
     assert_eq!(text.matches("log₁₀|ΔE/E₀|").count(), 3, "{text}");
+    // A player's terminal is left as it was: the cursor shown, the attributes reset.
+    assert!(
+        !screen.screen().hide_cursor(),
+        "the cast ends with the cursor shown"
+    );
+    assert!(events.last().unwrap().1.ends_with("\x1b[?25h\x1b[0m"));
 }
 
 #[test]
