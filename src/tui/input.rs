@@ -94,6 +94,7 @@ const fn bind(
     Binding { keys, help, map }
 }
 
+use crate::core::Integrator;
 use KeyCode::{BackTab, Char, Down, Enter, Esc, Left, PageDown, PageUp, Right, Tab, Up};
 
 /// The panes' keys, in the order the help lists them, after the pane keys 1, 2, 3 (named from
@@ -129,7 +130,14 @@ const PANES: &[Binding] = &[
     bind("mouse", "press on a body and drag: a spring ties it to the cursor", &[]),
     bind("?", "this help", &[(Char('?'), Action::ToggleHelp)]),
     bind("Esc", "close a window, or quit", &[(Esc, Action::Escape)]),
-    bind("q C-c", "quit", &[(Char('q'), Action::Quit)]),
+    bind("q", "quit", &[(Char('q'), Action::Quit)]),
+];
+
+/// The keys held with Ctrl, in every mode.
+#[rustfmt::skip]
+const CONTROL: &[Binding] = &[
+    bind("C-c", "quit", &[(Char('c'), Action::Quit)]),
+    bind("C-z", "suspend to the shell (fg comes back)", &[(Char('z'), Action::Suspend)]),
 ];
 
 #[rustfmt::skip]
@@ -198,11 +206,7 @@ fn key_action(key: &KeyEvent, mode: Mode, lanes: usize) -> Option<Action> {
         return None;
     }
     if key.modifiers.contains(KeyModifiers::CONTROL) {
-        return match key.code {
-            Char('c') => Some(Action::Quit),
-            Char('z') => Some(Action::Suspend),
-            _ => None,
-        };
+        return mapped(CONTROL, key.code);
     }
     if mode == Mode::Panes
         && let Char(digit @ '1'..='9') = key.code
@@ -210,10 +214,14 @@ fn key_action(key: &KeyEvent, mode: Mode, lanes: usize) -> Option<Action> {
         let lane = digit as usize - '1' as usize;
         return (lane < lanes).then_some(Action::TogglePane(lane));
     }
-    table(mode)
+    mapped(table(mode), key.code)
+}
+
+fn mapped(table: &[Binding], code: KeyCode) -> Option<Action> {
+    table
         .iter()
         .flat_map(|b| b.map)
-        .find(|(code, _)| *code == key.code)
+        .find(|(key, _)| *key == code)
         .map(|&(_, action)| action)
 }
 
@@ -229,30 +237,98 @@ fn table(mode: Mode) -> &'static [Binding] {
 /// What the help says after the keys: the symbols of the screen.
 pub const HELP_NOTES: &[&str] = &[
     "",
-    " ● a body (■ fixed), ○ the exact solution, ▲▼◀▶ a body off the view (z fits it in).",
-    " Energy plot: * total, k kinetic, p potential, + total + dissipated, - E₀;",
-    " E [J]! a pane with a scale of its own. ΔE/E* is against the scene's energy scale when E₀ ≈ 0.",
-    " ΔE/E₀ > 0: the method gained energy, < 0: it lost some; |max| the largest |ΔE/E₀| so far.",
-    " off view: n bodies, k× edge distance: the farthest is k times as far out as the view's edge.",
-    " The mouse's work is counted apart: ΔE is measured against E₀ + that work.",
+    "● a body (■ fixed), ○ the exact solution, ▲▼◀▶ a body off the view (z fits it in).",
+    "Energy plot: * total, k kinetic, p potential, + total + dissipated, - E₀;",
+    "E [J]! a pane with a scale of its own. ΔE/E* is against the scene's energy scale when E₀ ≈ 0.",
+    "ΔE/E₀ > 0: the method gained energy, < 0: it lost some; |max| the largest |ΔE/E₀| so far.",
+    "off view: n bodies, k× edge distance: the farthest is k times as far out as the view's edge.",
+    "The mouse's work is counted apart: ΔE is measured against E₀ + that work.",
 ];
 
-/// The rows of the help window: the pane keys, a row per binding row, then the notes.
-pub fn help_rows() -> usize {
-    1 + PANES.len() + HELP_NOTES.len()
+/// The help window is at most this wide, borders included.
+pub const HELP_WIDTH: u16 = 100;
+/// The keys' column of the help: `{keys:>10}` between a space and two.
+const KEYS_COLUMN: usize = 13;
+
+/// One row of the help window.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum HelpRow {
+    /// Keys (empty on the rows a long explanation wraps to) and what they do.
+    Keys(String, String),
+    Note(String),
 }
 
-/// The help overlay's rows, (keys, what they do): the pane keys named after `methods`, then
-/// every other binding of the panes.
-pub fn help(methods: &[&str]) -> Vec<(String, String)> {
+/// The help window's rows on a terminal `width` columns wide, wrapped to the window: the pane
+/// keys named after every method, every other binding of the panes, the Ctrl keys, then the
+/// notes.
+pub fn help(width: u16) -> Vec<HelpRow> {
+    let inner = usize::from(width.min(HELP_WIDTH).saturating_sub(2));
+    let methods: Vec<&str> = Integrator::EVERY.iter().map(|m| m.label()).collect();
     let digits: Vec<String> = (1..=methods.len()).map(|d| d.to_string()).collect();
     let panes = (
         digits.join(" "),
         format!("show / hide the {} pane", methods.join(", ")),
     );
-    std::iter::once(panes)
-        .chain(PANES.iter().map(|b| (b.keys.to_owned(), b.help.to_owned())))
-        .collect()
+    let bindings = PANES
+        .iter()
+        .chain(CONTROL)
+        .map(|b| (b.keys.to_owned(), b.help.to_owned()));
+    let keys = std::iter::once(panes)
+        .chain(bindings)
+        .flat_map(|(keys, what)| {
+            wrapped(&what, inner.saturating_sub(KEYS_COLUMN))
+                .into_iter()
+                .enumerate()
+                .map(move |(i, part)| {
+                    HelpRow::Keys(if i == 0 { keys.clone() } else { String::new() }, part)
+                })
+        });
+    let notes = HELP_NOTES.iter().flat_map(|note| {
+        let mut parts = wrapped(note, inner.saturating_sub(1));
+        if parts.is_empty() {
+            parts.push(String::new());
+        }
+        parts.into_iter().map(HelpRow::Note)
+    });
+    keys.chain(notes).collect()
+}
+
+/// `text` in lines of at most `width` columns, broken between words (inside a word wider than
+/// a line).
+fn wrapped(text: &str, width: usize) -> Vec<String> {
+    let width = width.max(1);
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace().flat_map(|w| pieces(w, width)) {
+        if !line.is_empty() && cells(&line) + 1 + cells(&word) > width {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(&word);
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+/// `word` in pieces of at most `width` columns.
+fn pieces(word: &str, width: usize) -> Vec<String> {
+    let mut pieces = vec![String::new()];
+    for c in word.chars() {
+        let piece = pieces.last_mut().expect("never empty");
+        if !piece.is_empty() && cells(&format!("{piece}{c}")) > width {
+            pieces.push(String::new());
+        }
+        pieces.last_mut().expect("never empty").push(c);
+    }
+    pieces
+}
+
+fn cells(text: &str) -> usize {
+    ratatui::text::Span::raw(text).width()
 }
 
 /// A window's keys for its bottom border, e.g. "↑↓ choose · Enter open · Esc close".

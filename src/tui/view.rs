@@ -76,7 +76,7 @@ impl Widget for &App {
             lesson_text(self, rect, buf);
         }
         match self.overlay() {
-            Some(Overlay::Help { scroll }) => overlay::help(self, scroll, area, buf),
+            Some(Overlay::Help { scroll }) => overlay::help(scroll, area, buf),
             Some(Overlay::Text) => overlay::text(self, self.window_scroll(), screen.body, buf),
             Some(Overlay::Picker { selected }) => overlay::picker(self, selected, area, buf),
             Some(Overlay::Report) => overlay::report(self, screen.body, buf),

@@ -853,6 +853,32 @@ fn the_help_fits_80x24_and_scrolls() {
     assert!(app.overlay().is_none());
 }
 
+/// Scrolled from top to bottom at 80×24 and at the narrowest terminal, the help shows every row
+/// of the key table whole, Ctrl-Z among them, and every note to its last word.
+#[test]
+fn the_help_shows_every_key_and_note_whole() {
+    use ruch::tui::input::{HelpRow, help};
+    for size in [(80, 24), (40, 12)] {
+        let mut app = app_for("oscillator", Options::default(), size);
+        press(&mut app, "?");
+        let mut seen = String::new();
+        for _ in 0..help(size.0).len() {
+            seen.push_str(&frame(&app));
+            app.update(&key(KeyCode::Down));
+        }
+        for row in help(size.0) {
+            let (HelpRow::Keys(_, text) | HelpRow::Note(text)) = row;
+            assert!(
+                seen.contains(&text),
+                "{size:?}: {text:?} is not shown whole"
+            );
+        }
+        for words in ["C-z", "suspend"] {
+            assert!(seen.contains(words), "{size:?}: {words}");
+        }
+    }
+}
+
 #[test]
 fn a_narrow_terminal_opens_the_lesson_text_in_a_window() {
     let mut app = app_for("oscillator", Options::default(), (80, 24));

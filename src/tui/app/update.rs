@@ -87,7 +87,7 @@ impl App {
                     self.windows.say("one pane: nothing to focus");
                 }
             }
-            Action::ScrollWindow(lines) => self.windows.scroll_window(lines, self.size.1),
+            Action::ScrollWindow(lines) => self.windows.scroll_window(lines, self.size),
             Action::ToggleCriticalDamping => self.toggle_critical_damping(),
             Action::ScrollText(lines) => {
                 let last = self.text_scroll_limit();

@@ -1,7 +1,7 @@
 //! The text around the panes: the lesson-text panel beside them, the window open over them, and
 //! the footer's message.
 
-use crate::tui::input::{Mode, help_rows};
+use crate::tui::input::{Mode, help};
 
 /// A window over the panes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -128,12 +128,12 @@ impl Windows {
         Some(selected)
     }
 
-    /// Scrolls the open window of text by `lines` on a terminal `height` rows tall.
-    pub fn scroll_window(&mut self, lines: i64, height: u16) {
+    /// Scrolls the open window of text by `lines` on a terminal of `(width, height)`.
+    pub fn scroll_window(&mut self, lines: i64, (width, height): (u16, u16)) {
         let last = match self.overlay {
             Some(Overlay::Help { .. }) => {
                 // The help window is as tall as its lines and borders allow.
-                let rows = help_rows() as i64;
+                let rows = help(width).len() as i64;
                 rows - (rows + 2).min(height as i64) + 2
             }
             Some(Overlay::Text) => u16::MAX as i64,

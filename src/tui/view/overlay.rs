@@ -10,7 +10,7 @@ use super::plot::{Axis, Plot, Series, Stroke};
 
 use crate::report::format::stable_dt_words;
 use crate::tui::app::App;
-use crate::tui::input::{self, Mode};
+use crate::tui::input::{self, HelpRow, Mode};
 use crate::tui::layout::{scroll_limit, text_paragraph};
 use crate::units::short;
 
@@ -21,26 +21,20 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
     )
 }
 
-/// The keys, from the bindings table; scrolled when the terminal is too short for all of them.
-pub fn help(app: &App, scroll: u16, area: Rect, buf: &mut Buffer) {
-    let methods: Vec<&str> = (0..app.sim().lane_count())
-        .map(|lane| app.sim().method(lane).label())
-        .collect();
-    let mut lines: Vec<Line> = input::help(&methods)
+/// The keys, from the bindings table, wrapped to the window; scrolled when the terminal is too
+/// short for all of them.
+pub fn help(scroll: u16, area: Rect, buf: &mut Buffer) {
+    let lines: Vec<Line> = input::help(area.width)
         .into_iter()
-        .map(|(keys, what)| {
-            Line::from(vec![
+        .map(|row| match row {
+            HelpRow::Keys(keys, what) => Line::from(vec![
                 Span::from(format!(" {keys:>10}  ")).bold().cyan(),
                 Span::from(what),
-            ])
+            ]),
+            HelpRow::Note(note) => Line::from(format!(" {note}")).dark_gray(),
         })
         .collect();
-    lines.extend(
-        input::HELP_NOTES
-            .iter()
-            .map(|note| Line::from(*note).dark_gray()),
-    );
-    let rect = centered(area, 100, lines.len() as u16 + 2);
+    let rect = centered(area, input::HELP_WIDTH, lines.len() as u16 + 2);
     let inner_height = rect.height.saturating_sub(2);
     let last = (lines.len() as u16).saturating_sub(inner_height);
     let scroll = scroll.min(last);
