@@ -203,6 +203,29 @@ impl Plot<'_> {
                 .paint(|ctx| draw(ctx, series, xb, yb, (data.width, data.height)))
                 .render(data, buf);
         }
+        // Each series' symbol at its last point ties the curve to the legend without colour;
+        // over every curve, and the first the legend names over the others where they meet (the
+        // total's * over E₀'s -).
+        Canvas::default()
+            .x_bounds(xb)
+            .y_bounds(yb)
+            .paint(|ctx| {
+                for series in self.series.iter().rev() {
+                    let last = series
+                        .points
+                        .iter()
+                        .rev()
+                        .find(|p| p.0.is_finite() && p.1.is_finite());
+                    if let Some(&(x, y)) = last
+                        && (xb[0]..=xb[1]).contains(&x)
+                        && (yb[0]..=yb[1]).contains(&y)
+                    {
+                        let symbol = series.symbol.to_string();
+                        ctx.print(x, y, Span::styled(symbol, Style::new().fg(series.color)));
+                    }
+                }
+            })
+            .render(data, buf);
     }
 }
 
@@ -218,7 +241,29 @@ fn draw(ctx: &mut Context, series: &Series, xb: [f64; 2], yb: [f64; 2], cells: (
         (xb[1] - xb[0]) / (2.0 * f64::from(cells.0.max(1))),
         (yb[1] - yb[0]) / (4.0 * f64::from(cells.1.max(1))),
     );
-    for pair in finite.windows(2) {
+    let columns = 2 * usize::from(cells.0.max(1));
+    let turns = turns(&finite);
+    if turns > columns / 4 {
+        // An oscillation faster than eight columns of dots a period would zigzag into noise;
+        // its lowest and highest value over about a period at a time draw it as the band it is.
+        let (lower, upper) = envelope(&finite, xb, (turns / 2).min(columns));
+        polyline(ctx, series, &lower, per_dot, xb, yb);
+        polyline(ctx, series, &upper, per_dot, xb, yb);
+    } else {
+        polyline(ctx, series, &finite, per_dot, xb, yb);
+    }
+}
+
+/// The segments through `points` in the series' stroke, clipped to the bounds.
+fn polyline(
+    ctx: &mut Context,
+    series: &Series,
+    points: &[(f64, f64)],
+    per_dot: (f64, f64),
+    xb: [f64; 2],
+    yb: [f64; 2],
+) {
+    for pair in points.windows(2) {
         let Some((a, b)) = clip(pair[0], pair[1], xb, yb) else {
             continue;
         };
@@ -251,17 +296,45 @@ fn draw(ctx: &mut Context, series: &Series, xb: [f64; 2], yb: [f64; 2], cells: (
             }
         }
     }
-    // The series' symbol at its last point ties the curve to the legend without colour.
-    if let Some(&(x, y)) = finite.last()
-        && (xb[0]..=xb[1]).contains(&x)
-        && (yb[0]..=yb[1]).contains(&y)
-    {
-        ctx.print(
-            x,
-            y,
-            Span::styled(series.symbol.to_string(), Style::new().fg(series.color)),
-        );
+}
+
+/// How many times the curve through `points` turns from rising to falling or back.
+fn turns(points: &[(f64, f64)]) -> usize {
+    let slopes: Vec<f64> = points
+        .windows(2)
+        .map(|w| w[1].1 - w[0].1)
+        .filter(|&dy| dy != 0.0)
+        .collect();
+    slopes
+        .windows(2)
+        .filter(|s| s[0].signum() != s[1].signum())
+        .count()
+}
+
+/// Points of a curve, (x, y).
+type Curve = Vec<(f64, f64)>;
+
+/// The lowest and the highest value of `points` in each of `columns` equal columns of `xb`, at
+/// the column's middle (columns without a point are skipped).
+fn envelope(points: &[(f64, f64)], xb: [f64; 2], columns: usize) -> (Curve, Curve) {
+    let width = (xb[1] - xb[0]) / columns as f64;
+    let mut bands: Vec<Option<(f64, f64)>> = vec![None; columns];
+    for &(x, y) in points {
+        let column = ((x - xb[0]) / width).floor();
+        if !(0.0..columns as f64).contains(&column) {
+            continue;
+        }
+        let band = &mut bands[column as usize];
+        *band = Some(band.map_or((y, y), |(lo, hi)| (lo.min(y), hi.max(y))));
     }
+    bands
+        .iter()
+        .enumerate()
+        .filter_map(|(column, band)| {
+            let x = xb[0] + (column as f64 + 0.5) * width;
+            band.map(|(lo, hi)| ((x, lo), (x, hi)))
+        })
+        .unzip()
 }
 
 /// The part of the segment a–b inside the box (Liang–Barsky), if any; finite inputs only.
@@ -356,6 +429,40 @@ mod tests {
             clip((0.0, 0.0), (1e308, -1e308), b, b).map(|s| s.0),
             Some((0.0, 0.0))
         );
+    }
+
+    /// A fast oscillation between 0 and 1, many points a column: its band's edges are drawn,
+    /// in every column, and nothing between them (zigzags there read as noise).
+    #[test]
+    fn a_dense_oscillation_draws_as_a_band() {
+        let points: Vec<(f64, f64)> = (0..256).map(|i| (i as f64, (i % 2) as f64)).collect();
+        let plot = Plot {
+            x: Axis::ends("t", [0.0, 255.0], label),
+            y: Axis::ends("E", [-0.1, 1.1], label),
+            series: vec![Series {
+                name: "kinetic",
+                short: "kin",
+                symbol: 'k',
+                color: Color::Reset,
+                stroke: Stroke::Dotted,
+                points: &points,
+            }],
+            markers: Markers::Braille,
+        };
+        let area = Rect::new(0, 0, 30, 10);
+        let mut buf = Buffer::empty(area);
+        plot.render(area, &mut buf);
+        let blank = |x: u16, y: u16| buf[(x, y)].symbol() == " ";
+        // The data rows are 1..=8, right of the gutter's axis line.
+        let gutter = (0..area.width)
+            .find(|&x| buf[(x, 4)].symbol() == "│")
+            .unwrap();
+        for x in gutter + 1..area.width - 1 {
+            assert!(!blank(x, 1) && !blank(x, 8), "edges at column {x}");
+            for y in 3..7 {
+                assert!(blank(x, y), "nothing inside the band at ({x}, {y})");
+            }
+        }
     }
 
     #[test]
