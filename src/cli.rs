@@ -39,6 +39,9 @@ pub struct Cli {
     /// With no subcommand: open the app with plain ASCII markers.
     #[arg(long)]
     pub ascii: bool,
+    /// With no subcommand: the terminal's background, dark or light.
+    #[arg(long, value_name = "THEME", default_value = "dark", value_parser = values::theme())]
+    pub theme: crate::palette::Theme,
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -74,6 +77,7 @@ impl Cli {
         self.command.unwrap_or(Command::Tui(TuiArgs {
             lesson: None,
             ascii: self.ascii,
+            theme: self.theme,
         }))
     }
 }

@@ -8,6 +8,7 @@ use super::Error;
 use super::values;
 use crate::core::Integrator;
 use crate::lesson::Lesson;
+use crate::palette::Theme;
 use crate::tui::{self, App, Options};
 
 #[derive(Debug, Default, Args)]
@@ -17,6 +18,9 @@ pub struct TuiArgs {
     /// Draw with plain ASCII markers, for terminals without Braille.
     #[arg(long)]
     pub ascii: bool,
+    /// The terminal's background, dark or light: the colours are chosen to read on it.
+    #[arg(long, value_name = "THEME", default_value = "dark", value_parser = values::theme())]
+    pub theme: Theme,
 }
 
 #[derive(Debug, Args)]
@@ -73,6 +77,7 @@ pub(super) fn tui(args: &TuiArgs) -> Result<(), Error> {
     let (lessons, current) = lessons(args.lesson.as_deref())?;
     let options = Options {
         ascii: args.ascii,
+        theme: args.theme,
         ..Options::default()
     };
     tui::run(lessons, current, options)?;
@@ -87,6 +92,7 @@ pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), 
         Options {
             ascii: args.ascii,
             panes: args.integrator.clone(),
+            ..Options::default()
         },
         args.size,
     );

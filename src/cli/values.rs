@@ -81,6 +81,11 @@ pub(super) fn verlet_start() -> impl TypedValueParser<Value = VerletStart> {
     PossibleValuesParser::new(starts).map(|name| VerletStart::from_name(&name).expect(LISTED))
 }
 
+/// The app's theme by name.
+pub(super) fn theme() -> impl TypedValueParser<Value = crate::palette::Theme> {
+    PossibleValuesParser::new(["dark", "light"]).map(|name| name.parse().expect(LISTED))
+}
+
 pub(super) fn step_count(text: &str) -> Result<u64, String> {
     match text.parse::<u64>() {
         Ok(n) if n <= MAX_STEPS => Ok(n),

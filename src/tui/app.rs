@@ -15,6 +15,7 @@ use ratatui::layout::Rect;
 use crate::core::Integrator;
 use crate::extent::Extent;
 use crate::lesson::Lesson;
+use crate::palette::Theme;
 use crate::simulation::Simulation;
 
 use super::camera::Camera;
@@ -37,6 +38,8 @@ pub struct Options {
     pub ascii: bool,
     /// The methods that show a pane; none named means the three the lessons are written for.
     pub panes: Vec<Integrator>,
+    /// The background the colours are chosen for.
+    pub theme: Theme,
 }
 
 /// The app's state, part by part.
@@ -49,6 +52,7 @@ pub struct App {
     camera: Camera,
     /// The terminal's size.
     size: (u16, u16),
+    theme: Theme,
     quit: bool,
 }
 
@@ -80,6 +84,7 @@ impl App {
             panes: Panes::new(shown, markers),
             windows: Windows::new(),
             size,
+            theme: options.theme,
             quit: false,
         };
         app.enter_lesson();
@@ -226,6 +231,11 @@ impl App {
 
     pub fn size(&self) -> (u16, u16) {
         self.size
+    }
+
+    /// The background the colours are chosen for.
+    pub fn theme(&self) -> Theme {
+        self.theme
     }
 
     pub fn quit(&self) -> bool {

@@ -17,35 +17,29 @@ use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 use super::app::{App, Overlay};
 use super::layout::{MIN_SIZE, text_paragraph};
 use crate::core::Integrator;
+use crate::palette::{self, Role, Theme};
 use crate::units::{decimals_within, ratio_within};
 use reading::{Reading, fit};
 
 pub use pane::{Pane, ReadoutLine, readout};
 
-/// A method's colour in the terminal: the ANSI colour its swatch names, so the theme picks the
-/// shade.
-pub fn color(integrator: Integrator) -> Color {
-    ansi(crate::palette::swatch(integrator).ansi)
+/// A method's colour on the app's theme.
+pub fn color(theme: Theme, integrator: Integrator) -> Color {
+    rgb(palette::swatch(integrator).on(theme))
 }
 
 /// The older half of a method's trail.
-fn dim(integrator: Integrator) -> Color {
-    let [r, g, b] = crate::palette::swatch(integrator).dim;
-    Color::Rgb(r, g, b)
+fn dim(theme: Theme, integrator: Integrator) -> Color {
+    rgb(palette::swatch(integrator).faded(theme))
 }
 
-fn ansi(number: u8) -> Color {
-    match number {
-        0 => Color::Black,
-        1 => Color::Red,
-        2 => Color::Green,
-        3 => Color::Yellow,
-        4 => Color::Blue,
-        5 => Color::Magenta,
-        6 => Color::Cyan,
-        7 => Color::Gray,
-        n => Color::Indexed(n),
-    }
+/// What `role` is drawn in on the app's theme.
+pub fn ink(theme: Theme, role: Role) -> Color {
+    rgb(palette::role(theme, role))
+}
+
+fn rgb([r, g, b]: [u8; 3]) -> Color {
+    Color::Rgb(r, g, b)
 }
 
 impl Widget for &App {
@@ -76,7 +70,7 @@ impl Widget for &App {
             lesson_text(self, rect, buf);
         }
         match self.overlay() {
-            Some(Overlay::Help { scroll }) => overlay::help(scroll, area, buf),
+            Some(Overlay::Help { scroll }) => overlay::help(self, scroll, area, buf),
             Some(Overlay::Text) => overlay::text(self, self.window_scroll(), screen.body, buf),
             Some(Overlay::Picker { selected }) => overlay::picker(self, selected, area, buf),
             Some(Overlay::Report) => overlay::report(self, screen.body, buf),
@@ -96,9 +90,9 @@ fn header(app: &App, area: Rect, buf: &mut Buffer) {
     };
     let state = if app.paused() {
         // As wide as "running", so the header does not shift when the run pauses.
-        Span::from(" ⏸ paused  ").yellow()
+        Span::from(" ⏸ paused  ").fg(ink(app.theme(), Role::Paused))
     } else {
-        Span::from(" ▶ running ").green()
+        Span::from(" ▶ running ").fg(ink(app.theme(), Role::Running))
     };
     let mut clock = vec![
         Reading {
@@ -117,13 +111,13 @@ fn header(app: &App, area: Rect, buf: &mut Buffer) {
     let damping = app.critical_damping().map(|c| {
         let room = width.saturating_sub(clock.width());
         let reading = Reading::new("│ critical damping, c = ", c, " N·s/m ");
-        Span::from(fit(&[reading], room)).cyan()
+        Span::from(fit(&[reading], room)).fg(ink(app.theme(), Role::Accent))
     });
     let speed = Span::from(format!(
         "│ speed {speed}{} ",
         if app.throttled() { " (max)" } else { "" }
     ));
-    let help = Span::from("│ ? help ").dark_gray();
+    let help = Span::from("│ ? help ").fg(ink(app.theme(), Role::Muted));
     let badge = Span::from(" ruch ").bold().reversed();
     // What may go, in the order it goes.
     let mut optional = [Some(badge), Some(state), Some(speed), Some(help)];
@@ -190,7 +184,7 @@ fn truncated(text: &str, width: usize) -> String {
 /// and quit keys.
 fn footer(app: &App) -> Line<'_> {
     if let Some(message) = app.message() {
-        return Line::from(format!(" {message}")).cyan();
+        return Line::from(format!(" {message}")).fg(ink(app.theme(), Role::Accent));
     }
     let panes = format!("1-{} panes", app.panes().len());
     let turn = app.camera().is_rotated().then_some("←→↑↓ turn");
@@ -222,7 +216,7 @@ fn footer(app: &App) -> Line<'_> {
         }
         text = next;
     }
-    Line::from(format!(" {text}{last}")).dark_gray()
+    Line::from(format!(" {text}{last}")).fg(ink(app.theme(), Role::Muted))
 }
 
 fn lesson_text(app: &App, area: Rect, buf: &mut Buffer) {
@@ -237,7 +231,7 @@ fn lesson_text(app: &App, area: Rect, buf: &mut Buffer) {
             Block::bordered()
                 .title(format!(" {} ", app.lesson().id))
                 .title_bottom(Line::from(" i hide · PgUp/PgDn ").right_aligned())
-                .border_style(Style::new().fg(Color::DarkGray)),
+                .border_style(Style::new().fg(ink(app.theme(), Role::Muted))),
         )
         .scroll((scroll, 0))
         .render(area, buf);

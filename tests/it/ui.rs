@@ -611,6 +611,7 @@ fn tick_labels_sit_on_their_values() {
                 points: &points,
             }],
             markers: ruch::tui::app::Markers::Ascii,
+            theme: ruch::palette::Theme::Dark,
         }
         .render(area, &mut buf);
         let text = buffer_text(&buf);
@@ -660,6 +661,7 @@ fn the_top_decade_keeps_its_label() {
             y: Axis::decades("ΔE", [lo, 0.0]),
             series: Vec::new(),
             markers: ruch::tui::app::Markers::Ascii,
+            theme: ruch::palette::Theme::Dark,
         }
         .render(area, &mut buf);
         let text = buffer_text(&buf);

@@ -7,7 +7,7 @@ use ratatui::style::Color;
 use ratatui::widgets::Widget;
 
 use super::plot::{Axis, Plot, Series, Stroke, label};
-use super::{ansi, color};
+use super::{color, ink};
 use crate::palette::{
     CONSERVED_ENERGY, INITIAL_ENERGY, Ink, KINETIC_ENERGY, Mark, POTENTIAL_ENERGY, TOTAL_ENERGY,
 };
@@ -30,10 +30,11 @@ pub struct EnergyPlot<'a> {
 impl Widget for EnergyPlot<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let energy = &self.history.energy;
-        let tint = color(self.app.sim().method(self.lane));
+        let theme = self.app.theme();
+        let tint = color(theme, self.app.sim().method(self.lane));
         let paint = |mark: Mark| match mark.ink {
             Ink::Method => tint,
-            Ink::Ansi(number) => ansi(number),
+            Ink::Role(role) => ink(theme, role),
             Ink::Foreground => Color::Reset,
         };
         let (t0, t1) = (energy.total.first().map_or(0.0, |p| p.0), energy.latest().t);
@@ -67,6 +68,7 @@ impl Widget for EnergyPlot<'_> {
                     points: &errors,
                 }],
                 markers: self.app.markers(),
+                theme,
             }
             .render(area, buf);
             return;
@@ -125,6 +127,7 @@ impl Widget for EnergyPlot<'_> {
             y: Axis::ends(title, self.range, label),
             series,
             markers: self.app.markers(),
+            theme,
         }
         .render(area, buf);
     }

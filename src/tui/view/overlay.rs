@@ -8,6 +8,8 @@ use ratatui::widgets::{Block, Clear, Gauge, Paragraph, Widget};
 
 use super::plot::{Axis, Plot, Series, Stroke};
 
+use super::ink;
+use crate::palette::Role;
 use crate::report::format::stable_dt_words;
 use crate::tui::app::App;
 use crate::tui::input::{self, HelpRow, Mode};
@@ -23,15 +25,19 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
 
 /// The keys, from the bindings table, wrapped to the window; scrolled when the terminal is too
 /// short for all of them.
-pub fn help(scroll: u16, area: Rect, buf: &mut Buffer) {
+pub fn help(app: &App, scroll: u16, area: Rect, buf: &mut Buffer) {
+    let (accent, muted) = (
+        ink(app.theme(), Role::Accent),
+        ink(app.theme(), Role::Muted),
+    );
     let lines: Vec<Line> = input::help(area.width)
         .into_iter()
         .map(|row| match row {
             HelpRow::Keys(keys, what) => Line::from(vec![
-                Span::from(format!(" {keys:>10}  ")).bold().cyan(),
+                Span::from(format!(" {keys:>10}  ")).bold().fg(accent),
                 Span::from(what),
             ]),
-            HelpRow::Note(note) => Line::from(format!(" {note}")).dark_gray(),
+            HelpRow::Note(note) => Line::from(format!(" {note}")).fg(muted),
         })
         .collect();
     let rect = centered(area, input::HELP_WIDTH, lines.len() as u16 + 2);
@@ -78,7 +84,7 @@ pub fn picker(app: &App, selected: usize, area: Rect, buf: &mut Buffer) {
         .enumerate()
         .map(|(i, lesson)| {
             let line = Line::from(vec![
-                Span::from(format!(" {:<18}", lesson.id)).dark_gray(),
+                Span::from(format!(" {:<18}", lesson.id)).fg(ink(app.theme(), Role::Muted)),
                 Span::from("│ "),
                 Span::from(format!("{} ", lesson.title)).bold(),
             ]);
@@ -138,7 +144,7 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
         .render(line, buf);
             Gauge::default()
                 .ratio(done as f64 / total as f64)
-                .gauge_style(Style::new().cyan())
+                .gauge_style(Style::new().fg(ink(app.theme(), Role::Accent)))
                 .render(gauge.inner(ratatui::layout::Margin::new(4, 0)), buf);
             return;
         }
@@ -182,7 +188,7 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
             "… more: `ruch report {}` prints every verdict",
             app.lesson().id
         ))
-        .dark_gray()
+        .fg(ink(app.theme(), Role::Muted))
         .render(more, buf);
     } else {
         text.render(text_area, buf);
@@ -237,7 +243,7 @@ fn work_precision(
             name,
             short: integrator.name(),
             symbol: crate::palette::swatch(*integrator).symbol,
-            color: super::color(*integrator),
+            color: super::color(app.theme(), *integrator),
             stroke: Stroke::Solid,
             points,
         })
@@ -247,6 +253,7 @@ fn work_precision(
         y: Axis::decades("time [s]", widen(y)),
         series,
         markers: app.markers(),
+        theme: app.theme(),
     }
     .render(area, buf);
 }

@@ -6,10 +6,11 @@ use ratatui::style::{Style, Stylize};
 use ratatui::text::Line;
 use ratatui::widgets::{Block, Paragraph, Widget};
 
-use super::color;
 use super::energy::EnergyPlot;
 use super::reading::{Reading, fit};
 use super::trajectory::{Trajectory, exact_bodies};
+use super::{color, ink};
+use crate::palette::Role;
 use crate::tui::app::App;
 use crate::tui::layout::PaneRects;
 
@@ -26,7 +27,7 @@ pub struct Pane<'a> {
 impl Widget for Pane<'_> {
     fn render(self, area: Rect, buf: &mut Buffer) {
         let integrator = self.app.sim().method(self.lane);
-        let tint = color(integrator);
+        let tint = color(self.app.theme(), integrator);
         let rects = PaneRects::new(area);
         Block::bordered()
             .title(
@@ -48,7 +49,7 @@ impl Widget for Pane<'_> {
                 let text = fit(&[overflow(self.app, step)], middle.width.into());
                 Paragraph::new(text)
                     .alignment(Alignment::Center)
-                    .red()
+                    .fg(ink(self.app.theme(), Role::Alarm))
                     .bold()
                     .render(middle, buf);
             }
@@ -112,7 +113,7 @@ pub fn readout(app: &App, lane: usize) -> [ReadoutLine; 2] {
         return [
             ReadoutLine {
                 readings: vec![overflow(app, step)],
-                style: Style::new().red().bold(),
+                style: Style::new().fg(ink(app.theme(), Role::Alarm)).bold(),
             },
             plain(vec![Reading::new(largest, energy.worst_error(), "")]),
         ];
@@ -137,7 +138,7 @@ pub fn readout(app: &App, lane: usize) -> [ReadoutLine; 2] {
                 ),
                 Reading::new(", ", how_far, "× edge distance"),
             ],
-            style: Style::new().fg(color(app.sim().method(lane))),
+            style: Style::new().fg(color(app.theme(), app.sim().method(lane))),
         },
         (None, Some(error)) => plain(vec![Reading::new("|r − r_exact| ", error, " m")]),
         (None, None) => plain(vec![Reading::new(

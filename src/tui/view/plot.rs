@@ -12,6 +12,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 use ratatui::widgets::canvas::{Canvas, Context, Line as Segment, Points};
 
+use crate::palette::{Role, Theme};
 use crate::tui::app::Markers;
 
 /// Values beyond this are treated as this: the canvas's arithmetic stays finite.
@@ -78,6 +79,8 @@ pub struct Plot<'a> {
     pub y: Axis,
     pub series: Vec<Series<'a>>,
     pub markers: Markers,
+    /// The background the axes' colour is chosen for.
+    pub theme: Theme,
 }
 
 impl Widget for Plot<'_> {
@@ -85,7 +88,7 @@ impl Widget for Plot<'_> {
         if area.width < 8 || area.height < 4 {
             return;
         }
-        let style = Style::new().dark_gray();
+        let style = Style::new().fg(super::ink(self.theme, Role::Muted));
         let y_labels = self.y.ticks.iter().map(|(_, l)| width(l));
         let gutter = y_labels.chain([width(&self.y.title)]).max().unwrap_or(0) as u16 + 1;
         let gutter = gutter.min(area.width / 3);
@@ -448,6 +451,7 @@ mod tests {
                 points: &points,
             }],
             markers: Markers::Braille,
+            theme: Theme::Dark,
         };
         let area = Rect::new(0, 0, 30, 10);
         let mut buf = Buffer::empty(area);

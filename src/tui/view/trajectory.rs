@@ -10,9 +10,10 @@ use ratatui::widgets::Widget;
 use ratatui::widgets::canvas::{Canvas, Context, Line as Segment, Points};
 
 use super::plot::{clip, label};
-use super::{color, dim};
+use super::{color, dim, ink};
 use crate::core::Integrator;
 use crate::lesson::View;
+use crate::palette::Role;
 use crate::simulation::Simulation;
 use crate::tui::app::{App, Markers};
 use crate::tui::camera::Bounds;
@@ -106,7 +107,7 @@ impl Trajectory<'_> {
                     let style = if is_fixed {
                         Style::new().fg(Color::Reset)
                     } else {
-                        Style::new().fg(color(integrator)).bold()
+                        Style::new().fg(color(app.theme(), integrator)).bold()
                     };
                     match off_view((x, y), bounds, ascii) {
                         Some(edge) if !is_fixed => {
@@ -152,7 +153,7 @@ impl Trajectory<'_> {
     /// Over the canvas, what is up and from where to where; under it, the ends of what is across
     /// with its name in the middle.
     fn axes(&self, over: Rect, row: Rect, (xb, yb): Bounds, buf: &mut Buffer) {
-        let style = Style::new().dark_gray();
+        let style = Style::new().fg(ink(self.app.theme(), Role::Muted));
         let (across, up) = self.axis_names();
         // Whole or not at all, so that no number is cut at the border: the range, then the name.
         let (low, high) = (label(yb[0]), label(yb[1]));
@@ -196,7 +197,7 @@ impl Trajectory<'_> {
                     y1,
                     x2,
                     y2,
-                    color: Color::DarkGray,
+                    color: ink(app.theme(), Role::Muted),
                 });
             }
         }
@@ -219,7 +220,7 @@ impl Trajectory<'_> {
                 .collect();
             ctx.draw(&Points {
                 coords: &coords,
-                color: Color::DarkGray,
+                color: ink(app.theme(), Role::Muted),
             });
         }
     }
@@ -228,7 +229,8 @@ impl Trajectory<'_> {
     fn trails(&self, ctx: &mut Context, integrator: Integrator, (xb, yb): Bounds) {
         let app = self.app;
         let trail = &app.histories()[self.lane].trail;
-        let (tint, dim) = (color(integrator), dim(integrator));
+        let theme = self.app.theme();
+        let (tint, dim) = (color(theme, integrator), dim(theme, integrator));
         let half = trail.len() / 2;
         let stride = (trail.bodies.len() * trail.len())
             .div_ceil(TRAIL_SEGMENTS)
