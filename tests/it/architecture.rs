@@ -62,6 +62,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "export",
             "extent",
             "lesson",
+            "palette",
             "report",
             "run",
             "scene",
