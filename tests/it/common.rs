@@ -51,3 +51,16 @@ pub fn run_1d(lesson: &Lesson, integrators: &[Integrator], dt: f64, steps: u64) 
     }
     run
 }
+
+/// A few seconds into each built-in lesson: long enough for the methods to differ.
+pub const A_FEW_SECONDS: [(&str, f64); 9] = [
+    ("free-fall", 1.2),
+    ("oscillator", 5.0),
+    ("spring-chain", 2.0),
+    ("damped-oscillator", 10.0),
+    ("stability-limit", 5.0),
+    ("elastic-pendulum", 5.0),
+    ("braid", 3.0),
+    ("goo-bridge", 3.0),
+    ("jelly-cube", 2.0),
+];

@@ -114,29 +114,27 @@ fn assert_whole_at_every_width(app: &mut App, context: &str) {
     }
 }
 
-/// A few seconds into each built-in lesson, at every pane count: the drifts of every sign and
-/// size the methods reach (free fall at 3 s: Verlet's 4·10⁻¹⁶ beside Euler's 0.1).
+/// A few seconds into each built-in lesson, and free fall at 3 s (Verlet's 4·10⁻¹⁶ beside
+/// Euler's 0.1), at every pane count: the drifts of every sign and size the methods reach.
 #[test]
 fn readouts_and_the_header_are_never_cut() {
-    let lessons = [
-        ("free-fall", 3.0),
-        ("oscillator", 5.0),
-        ("spring-chain", 2.0),
-        ("damped-oscillator", 10.0),
-        ("stability-limit", 5.0),
-        ("elastic-pendulum", 5.0),
-        ("braid", 3.0),
-        ("goo-bridge", 1.0),
-        ("jelly-cube", 1.0),
-    ];
-    for (id, seconds) in lessons {
+    let states = common::A_FEW_SECONDS
+        .into_iter()
+        .chain([("free-fall", 3.0)]);
+    for (id, seconds) in states {
+        let mut app = app_with(ruch::lesson::Lesson::find(id).unwrap(), 1);
+        advance(&mut app, seconds);
         for panes in 1..=Integrator::EVERY.len() {
-            let mut app = app_with(ruch::lesson::Lesson::find(id).unwrap(), panes);
-            advance(&mut app, seconds);
-            assert_whole_at_every_width(
-                &mut app,
-                &format!("{id} after {seconds} s, {panes} panes"),
-            );
+            if panes > 1 {
+                let key = char::from_digit(panes as u32, 10).unwrap();
+                app.update(&Event::Key(KeyEvent::new(
+                    KeyCode::Char(key),
+                    KeyModifiers::NONE,
+                )));
+            }
+            assert_eq!(app.shown_lanes().len(), panes);
+            let context = format!("{id} after {seconds} s, {panes} panes");
+            assert_whole_at_every_width(&mut app, &context);
         }
     }
 }

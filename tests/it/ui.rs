@@ -1,7 +1,7 @@
 //! The app as a user sees it: frames rendered through ratatui's TestBackend (insta snapshots,
 //! reviewed by eye), and the event handling driven directly.
 
-use crate::common;
+use crate::common::{self, A_FEW_SECONDS};
 
 use proptest::prelude::*;
 use ratatui::Terminal;
@@ -59,19 +59,6 @@ fn builtin_lessons_at_the_start() {
         insta::assert_snapshot!(format!("{id}_start"), frame(&app(id)));
     }
 }
-
-/// A few seconds into each built-in lesson: long enough for the methods to differ.
-const A_FEW_SECONDS: [(&str, f64); 9] = [
-    ("free-fall", 1.2),
-    ("oscillator", 5.0),
-    ("spring-chain", 2.0),
-    ("damped-oscillator", 10.0),
-    ("stability-limit", 5.0),
-    ("elastic-pendulum", 5.0),
-    ("braid", 3.0),
-    ("goo-bridge", 3.0),
-    ("jelly-cube", 2.0),
-];
 
 #[test]
 fn builtin_lessons_after_a_few_seconds() {
