@@ -15,6 +15,7 @@ use ratatui::layout::Rect;
 use crate::core::Integrator;
 use crate::extent::Extent;
 use crate::lesson::Lesson;
+use crate::palette::Theme;
 use crate::simulation::Simulation;
 
 use super::camera::Camera;
@@ -37,6 +38,8 @@ pub struct Options {
     pub ascii: bool,
     /// The methods that show a pane; none named means the three the lessons are written for.
     pub panes: Vec<Integrator>,
+    /// The background the colours are chosen for.
+    pub theme: Theme,
 }
 
 /// The app's state, part by part.
@@ -49,6 +52,7 @@ pub struct App {
     camera: Camera,
     /// The terminal's size.
     size: (u16, u16),
+    theme: Theme,
     quit: bool,
 }
 
@@ -80,6 +84,7 @@ impl App {
             panes: Panes::new(shown, markers),
             windows: Windows::new(),
             size,
+            theme: options.theme,
             quit: false,
         };
         app.enter_lesson();
@@ -229,6 +234,11 @@ impl App {
         self.size
     }
 
+    /// The background the colours are chosen for.
+    pub fn theme(&self) -> Theme {
+        self.theme
+    }
+
     pub fn quit(&self) -> bool {
         self.quit
     }
@@ -272,9 +282,17 @@ impl App {
             .map_or(0, |area| scroll_limit(&self.lesson_text(), area))
     }
 
-    /// ` (ω·dt = 0.10)`, or nothing for a lesson without springs.
+    /// ω·dt with its name (ω_max·dt for more than one movable body), for a lesson with springs.
+    pub fn omega_dt(&self) -> Option<(&'static str, f64)> {
+        self.lessons.omega_dt(self.dt())
+    }
+
+    /// ` (ω·dt = 0.100)`, or nothing for a lesson without springs.
     pub fn omega_dt_text(&self) -> String {
-        self.lessons.omega_dt_text(self.dt())
+        self.omega_dt().map_or_else(String::new, |(name, x)| {
+            let x = crate::units::ratio_within(x, usize::MAX).unwrap_or_default();
+            format!(" ({name} = {x})")
+        })
     }
 
     /// What depends on the lesson but not on dt: the camera over the lesson's extent, and ω_max.

@@ -5,6 +5,7 @@ mod energy;
 mod overlay;
 mod pane;
 pub mod plot;
+pub mod reading;
 mod trajectory;
 
 use ratatui::buffer::Buffer;
@@ -16,34 +17,29 @@ use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 use super::app::{App, Overlay};
 use super::layout::{MIN_SIZE, text_paragraph};
 use crate::core::Integrator;
-use crate::units::short;
+use crate::palette::{self, Role, Theme};
+use crate::units::{decimals_within, ratio_within};
+use reading::{Reading, fit};
 
-pub use pane::Pane;
+pub use pane::{Pane, ReadoutLine, readout};
 
-/// A method's colour in the terminal: the ANSI colour its swatch names, so the theme picks the
-/// shade.
-pub fn color(integrator: Integrator) -> Color {
-    ansi(crate::palette::swatch(integrator).ansi)
+/// A method's colour on the app's theme.
+pub fn color(theme: Theme, integrator: Integrator) -> Color {
+    rgb(palette::swatch(integrator).on(theme))
 }
 
 /// The older half of a method's trail.
-fn dim(integrator: Integrator) -> Color {
-    let [r, g, b] = crate::palette::swatch(integrator).dim;
-    Color::Rgb(r, g, b)
+fn dim(theme: Theme, integrator: Integrator) -> Color {
+    rgb(palette::swatch(integrator).faded(theme))
 }
 
-fn ansi(number: u8) -> Color {
-    match number {
-        0 => Color::Black,
-        1 => Color::Red,
-        2 => Color::Green,
-        3 => Color::Yellow,
-        4 => Color::Blue,
-        5 => Color::Magenta,
-        6 => Color::Cyan,
-        7 => Color::Gray,
-        n => Color::Indexed(n),
-    }
+/// What `role` is drawn in on the app's theme.
+pub fn ink(theme: Theme, role: Role) -> Color {
+    rgb(palette::role(theme, role))
+}
+
+fn rgb([r, g, b]: [u8; 3]) -> Color {
+    Color::Rgb(r, g, b)
 }
 
 impl Widget for &App {
@@ -85,32 +81,43 @@ impl Widget for &App {
 
 /// The header: what runs on the left, how it runs on the right. When the row is short the
 /// title gives way first, then the help hint, the speed, the run state and the badge: t, dt and
-/// ω·dt always stay.
+/// ω·dt always stay, with fewer digits if they must (then ω·dt, then dt, give way whole).
 fn header(app: &App, area: Rect, buf: &mut Buffer) {
+    let width = usize::from(area.width);
     let speed = match app.speed_doublings() {
         d if d >= 0 => format!("×{}", 1u32 << d),
         d => format!("×1/{}", 1u32 << -d),
     };
     let state = if app.paused() {
         // As wide as "running", so the header does not shift when the run pauses.
-        Span::from(" ⏸ paused  ").yellow()
+        Span::from(" ⏸ paused  ").fg(ink(app.theme(), Role::Paused))
     } else {
-        Span::from(" ▶ running ").green()
+        Span::from(" ▶ running ").fg(ink(app.theme(), Role::Running))
     };
-    let clock = Span::from(format!("│ t = {:.2} s ", app.time()));
-    let step = Span::from(format!(
-        "│ dt = {} s{} ",
-        short(app.dt()),
-        app.omega_dt_text()
-    ));
-    let damping = app
-        .critical_damping()
-        .map(|c| Span::from(format!("│ critical damping, c = {} N·s/m ", short(c))).cyan());
+    let mut clock = vec![
+        Reading {
+            number: |t, width| decimals_within(t, 2, width),
+            ..Reading::new("│ t = ", app.time(), " s ")
+        },
+        Reading::new("│ dt = ", app.dt(), " s"),
+    ];
+    if let Some((name, omega_dt)) = app.omega_dt() {
+        clock.push(Reading {
+            number: ratio_within,
+            ..Reading::new(format!(" ({name} = "), omega_dt, ")")
+        });
+    }
+    let clock = Span::from(format!("{} ", fit(&clock, width.saturating_sub(1))));
+    let damping = app.critical_damping().map(|c| {
+        let room = width.saturating_sub(clock.width());
+        let reading = Reading::new("│ critical damping, c = ", c, " N·s/m ");
+        Span::from(fit(&[reading], room)).fg(ink(app.theme(), Role::Accent))
+    });
     let speed = Span::from(format!(
         "│ speed {speed}{} ",
         if app.throttled() { " (max)" } else { "" }
     ));
-    let help = Span::from("│ ? help ").dark_gray();
+    let help = Span::from("│ ? help ").fg(ink(app.theme(), Role::Muted));
     let badge = Span::from(" ruch ").bold().reversed();
     // What may go, in the order it goes.
     let mut optional = [Some(badge), Some(state), Some(speed), Some(help)];
@@ -118,32 +125,25 @@ fn header(app: &App, area: Rect, buf: &mut Buffer) {
         optional.iter().flatten().map(Span::width).sum::<usize>()
             + usize::from(optional[1].is_some()) // the "│" before the state
             + clock.width()
-            + step.width()
             + damping.as_ref().map_or(0, Span::width)
     };
     let mut drop = optional.len();
-    while kept(&optional) > area.width as usize && drop > 0 {
+    while kept(&optional) > width && drop > 0 {
         drop -= 1;
         optional[drop] = None;
     }
     let [badge, state, speed, help] = optional;
-    let room = (area.width as usize).saturating_sub(kept(&[
+    let room = width.saturating_sub(kept(&[
         badge.clone(),
         state.clone(),
         speed.clone(),
         help.clone(),
     ]));
     let title = truncated(&format!(" {} ", app.lesson().title), room);
-    let left: Vec<Span> = [
-        badge,
-        Some(Span::from(title).bold()),
-        Some(clock),
-        Some(step),
-        damping,
-    ]
-    .into_iter()
-    .flatten()
-    .collect();
+    let left: Vec<Span> = [badge, Some(Span::from(title).bold()), Some(clock), damping]
+        .into_iter()
+        .flatten()
+        .collect();
     let right: Vec<Span> = [
         speed,
         Some(Span::from("│")).filter(|_| state.is_some()),
@@ -184,7 +184,7 @@ fn truncated(text: &str, width: usize) -> String {
 /// and quit keys.
 fn footer(app: &App) -> Line<'_> {
     if let Some(message) = app.message() {
-        return Line::from(format!(" {message}")).cyan();
+        return Line::from(format!(" {message}")).fg(ink(app.theme(), Role::Accent));
     }
     let panes = format!("1-{} panes", app.panes().len());
     let turn = app.camera().is_rotated().then_some("←→↑↓ turn");
@@ -216,7 +216,7 @@ fn footer(app: &App) -> Line<'_> {
         }
         text = next;
     }
-    Line::from(format!(" {text}{last}")).dark_gray()
+    Line::from(format!(" {text}{last}")).fg(ink(app.theme(), Role::Muted))
 }
 
 fn lesson_text(app: &App, area: Rect, buf: &mut Buffer) {
@@ -231,7 +231,7 @@ fn lesson_text(app: &App, area: Rect, buf: &mut Buffer) {
             Block::bordered()
                 .title(format!(" {} ", app.lesson().id))
                 .title_bottom(Line::from(" i hide · PgUp/PgDn ").right_aligned())
-                .border_style(Style::new().fg(Color::DarkGray)),
+                .border_style(Style::new().fg(ink(app.theme(), Role::Muted))),
         )
         .scroll((scroll, 0))
         .render(area, buf);

@@ -1,7 +1,7 @@
 //! The app as a user sees it: frames rendered through ratatui's TestBackend (insta snapshots,
 //! reviewed by eye), and the event handling driven directly.
 
-use crate::common;
+use crate::common::{self, A_FEW_SECONDS};
 
 use proptest::prelude::*;
 use ratatui::Terminal;
@@ -60,19 +60,6 @@ fn builtin_lessons_at_the_start() {
     }
 }
 
-/// A few seconds into each built-in lesson: long enough for the methods to differ.
-const A_FEW_SECONDS: [(&str, f64); 9] = [
-    ("free-fall", 1.2),
-    ("oscillator", 5.0),
-    ("spring-chain", 2.0),
-    ("damped-oscillator", 10.0),
-    ("stability-limit", 5.0),
-    ("elastic-pendulum", 5.0),
-    ("braid", 3.0),
-    ("goo-bridge", 3.0),
-    ("jelly-cube", 2.0),
-];
-
 #[test]
 fn builtin_lessons_after_a_few_seconds() {
     for (id, seconds) in A_FEW_SECONDS {
@@ -99,7 +86,7 @@ fn builtin_lessons_at_80x24_and_200x60() {
             );
             assert!(text.matches("t [s]").count() >= panes, "{id} at {size:?}");
             assert!(
-                text.contains("*tot") || text.contains("* total"),
+                text.contains("* tot") || text.contains("* total") || text.contains("* k p"),
                 "{id} at {size:?}: a legend"
             );
             let header = text.lines().next().unwrap();
@@ -611,6 +598,7 @@ fn tick_labels_sit_on_their_values() {
                 points: &points,
             }],
             markers: ruch::tui::app::Markers::Ascii,
+            theme: ruch::palette::Theme::Dark,
         }
         .render(area, &mut buf);
         let text = buffer_text(&buf);
@@ -660,6 +648,7 @@ fn the_top_decade_keeps_its_label() {
             y: Axis::decades("ΔE", [lo, 0.0]),
             series: Vec::new(),
             markers: ruch::tui::app::Markers::Ascii,
+            theme: ruch::palette::Theme::Dark,
         }
         .render(area, &mut buf);
         let text = buffer_text(&buf);
@@ -818,6 +807,15 @@ fn the_header_keeps_t_dt_and_omega_dt_at_any_width() {
     }
 }
 
+/// Ten halvings of dt: ω·dt is small, not zero.
+#[test]
+fn a_small_omega_dt_keeps_its_digits() {
+    let mut app = app("oscillator");
+    press(&mut app, "----------");
+    let header = frame(&app).lines().next().unwrap().to_owned();
+    assert!(header.contains("(ω·dt = 9.77e-5)"), "{header}");
+}
+
 #[test]
 fn the_help_fits_80x24_and_scrolls() {
     let mut app = app_for("jelly-cube", Options::default(), (80, 24));
@@ -842,6 +840,32 @@ fn the_help_fits_80x24_and_scrolls() {
     insta::assert_snapshot!(scrolled);
     press(&mut app, "?");
     assert!(app.overlay().is_none());
+}
+
+/// Scrolled from top to bottom at 80×24 and at the narrowest terminal, the help shows every row
+/// of the key table whole, Ctrl-Z among them, and every note to its last word.
+#[test]
+fn the_help_shows_every_key_and_note_whole() {
+    use ruch::tui::input::{HelpRow, help};
+    for size in [(80, 24), (40, 12)] {
+        let mut app = app_for("oscillator", Options::default(), size);
+        press(&mut app, "?");
+        let mut seen = String::new();
+        for _ in 0..help(size.0).len() {
+            seen.push_str(&frame(&app));
+            app.update(&key(KeyCode::Down));
+        }
+        for row in help(size.0) {
+            let (HelpRow::Keys(_, text) | HelpRow::Note(text)) = row;
+            assert!(
+                seen.contains(&text),
+                "{size:?}: {text:?} is not shown whole"
+            );
+        }
+        for words in ["C-z", "suspend"] {
+            assert!(seen.contains(words), "{size:?}: {words}");
+        }
+    }
 }
 
 #[test]

@@ -8,8 +8,11 @@ use ratatui::widgets::{Block, Clear, Gauge, Paragraph, Widget};
 
 use super::plot::{Axis, Plot, Series, Stroke};
 
+use super::ink;
+use crate::palette::Role;
+use crate::report::format::stable_dt_words;
 use crate::tui::app::App;
-use crate::tui::input::{self, Mode};
+use crate::tui::input::{self, HelpRow, Mode};
 use crate::tui::layout::{scroll_limit, text_paragraph};
 use crate::units::short;
 
@@ -20,26 +23,24 @@ fn centered(area: Rect, width: u16, height: u16) -> Rect {
     )
 }
 
-/// The keys, from the bindings table; scrolled when the terminal is too short for all of them.
+/// The keys, from the bindings table, wrapped to the window; scrolled when the terminal is too
+/// short for all of them.
 pub fn help(app: &App, scroll: u16, area: Rect, buf: &mut Buffer) {
-    let methods: Vec<&str> = (0..app.sim().lane_count())
-        .map(|lane| app.sim().method(lane).label())
-        .collect();
-    let mut lines: Vec<Line> = input::help(&methods)
+    let (accent, muted) = (
+        ink(app.theme(), Role::Accent),
+        ink(app.theme(), Role::Muted),
+    );
+    let lines: Vec<Line> = input::help(area.width)
         .into_iter()
-        .map(|(keys, what)| {
-            Line::from(vec![
-                Span::from(format!(" {keys:>10}  ")).bold().cyan(),
+        .map(|row| match row {
+            HelpRow::Keys(keys, what) => Line::from(vec![
+                Span::from(format!(" {keys:>10}  ")).bold().fg(accent),
                 Span::from(what),
-            ])
+            ]),
+            HelpRow::Note(note) => Line::from(format!(" {note}")).fg(muted),
         })
         .collect();
-    lines.extend(
-        input::HELP_NOTES
-            .iter()
-            .map(|note| Line::from(*note).dark_gray()),
-    );
-    let rect = centered(area, 100, lines.len() as u16 + 2);
+    let rect = centered(area, input::HELP_WIDTH, lines.len() as u16 + 2);
     let inner_height = rect.height.saturating_sub(2);
     let last = (lines.len() as u16).saturating_sub(inner_height);
     let scroll = scroll.min(last);
@@ -83,7 +84,7 @@ pub fn picker(app: &App, selected: usize, area: Rect, buf: &mut Buffer) {
         .enumerate()
         .map(|(i, lesson)| {
             let line = Line::from(vec![
-                Span::from(format!(" {:<18}", lesson.id)).dark_gray(),
+                Span::from(format!(" {:<18}", lesson.id)).fg(ink(app.theme(), Role::Muted)),
                 Span::from("│ "),
                 Span::from(format!("{} ", lesson.title)).bold(),
             ]);
@@ -143,7 +144,7 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
         .render(line, buf);
             Gauge::default()
                 .ratio(done as f64 / total as f64)
-                .gauge_style(Style::new().cyan())
+                .gauge_style(Style::new().fg(ink(app.theme(), Role::Accent)))
                 .render(gauge.inner(ratatui::layout::Margin::new(4, 0)), buf);
             return;
         }
@@ -155,8 +156,7 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
             format!(
                 "{} {}",
                 o.integrator.name(),
-                o.max_stable_dt
-                    .map_or("—".into(), |dt| format!("{} s", short(dt)))
+                stable_dt_words(o.max_stable_dt, |dt| format!("{} s", short(dt)))
             )
         })
         .collect();
@@ -188,7 +188,7 @@ pub fn report(app: &App, area: Rect, buf: &mut Buffer) {
             "… more: `ruch report {}` prints every verdict",
             app.lesson().id
         ))
-        .dark_gray()
+        .fg(ink(app.theme(), Role::Muted))
         .render(more, buf);
     } else {
         text.render(text_area, buf);
@@ -243,7 +243,7 @@ fn work_precision(
             name,
             short: integrator.name(),
             symbol: crate::palette::swatch(*integrator).symbol,
-            color: super::color(*integrator),
+            color: super::color(app.theme(), *integrator),
             stroke: Stroke::Solid,
             points,
         })
@@ -253,6 +253,7 @@ fn work_precision(
         y: Axis::decades("time [s]", widen(y)),
         series,
         markers: app.markers(),
+        theme: app.theme(),
     }
     .render(area, buf);
 }

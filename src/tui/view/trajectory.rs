@@ -10,9 +10,10 @@ use ratatui::widgets::Widget;
 use ratatui::widgets::canvas::{Canvas, Context, Line as Segment, Points};
 
 use super::plot::{clip, label};
-use super::{color, dim};
+use super::{color, dim, ink};
 use crate::core::Integrator;
 use crate::lesson::View;
+use crate::palette::Role;
 use crate::simulation::Simulation;
 use crate::tui::app::{App, Markers};
 use crate::tui::camera::Bounds;
@@ -106,7 +107,7 @@ impl Trajectory<'_> {
                     let style = if is_fixed {
                         Style::new().fg(Color::Reset)
                     } else {
-                        Style::new().fg(color(integrator)).bold()
+                        Style::new().fg(color(app.theme(), integrator)).bold()
                     };
                     match off_view((x, y), bounds, ascii) {
                         Some(edge) if !is_fixed => {
@@ -137,13 +138,10 @@ impl Trajectory<'_> {
         match camera.view() {
             View::Xy if camera.is_rotated() => {
                 let (yaw, pitch) = camera.rotation();
+                // Yaw turns x about the vertical y, then pitch tilts y towards the viewer.
                 (
-                    format!(
-                        "turned {:.0}°/{:.0}° [m]",
-                        yaw.to_degrees(),
-                        pitch.to_degrees()
-                    ),
-                    "up [m]".to_owned(),
+                    format!("x turned {:.0}° [m]", yaw.to_degrees()),
+                    format!("y tilted {:.0}° [m]", pitch.to_degrees()),
                 )
             }
             View::Xy => ("x [m]".to_owned(), "y [m]".to_owned()),
@@ -155,10 +153,16 @@ impl Trajectory<'_> {
     /// Over the canvas, what is up and from where to where; under it, the ends of what is across
     /// with its name in the middle.
     fn axes(&self, over: Rect, row: Rect, (xb, yb): Bounds, buf: &mut Buffer) {
-        let style = Style::new().dark_gray();
+        let style = Style::new().fg(ink(self.app.theme(), Role::Muted));
         let (across, up) = self.axis_names();
-        let up = format!("{up} {} … {}", label(yb[0]), label(yb[1]));
-        buf.set_stringn(over.x, over.y, up, over.width as usize, style);
+        // Whole or not at all, so that no number is cut at the border: the range, then the name.
+        let (low, high) = (label(yb[0]), label(yb[1]));
+        let up = [
+            format!("{up} {low} … {high}"),
+            format!("{up} {low}…{high}"),
+            up,
+        ];
+        buf.set_string(over.x, over.y, fitting(&up, over.width), style);
         let (left, right) = (label(xb[0]), label(xb[1]));
         let width = |s: &str| s.chars().count();
         let room = row.width as usize;
@@ -174,7 +178,8 @@ impl Trajectory<'_> {
                 style,
             );
         } else {
-            buf.set_stringn(row.x, row.y, format!("{left} {across}"), room, style);
+            let across = [format!("{left} {across}"), across];
+            buf.set_string(row.x, row.y, fitting(&across, row.width), style);
         }
     }
 
@@ -192,7 +197,7 @@ impl Trajectory<'_> {
                     y1,
                     x2,
                     y2,
-                    color: Color::DarkGray,
+                    color: ink(app.theme(), Role::Muted),
                 });
             }
         }
@@ -215,7 +220,7 @@ impl Trajectory<'_> {
                 .collect();
             ctx.draw(&Points {
                 coords: &coords,
-                color: Color::DarkGray,
+                color: ink(app.theme(), Role::Muted),
             });
         }
     }
@@ -224,7 +229,8 @@ impl Trajectory<'_> {
     fn trails(&self, ctx: &mut Context, integrator: Integrator, (xb, yb): Bounds) {
         let app = self.app;
         let trail = &app.histories()[self.lane].trail;
-        let (tint, dim) = (color(integrator), dim(integrator));
+        let theme = self.app.theme();
+        let (tint, dim) = (color(theme, integrator), dim(theme, integrator));
         let half = trail.len() / 2;
         let stride = (trail.bodies.len() * trail.len())
             .div_ceil(TRAIL_SEGMENTS)
@@ -270,6 +276,14 @@ impl Trajectory<'_> {
             .fold((0, 0.0_f64), |(n, far), out| (n + 1, far.max(out)));
         (count > 0).then_some((count, farthest))
     }
+}
+
+/// The first of `texts` that fits in `width` cells, or nothing.
+fn fitting(texts: &[String], width: u16) -> &str {
+    texts
+        .iter()
+        .find(|text| Span::raw(text.as_str()).width() <= usize::from(width))
+        .map_or("", String::as_str)
 }
 
 /// Movable bodies that have an exact path to draw (a handful at most).
