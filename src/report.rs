@@ -207,13 +207,20 @@ pub fn observed_order(points: &[(f64, f64)]) -> Option<f64> {
 }
 
 /// Where the asymptotic range starts: the first of the finest consecutive pairwise orders that all
-/// lie within ±0.1 of their mean, if at least two do.
+/// lie within a band 0.1 wide, if at least three do. Two pairs, or pairs that still climb past
+/// the band (RK4 on the oscillator at ω·dt = 0.1: 3.86, 3.93, 3.99, which ±0.1 about their mean
+/// took in), are not yet asymptotic: a fit over them would report an order the method only tends
+/// to.
 pub fn asymptotic_pairs(pairwise: &[f64]) -> Option<usize> {
-    let agree = |run: &[f64]| {
-        let mean = run.iter().sum::<f64>() / run.len() as f64;
-        run.iter().all(|p| (p - mean).abs() <= 0.1)
+    let settled = |run: &[f64]| {
+        let (low, high) = run
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &p| {
+                (l.min(p), h.max(p))
+            });
+        high - low <= 0.1
     };
-    (0..pairwise.len().saturating_sub(1)).find(|&first| agree(&pairwise[first..]))
+    (0..pairwise.len().saturating_sub(2)).find(|&first| settled(&pairwise[first..]))
 }
 
 /// The methods that have rows, in the order their rows come.
@@ -372,6 +379,9 @@ mod tests {
         assert_eq!(asymptotic_pairs(&[0.3, 1.5, 1.95, 2.0, 2.02]), Some(2));
         assert_eq!(asymptotic_pairs(&[0.1, 0.6, 1.2]), None);
         assert_eq!(asymptotic_pairs(&[1.0]), None);
+        // Two pairs are no range; pairs that still climb are not settled.
+        assert_eq!(asymptotic_pairs(&[0.5, 1.19, 1.13]), None);
+        assert_eq!(asymptotic_pairs(&[3.2, 3.86, 3.93, 3.99]), None);
     }
 
     fn row(
