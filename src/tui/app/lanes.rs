@@ -70,11 +70,17 @@ impl Lanes {
 
     /// The most steps one tick may take.
     pub fn steps_per_tick(&self) -> u64 {
-        let evaluations: u64 = (0..self.sim.lane_count())
+        self.steps_of(MAX_BODY_EVALUATIONS_PER_TICK)
+    }
+
+    /// How many steps of every lane take about `evaluations` force evaluations of one body (at
+    /// least one step).
+    pub fn steps_of(&self, evaluations: u64) -> u64 {
+        let per_step: u64 = (0..self.sim.lane_count())
             .map(|lane| u64::from(self.sim.method(lane).force_evaluations()))
-            .sum();
-        let per_step = evaluations * self.sim.body_count() as u64;
-        (MAX_BODY_EVALUATIONS_PER_TICK / per_step.max(1)).max(1)
+            .sum::<u64>()
+            * self.sim.body_count() as u64;
+        (evaluations / per_step.max(1)).max(1)
     }
 
     /// Ties the grabbed body to its target in every lane, or lets go.

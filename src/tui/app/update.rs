@@ -14,6 +14,10 @@ use crate::tui::camera::point_at;
 use crate::tui::input::{Action, action_for};
 use crate::tui::layout::{PaneRects, has_room_for_text};
 
+/// Body evaluations between two looks at the clock in a tick: some tens of microseconds of
+/// stepping, far inside the tick's half frame.
+const CLOCK_READ_EVERY: u64 = 10_000;
+
 impl App {
     /// Handles one terminal event: what it means in the current mode, applied.
     pub fn update(&mut self, event: &Event) {
@@ -127,17 +131,22 @@ impl App {
         self.tick_until(elapsed, None);
     }
 
-    /// [`App::tick`], stopping once `deadline` has passed (looked at before every step), so that
-    /// a tick fits its frame whatever a step costs on this machine: what it still owed is
-    /// forgiven and the clock shows as throttled, as at the step budget.
+    /// [`App::tick`], stopping once `deadline` has passed, so that a tick fits its frame whatever
+    /// a step costs on this machine: what it still owed is forgiven and the clock shows as
+    /// throttled, as at the step budget. The clock is read every [`CLOCK_READ_EVERY`] body
+    /// evaluations (every step on a big scene), not at every step: on a small one a read costs
+    /// about as much as the step.
     pub fn tick_until(&mut self, elapsed: Duration, deadline: Option<Instant>) {
         self.lessons.poll_report();
         if self.clock.paused() {
             return;
         }
         let steps = self.clock.owed_steps(elapsed, self.lanes.steps_per_tick());
-        for _ in 0..steps {
-            if deadline.is_some_and(|deadline| Instant::now() >= deadline) {
+        let read_every = self.lanes.steps_of(CLOCK_READ_EVERY);
+        for taken in 0..steps {
+            if taken.is_multiple_of(read_every)
+                && deadline.is_some_and(|deadline| Instant::now() >= deadline)
+            {
                 self.clock.throttle();
                 break;
             }
