@@ -194,6 +194,7 @@ pub fn measure(lesson: &Lesson, e: &Expectation, integrator: Integrator) -> Resu
     let criterion = Criterion::for_lesson(lesson);
     match e.quantity {
         Quantity::StableDt => {
+            crate::stability::searchable(lesson)?;
             let limit = limits(lesson, &[integrator], criterion)[0];
             limit.max_stable_dt.ok_or_else(|| match limit.theory {
                 Theory::TooLarge { .. } => limit.theory.explain(),

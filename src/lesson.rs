@@ -16,14 +16,13 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-pub use budget::{LIST_COST, PARSE_BUDGET, TABLE_COST};
 pub use builtin::{BUILTIN, builtin};
 pub use expectation::{Bound, Expectation, Quantity};
 pub use printable::{escape_controls, escape_path};
 pub use scene::{NoCriticalDamping, SceneOverride};
 pub use source::irregular;
 
-/// Lesson files larger than this are refused: parsing takes about 78 bytes of memory per byte of
+/// Lesson files larger than this are refused: parsing takes up to about 83 bytes of memory per byte of
 /// a file of dense arrays (see docs/lessons.md, "Limits").
 pub const MAX_FILE_BYTES: u64 = 4 * 1024 * 1024;
 /// The smallest dt, duration or mass ruch computes with, in a file or on the command line: below

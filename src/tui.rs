@@ -85,15 +85,16 @@ pub fn buffer_text(buf: &Buffer) -> String {
             }
             let symbol = buf[(x, y)].symbol();
             text.push_str(symbol);
-            skip = unicode_width(symbol).saturating_sub(1);
+            skip = cells(symbol).saturating_sub(1);
         }
         text.push('\n');
     }
     text
 }
 
-fn unicode_width(symbol: &str) -> usize {
-    ratatui::text::Span::raw(symbol).width()
+/// The terminal cells `text` takes (a wide character two), as ratatui lays it out.
+pub fn cells(text: &str) -> usize {
+    ratatui::text::Span::raw(text).width()
 }
 
 /// Puts the terminal back: raw mode off, main screen, no mouse capture, cursor shown.

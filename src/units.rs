@@ -59,10 +59,6 @@ fn short_digits(x: f64) -> usize {
 /// never cut, since a cut number reads as another number (4.1e-16 cut is 4.1e-1).
 pub fn fitted(x: f64, digits: usize, width: usize) -> Option<String> {
     let fits = |s: &String| s.chars().count() <= width;
-    let preferred = significant(x, digits);
-    if fits(&preferred) {
-        return Some(preferred);
-    }
     (1..=digits.max(2))
         .rev()
         .flat_map(|d| [to_digits(x, d), exponent_form(x, d)])

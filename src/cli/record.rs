@@ -173,7 +173,8 @@ pub(super) fn record(args: &RecordArgs, out: &mut impl Write) -> Result<(), Erro
     let lesson = crate::lesson::Lesson::find(&args.lesson)?;
     // At speed ×1 and the lesson's dt, as the recording starts; keys that speed the run up are
     // held to the app's own budget of work a tick.
-    let steps = crate::scene::steps_for(args.time, lesson.dt).unwrap_or(u64::MAX);
+    let steps =
+        crate::scene::steps_for(args.time, lesson.dt).map_err(|e| Error::Invalid(e.to_string()))?;
     let asked = format!("--time {}", short(args.time));
     super::screen::within_work(&lesson, steps, &asked, "a recording")?;
     let (lessons, current) = lessons_with(Some(lesson));

@@ -69,10 +69,7 @@ pub(super) fn within_work(
     what: &str,
 ) -> Result<(), Error> {
     // The app runs every method, a lane each, whichever panes are shown.
-    let evaluations: u64 = Integrator::EVERY
-        .iter()
-        .map(|m| u64::from(m.force_evaluations()))
-        .sum();
+    let evaluations = Integrator::force_evaluations_of(Integrator::EVERY);
     let bodies = lesson.bodies.len() as u64;
     let work = u128::from(steps) * u128::from(evaluations * bodies);
     if work <= u128::from(MAX_APP_WORK) {

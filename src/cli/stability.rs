@@ -91,12 +91,9 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
                 "integrator", "largest stable dt", "ratio"
             )?;
             for l in &found {
-                let theory = match l.theory {
-                    Theory::Never => "never stable".to_owned(),
-                    t => t
-                        .dt()
-                        .map_or("—".to_owned(), |dt| format!("{} s", significant(dt, 6))),
-                };
+                let theory = crate::report::format::stable_dt_words(l.theory_dt(), |dt| {
+                    format!("{} s", significant(dt, 6))
+                });
                 let measured = match (l.max_stable_dt, l.theory) {
                     (_, Theory::NoEquilibrium) => "—".to_owned(),
                     (None, _) => "every dt tried".to_owned(),

@@ -94,6 +94,15 @@ impl Integrator {
         Self::EVERY.into_iter().find(|method| method.name() == name)
     }
 
+    /// The force evaluations of one step of each of `methods` together: a step's work per body
+    /// for the lanes of a run.
+    pub fn force_evaluations_of(methods: impl IntoIterator<Item = Self>) -> u64 {
+        methods
+            .into_iter()
+            .map(|m| u64::from(m.force_evaluations()))
+            .sum()
+    }
+
     /// Force evaluations per step: the machine-independent cost of a step.
     pub fn force_evaluations(self) -> u32 {
         match self {

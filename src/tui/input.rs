@@ -95,6 +95,7 @@ const fn bind(
 }
 
 use crate::core::Integrator;
+use crate::tui::cells;
 use KeyCode::{BackTab, Char, Down, Enter, Esc, Left, PageDown, PageUp, Right, Tab, Up};
 
 /// The panes' keys, in the order the help lists them, after the pane keys 1, 2, 3 (named from
@@ -325,10 +326,6 @@ fn pieces(word: &str, width: usize) -> Vec<String> {
         pieces.last_mut().expect("never empty").push(c);
     }
     pieces
-}
-
-fn cells(text: &str) -> usize {
-    ratatui::text::Span::raw(text).width()
 }
 
 /// A window's keys for its bottom border, e.g. "↑↓ choose · Enter open · Esc close".

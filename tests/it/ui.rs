@@ -865,6 +865,25 @@ fn the_help_shows_every_key_and_note_whole() {
         for words in ["C-z", "suspend"] {
             assert!(seen.contains(words), "{size:?}: {words}");
         }
+        // Wrapping loses no word of a note and adds none: the rows say what the notes say.
+        let words = |texts: &[String]| {
+            texts
+                .iter()
+                .flat_map(|t| t.split_whitespace().map(str::to_owned))
+                .collect::<Vec<_>>()
+        };
+        let notes: Vec<String> = help(size.0)
+            .into_iter()
+            .filter_map(|row| match row {
+                HelpRow::Note(text) => Some(text),
+                HelpRow::Keys(..) => None,
+            })
+            .collect();
+        let written: Vec<String> = ruch::tui::input::HELP_NOTES
+            .iter()
+            .map(|note| note.to_string())
+            .collect();
+        assert_eq!(words(&notes), words(&written), "{size:?}");
     }
 }
 

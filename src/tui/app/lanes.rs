@@ -76,10 +76,8 @@ impl Lanes {
     /// How many steps of every lane take about `evaluations` force evaluations of one body (at
     /// least one step).
     pub fn steps_of(&self, evaluations: u64) -> u64 {
-        let per_step: u64 = (0..self.sim.lane_count())
-            .map(|lane| u64::from(self.sim.method(lane).force_evaluations()))
-            .sum::<u64>()
-            * self.sim.body_count() as u64;
+        let methods = (0..self.sim.lane_count()).map(|lane| self.sim.method(lane));
+        let per_step = Integrator::force_evaluations_of(methods) * self.sim.body_count() as u64;
         (evaluations / per_step.max(1)).max(1)
     }
 

@@ -160,11 +160,12 @@ impl Lessons {
     /// ω·dt at `dt` with its name (ω_max·dt for more than one movable body), for a lesson with
     /// springs.
     pub fn omega_dt(&self, dt: f64) -> Option<(&'static str, f64)> {
+        let omega = self.omega?;
         let name = if self.lesson().movable_bodies() == 1 {
             "ω·dt"
         } else {
             "ω_max·dt"
         };
-        self.omega.map(|omega| (name, omega * dt))
+        Some((name, omega * dt))
     }
 }

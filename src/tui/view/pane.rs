@@ -131,9 +131,9 @@ pub fn readout(app: &App, lane: usize) -> [ReadoutLine; 2] {
         )]),
         (Some((count, how_far)), _) => ReadoutLine {
             readings: vec![
-                Reading::new(
+                Reading::count(
                     "off view: ",
-                    count as f64,
+                    count,
                     if count == 1 { " body" } else { " bodies" },
                 ),
                 Reading::new(", ", how_far, "× edge distance"),

@@ -3,8 +3,7 @@
 
 use std::borrow::Cow;
 
-use ratatui::text::Span;
-
+use crate::tui::cells;
 use crate::units::{short_within, signed_within};
 
 /// `before`, a number, `after`; the number written by `number` in at most the cells it is given.
@@ -28,6 +27,18 @@ impl Reading {
             value,
             after: after.into(),
             number: short_within,
+        }
+    }
+
+    /// A count, whole (an integer is never shortened to a rounding of it).
+    pub fn count(
+        before: impl Into<Cow<'static, str>>,
+        value: usize,
+        after: impl Into<Cow<'static, str>>,
+    ) -> Self {
+        Self {
+            number: whole_within,
+            ..Self::new(before, value as f64, after)
         }
     }
 
@@ -59,8 +70,9 @@ pub fn fit(readings: &[Reading], width: usize) -> String {
     line
 }
 
-pub fn cells(text: &str) -> usize {
-    Span::raw(text).width()
+/// An integer in full, if it fits.
+fn whole_within(x: f64, width: usize) -> Option<String> {
+    Some(format!("{x:.0}")).filter(|s| s.len() <= width)
 }
 
 #[cfg(test)]
