@@ -8,13 +8,16 @@ pub mod exact;
 pub mod forces;
 pub mod integrator;
 pub mod modes;
+pub mod orbit;
 pub mod random;
 pub mod simd;
 pub mod state;
 
 pub use energy::{EnergySample, EnergyTrace};
-pub use exact::{Exact, Oscillator};
-pub use forces::{Chain, ForceTerm, Forces, Spring, SpringLaw, Tether};
+pub use exact::{Exact, Forcing, Oscillator};
+pub use forces::{
+    Chain, Drive, ForceTerm, Forces, Gravitation, Power, Shake, Spring, SpringLaw, Tether,
+};
 pub use integrator::{
     Carried, DIVERGED_BEYOND, Integrator, VelocityPrediction, Verlet, VerletStart,
 };

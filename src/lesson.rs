@@ -50,6 +50,12 @@ pub struct Lesson {
     pub exact: Option<ExactFit>,
     pub bodies: Vec<BodyDef>,
     pub springs: Vec<SpringDef>,
+    /// `[[drive]]`: periodic forces on movable bodies.
+    pub drives: Vec<PeriodicDef>,
+    /// `[[shake]]`: fixed bodies moved on periodic paths.
+    pub shakes: Vec<PeriodicDef>,
+    /// `[[gravitation]]`: groups of bodies that attract each other.
+    pub gravitation: Vec<GravitationDef>,
     /// The claims the lesson's text makes, checked by `ruch check` (see [`crate::expect`]).
     pub expectations: Vec<Expectation>,
 }
@@ -71,6 +77,30 @@ pub struct SpringDef {
     pub rest_length: f64,
     pub damping: f64,
 }
+
+/// A force F(t) = A·cos(Ω·t + φ) on a body (`[[drive]]`, A in N), or a fixed body's path
+/// r(t) = r₀ + A·cos(Ω·t + φ) about its position r₀ (`[[shake]]`, A in m); A is the amplitude
+/// times the unit direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PeriodicDef {
+    pub body: usize,
+    pub amplitude: [f64; 3],
+    pub angular_frequency: f64,
+    pub phase: f64,
+}
+
+/// Bodies that attract each other by Newton's law, with constant G and softening length ε.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GravitationDef {
+    pub bodies: Vec<usize>,
+    /// Each listed body's mass, a fixed body's included.
+    pub masses: Vec<f64>,
+    pub constant: f64,
+    pub softening: f64,
+}
+
+/// G in SI units (CODATA 2018), the constant of `[[gravitation]]` unless a lesson gives its own.
+pub const GRAVITATIONAL_CONSTANT: f64 = 6.674_30e-11;
 
 /// What the trajectory canvas plots.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]

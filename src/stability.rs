@@ -19,6 +19,8 @@ mod spectrum;
 mod theory;
 mod trial;
 
+use std::borrow::Cow;
+
 use nalgebra::Complex;
 use rayon::prelude::*;
 
@@ -78,25 +80,37 @@ pub fn searchable(lesson: &Lesson) -> Result<(), String> {
 /// caller asks of it.
 #[derive(Clone, Debug)]
 pub struct Analysis<'s, const D: usize> {
-    scene: &'s Scene<D>,
+    /// The scene without its forces of time (see [`Forces::autonomous`]).
+    ///
+    /// [`Forces::autonomous`]: crate::core::Forces::autonomous
+    scene: Cow<'s, Scene<D>>,
     equilibrium: Option<Equilibrium<D>>,
 }
 
 impl<'s, const D: usize> Analysis<'s, D> {
+    /// The analysis of `scene`'s autonomous part: a drive adds to the motion but does not change
+    /// how a perturbation grows, so stability is a property of the scene without it.
     pub fn of(scene: &'s Scene<D>) -> Self {
-        Self {
-            scene,
-            equilibrium: Equilibrium::of(scene),
-        }
+        let scene = if scene.forces.is_autonomous() {
+            Cow::Borrowed(scene)
+        } else {
+            Cow::Owned(Scene {
+                forces: scene.forces.autonomous(),
+                ..scene.clone()
+            })
+        };
+        let equilibrium = Equilibrium::of(&scene);
+        Self { scene, equilibrium }
     }
 
     /// What theory says without an equilibrium: the scene is too big to search for one, or it
     /// has none.
     fn without_equilibrium(&self) -> Theory {
-        match degrees_of_freedom(self.scene) {
+        match degrees_of_freedom(&self.scene) {
             n if n > equilibrium::MAX_DEGREES_OF_FREEDOM => Theory::TooLarge {
                 degrees_of_freedom: n,
             },
+            _ if self.scene.forces.has_gravitation() => Theory::Gravitation,
             _ => Theory::NoEquilibrium,
         }
     }
@@ -110,7 +124,7 @@ impl<'s, const D: usize> Analysis<'s, D> {
     pub fn theory(&self, integrator: Integrator, start: f64) -> Theory {
         self.equilibrium.as_ref().map_or_else(
             || self.without_equilibrium(),
-            |e| e.theory(self.scene, integrator, start),
+            |e| e.theory(&self.scene, integrator, start),
         )
     }
 
@@ -119,7 +133,7 @@ impl<'s, const D: usize> Analysis<'s, D> {
     pub fn step_eigenvalues(&self, integrator: Integrator, dt: f64) -> Option<Vec<Complex<f64>>> {
         let jacobian = self
             .equilibrium()?
-            .step_jacobian(self.scene, integrator, dt);
+            .step_jacobian(&self.scene, integrator, dt);
         spectrum::eigenvalues(jacobian)
     }
 
@@ -134,8 +148,8 @@ impl<'s, const D: usize> Analysis<'s, D> {
                 growth_at_measured: None,
             };
         };
-        let trial = Trial::new(self.scene, equilibrium);
-        let theory = equilibrium.theory(self.scene, integrator, start);
+        let trial = Trial::new(&self.scene, equilibrium);
+        let theory = equilibrium.theory(&self.scene, integrator, start);
         let from = theory.dt().filter(|&dt| dt > 0.0).unwrap_or(start);
         let bounded = |dt, abandoned: &dyn Fn() -> bool| {
             trial.is_bounded_unless(integrator, dt, criterion, abandoned)
@@ -144,7 +158,7 @@ impl<'s, const D: usize> Analysis<'s, D> {
         let small = !matches!(theory, Theory::TooLarge { .. });
         let growth_at_measured = max_stable_dt
             .filter(|&dt| dt > 0.0 && small)
-            .and_then(|dt| equilibrium.spectral_radius(self.scene, integrator, dt));
+            .and_then(|dt| equilibrium.spectral_radius(&self.scene, integrator, dt));
         Limit {
             integrator,
             max_stable_dt,

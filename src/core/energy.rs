@@ -14,6 +14,8 @@ pub struct EnergySample {
     pub dissipated: f64,
     /// Work done on the system so far from outside (the mouse's tether).
     pub external: f64,
+    /// Work done on the system so far by the forces of time (drives, shaken anchors).
+    pub driven: f64,
 }
 
 impl EnergySample {
@@ -37,6 +39,7 @@ impl EnergySample {
             potential: forces.potential(bodies, &state.position),
             dissipated: state.dissipated,
             external: state.external_work,
+            driven: state.driven,
         }
     }
 
@@ -45,10 +48,10 @@ impl EnergySample {
         self.kinetic + self.potential
     }
 
-    /// Total plus the dissipated work, less the work done from outside: the quantity the physics
-    /// conserves, damped or dragged by the mouse or not.
+    /// Total plus the dissipated work, less the work done from outside and by the forces of time:
+    /// the quantity the physics conserves, damped, driven or dragged by the mouse or not.
     pub fn conserved(&self) -> f64 {
-        self.total() + self.dissipated - self.external
+        self.total() + self.dissipated - self.external - self.driven
     }
 }
 
@@ -192,6 +195,7 @@ mod tests {
             potential: 1.0,
             dissipated: 0.0,
             external: 0.0,
+            driven: 0.0,
         }
     }
 

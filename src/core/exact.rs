@@ -50,8 +50,9 @@ impl<const D: usize> Exact<D> {
     }
 }
 
-/// m·ÿ = −k·y − c·ẏ for the displacement y = r − r_eq from the equilibrium, written as
-/// ÿ + γ·ẏ + ω²·y = 0 with ω² = k/m and γ = c/m; every regime of damping.
+/// m·ÿ = −k·y − c·ẏ + F(t) for the displacement y = r − r_eq from the equilibrium, written as
+/// ÿ + γ·ẏ + ω²·y = f(t) with ω² = k/m, γ = c/m and f = F/m; every regime of damping, with or
+/// without a periodic drive.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Oscillator<const D: usize> {
     pub body: usize,
@@ -60,11 +61,58 @@ pub struct Oscillator<const D: usize> {
     pub gamma: f64,
     pub displacement: Vector<D>,
     pub velocity: Vector<D>,
+    pub drive: Option<Forcing<D>>,
+}
+
+/// f(t) = a·cos(Ω·t + φ): a periodic drive divided by the mass.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Forcing<const D: usize> {
+    pub acceleration: Vector<D>,
+    pub angular_frequency: f64,
+    pub phase: f64,
+}
+
+impl<const D: usize> Forcing<D> {
+    /// The steady (particular) solution of ÿ + γ·ẏ + ω²·y = a·cos(Ω·t + φ) and its velocity:
+    /// y_p = a·|H|·cos(Ω·t + φ − δ) with H = 1/(ω² − Ω² + iγΩ) = |H|·e^{−iδ}; at resonance
+    /// without damping (Ω = ω, γ = 0), the growing y_p = a·t·sin(ω·t + φ)/(2ω).
+    pub fn particular(&self, omega: f64, gamma: f64, t: f64) -> (Vector<D>, Vector<D>) {
+        let big_omega = self.angular_frequency;
+        let detuning = omega * omega - big_omega * big_omega;
+        let a = self.acceleration;
+        if gamma == 0.0 && detuning == 0.0 {
+            let (sin, cos) = (omega * t + self.phase).sin_cos();
+            let k = 1.0 / (2.0 * omega);
+            return (a * (k * t * sin), a * (k * (sin + omega * t * cos)));
+        }
+        let gain = 1.0 / detuning.hypot(gamma * big_omega);
+        let lag = (gamma * big_omega).atan2(detuning);
+        let (sin, cos) = (big_omega * t + self.phase - lag).sin_cos();
+        (a * (gain * cos), a * (-gain * big_omega * sin))
+    }
 }
 
 impl<const D: usize> Oscillator<D> {
-    /// Position and velocity at time `t`.
+    /// Position and velocity at time `t`: the free motion from the start less the drive's steady
+    /// solution there, plus the steady solution.
     pub fn state(&self, t: f64) -> (Vector<D>, Vector<D>) {
+        let Some(drive) = self.drive else {
+            return self.free(t);
+        };
+        let (y0, v0) = drive.particular(self.omega, self.gamma, 0.0);
+        let free = Self {
+            displacement: self.displacement - y0,
+            velocity: self.velocity - v0,
+            drive: None,
+            ..*self
+        };
+        let (r, v) = free.free(t);
+        let (y, dy) = drive.particular(self.omega, self.gamma, t);
+        (r + y, v + dy)
+    }
+
+    /// The motion without the drive.
+    fn free(&self, t: f64) -> (Vector<D>, Vector<D>) {
         // y(t) = e^{−βt}·(y₀·C(t) + (ẏ₀ + β·y₀)·S(t)), β = γ/2, with C and S the cos/sin,
         // 1/t or cosh/sinh pair of the under-, critically or over-damped case.
         // All four come multiplied by e^{−βt} already, so that nothing overflows.
@@ -109,6 +157,7 @@ mod tests {
             gamma,
             displacement: nalgebra::Vector1::new(1.0),
             velocity: nalgebra::Vector1::new(-0.3),
+            drive: None,
         }
     }
 
@@ -126,13 +175,29 @@ mod tests {
         assert!((0.3..0.6).contains(&y), "{y}");
     }
 
-    /// Every regime satisfies the initial conditions and ÿ + γẏ + ω²y = 0 (by central differences).
+    /// Every regime, driven (off resonance, at it, at it undamped) or not, satisfies the initial
+    /// conditions and ÿ + γẏ + ω²y = f(t) (by central differences).
     #[test]
     fn every_damping_regime_solves_the_equation() {
-        for (omega, gamma) in [(2.0, 0.0), (2.0, 0.4), (2.0, 4.0), (2.0, 9.0)] {
-            let o = oscillator(omega, gamma);
+        let drives = [None, Some(1.3), Some(2.0)].map(|frequency| {
+            frequency.map(|angular_frequency| Forcing {
+                acceleration: nalgebra::Vector1::new(0.7),
+                angular_frequency,
+                phase: 0.4,
+            })
+        });
+        let regimes = [(2.0, 0.0), (2.0, 0.4), (2.0, 4.0), (2.0, 9.0)];
+        for ((omega, gamma), drive) in regimes
+            .into_iter()
+            .flat_map(|regime| drives.map(|drive| (regime, drive)))
+        {
+            let o = Oscillator {
+                drive,
+                ..oscillator(omega, gamma)
+            };
+            let f = |t: f64| drive.map_or(0.0, |d| d.acceleration.x * (d.angular_frequency * t + d.phase).cos());
             let (r0, v0) = o.state(0.0);
-            assert!((r0.x - 1.5).abs() < 1e-15 && (v0.x + 0.3).abs() < 1e-15);
+            assert!((r0.x - 1.5).abs() < 1e-14 && (v0.x + 0.3).abs() < 1e-14);
             let h = 1e-4;
             for t in [0.3, 1.0, 2.7] {
                 let y = |t| o.state(t).0.x - 0.5;
@@ -140,7 +205,7 @@ mod tests {
                 let acc = (y(t + h) - 2.0 * y(t) + y(t - h)) / (h * h);
                 let speed = (y(t + h) - y(t - h)) / (2.0 * h);
                 assert!((speed - v.x).abs() < 1e-7, "ẏ at ω={omega} γ={gamma}");
-                let residual = acc + gamma * v.x + omega * omega * y(t);
+                let residual = acc + gamma * v.x + omega * omega * y(t) - f(t);
                 assert!(
                     residual.abs() < 1e-5,
                     "residual {residual} at ω={omega} γ={gamma}"

@@ -2,13 +2,19 @@
 //! no spring loop and a chain runs no pair search.
 
 mod chain;
+mod drive;
+mod gravitation;
 mod spring;
 mod tether;
+
+use std::ops::{Add, Mul};
 
 use super::{Bodies, Simd, Vector};
 
 pub use chain::Chain;
 use chain::find_chains;
+pub use drive::{Drive, Shake};
+pub use gravitation::Gravitation;
 pub use spring::{Spring, SpringLaw};
 pub use tether::Tether;
 
@@ -23,19 +29,55 @@ pub enum ForceTerm<const D: usize> {
     Springs(Vec<Spring>),
     /// Springs between consecutive bodies.
     Chain(Chain),
+    /// Periodic forces on bodies: F(t) = F₀·cos(Ω·t + φ).
+    Drives(Vec<Drive<D>>),
+    /// Newton's gravitation between listed bodies.
+    Gravitation(Gravitation),
 }
 
-/// The force terms of a scene, and an optional tether.
+/// The power of the forces that are not conservative, at one instant: what the dissipative terms
+/// take out (see [`Forces::accumulate`]), and what the forces of time put in (see
+/// [`Forces::driven_power`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Power {
+    pub dissipated: f64,
+    pub driven: f64,
+}
+
+impl Add for Power {
+    type Output = Self;
+    fn add(self, other: Self) -> Self {
+        Self {
+            dissipated: self.dissipated + other.dissipated,
+            driven: self.driven + other.driven,
+        }
+    }
+}
+
+impl Mul<f64> for Power {
+    type Output = Self;
+    fn mul(self, h: f64) -> Self {
+        Self {
+            dissipated: self.dissipated * h,
+            driven: self.driven * h,
+        }
+    }
+}
+
+/// The force terms of a scene, the fixed bodies it moves on prescribed paths, and an optional
+/// tether.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Forces<const D: usize> {
     terms: Vec<ForceTerm<D>>,
+    shakes: Vec<Shake<D>>,
     pub tether: Option<Tether<D>>,
 }
 
 impl<const D: usize> Forces<D> {
-    /// Keeps only the terms that do something (zero gravity, zero drag and no springs are
-    /// dropped), turns runs of consecutive springs into [`Chain`]s, and puts gravity first: it
-    /// initialises the forces, saving a pass that zeroes them.
+    /// Keeps only the terms that do something (zero gravity, zero drag, no springs, no drives and
+    /// gravitation of fewer than two bodies are dropped), turns runs of consecutive springs into
+    /// [`Chain`]s, and puts gravity first: it initialises the forces, saving a pass that zeroes
+    /// them.
     pub fn new(terms: impl IntoIterator<Item = ForceTerm<D>>) -> Self {
         let mut terms: Vec<ForceTerm<D>> = terms
             .into_iter()
@@ -55,17 +97,92 @@ impl<const D: usize> Forces<D> {
                 ForceTerm::Drag(drag) => *drag != 0.0,
                 ForceTerm::Springs(springs) => !springs.is_empty(),
                 ForceTerm::Chain(_) => true,
+                ForceTerm::Drives(drives) => !drives.is_empty(),
+                ForceTerm::Gravitation(g) => g.bodies.len() >= 2,
             })
             .collect();
         terms.sort_by_key(|term| !matches!(term, ForceTerm::Gravity(_)));
         Self {
             terms,
+            shakes: Vec::new(),
             tether: None,
         }
     }
 
+    /// The same forces with fixed bodies moved on `shakes`.
+    pub fn shaking(mut self, shakes: Vec<Shake<D>>) -> Self {
+        self.shakes = shakes;
+        self
+    }
+
     pub fn terms(&self) -> &[ForceTerm<D>] {
         &self.terms
+    }
+
+    /// The fixed bodies moved on prescribed paths.
+    pub fn shakes(&self) -> &[Shake<D>] {
+        &self.shakes
+    }
+
+    /// Whether no force depends on time (no drive, no shaken anchor).
+    pub fn is_autonomous(&self) -> bool {
+        self.shakes.is_empty() && !self.terms.iter().any(|t| matches!(t, ForceTerm::Drives(_)))
+    }
+
+    /// The forces without their dependence on time: the drives left out and the shaken anchors
+    /// held at their paths' centres. Stability is a property of this part alone: a force of time
+    /// adds to the motion, it does not change how a perturbation grows.
+    pub fn autonomous(&self) -> Self {
+        Self {
+            terms: self
+                .terms
+                .iter()
+                .filter(|t| !matches!(t, ForceTerm::Drives(_)))
+                .cloned()
+                .collect(),
+            shakes: Vec::new(),
+            tether: self.tether,
+        }
+    }
+
+    /// Whether the scene has gravitation between bodies.
+    pub fn has_gravitation(&self) -> bool {
+        self.terms
+            .iter()
+            .any(|t| matches!(t, ForceTerm::Gravitation(_)))
+    }
+
+    /// The linear drag coefficient, zero where the scene declared none.
+    pub fn drag(&self) -> f64 {
+        self.terms
+            .iter()
+            .find_map(|term| match term {
+                ForceTerm::Drag(drag) => Some(*drag),
+                _ => None,
+            })
+            .unwrap_or(0.0)
+    }
+
+    /// Moves every shaken anchor to its place at time `t`: its position and its velocity, and its
+    /// half-step velocity where the method carries one (`half_step` empty otherwise), so that a
+    /// method's own update of a fixed body never lags its path. Called before every force
+    /// evaluation.
+    #[inline(always)]
+    pub fn place(
+        &self,
+        t: f64,
+        position: &mut [Vector<D>],
+        velocity: &mut [Vector<D>],
+        half_step: &mut [Vector<D>],
+    ) {
+        for shake in &self.shakes {
+            let (r, v) = shake.state(t);
+            position[shake.body] = r;
+            velocity[shake.body] = v;
+            if let Some(u) = half_step.get_mut(shake.body) {
+                *u = v;
+            }
+        }
     }
 
     /// The uniform gravity g, zero where the scene declared none.
@@ -91,7 +208,8 @@ impl<const D: usize> Forces<D> {
             .collect()
     }
 
-    /// Writes F(r, v) into `force` and returns the power the dissipative terms take out.
+    /// Writes F(r, v, t) into `force` (the shaken anchors must be in their places at `t`: see
+    /// [`Forces::place`]) and returns the power the dissipative terms take out.
     ///
     /// With `DISSIPATION = false` the power is not summed (0 is returned): timing runs measure
     /// the method alone, as a game would run it, without the bookkeeping that checks it.
@@ -105,6 +223,7 @@ impl<const D: usize> Forces<D> {
         bodies: &Bodies<D>,
         position: &[Vector<D>],
         velocity: &[Vector<D>],
+        t: f64,
         force: &mut [Vector<D>],
     ) -> f64 {
         // The forces start as m·g, with g = 0 when the scene has no gravity (0·m is +0, masses
@@ -149,19 +268,64 @@ impl<const D: usize> Forces<D> {
                 ForceTerm::Chain(c) => {
                     power += c.accumulate::<D, DISSIPATION>(simd, position, velocity, force);
                 }
+                ForceTerm::Drives(drives) => {
+                    for d in drives {
+                        force[d.body] += d.force(t);
+                    }
+                }
+                ForceTerm::Gravitation(g) => g.accumulate(position, force),
             }
         }
-        if let Some(t) = &self.tether {
-            force[t.body] += t.force(position, velocity);
+        if let Some(tether) = &self.tether {
+            force[tether.body] += tether.force(position, velocity);
             if DISSIPATION {
-                power += t.damping * velocity[t.body].norm_squared();
+                power += tether.damping * velocity[tether.body].norm_squared();
+            }
+        }
+        if DISSIPATION && !self.shakes.is_empty() {
+            // The drag on a shaken anchor is the mover's own affair, not the system's loss.
+            let drag = self.drag();
+            for s in &self.shakes {
+                power -= drag * velocity[s.body].norm_squared();
             }
         }
         power
     }
 
+    /// The power the forces of time put in at time `t`, for the velocities of that instant and
+    /// the forces [`Forces::accumulate`] wrote: F(t)·v of every drive, and for every shaken anchor
+    /// the work of its mover, −(the pull of its springs)·v. Asked for once a method's velocity at
+    /// `t` is final (after Verlet's and Yoshida's closing kick), so that the ledger's quadrature
+    /// keeps each method's symmetry, and with it its order.
+    #[inline(always)]
+    pub fn driven_power(&self, t: f64, velocity: &[Vector<D>], force: &[Vector<D>]) -> f64 {
+        let drives: f64 = self
+            .terms
+            .iter()
+            .map(|term| match term {
+                ForceTerm::Drives(drives) => drives
+                    .iter()
+                    .map(|d| d.force(t).dot(&velocity[d.body]))
+                    .sum(),
+                _ => 0.0,
+            })
+            .sum();
+        let drag = if self.shakes.is_empty() { 0.0 } else { self.drag() };
+        let movers: f64 = self
+            .shakes
+            .iter()
+            .map(|s| {
+                let v = velocity[s.body];
+                // The force on the anchor less the drag on it (its mover's own affair).
+                -(force[s.body] + v * drag).dot(&v)
+            })
+            .sum();
+        drives + movers
+    }
+
     /// The potential energy: −Σ m·g·r over movable bodies plus Σ ½k(|d| − L)² over springs,
-    /// and the tether's spring while the mouse holds a body.
+    /// gravitation's −Σ G·m_a·m_b/|d|, and the tether's spring while the mouse holds a body (a
+    /// drive has none: its work is booked as such).
     pub fn potential(&self, bodies: &Bodies<D>, position: &[Vector<D>]) -> f64 {
         let tether = self.tether.as_ref().map_or(0.0, |t| t.potential(position));
         let terms: f64 = self
@@ -183,6 +347,8 @@ impl<const D: usize> Forces<D> {
                     .windows(2)
                     .map(|pair| c.law.potential(pair[1] - pair[0]))
                     .sum(),
+                ForceTerm::Drives(_) => 0.0,
+                ForceTerm::Gravitation(g) => g.potential(position, |b| bodies.is_fixed(b)),
             })
             .sum();
         terms + tether
@@ -241,6 +407,7 @@ mod tests {
             &bodies,
             &[Vector::zeros()],
             &[Vector1::new(4.0)],
+            0.0,
             &mut f,
         );
         assert_eq!((f[0].x, power), (-2.0, 8.0));
@@ -262,7 +429,7 @@ mod tests {
         let bodies = Bodies::new([None, Some(3.0)]);
         let mut f = [Vector2::new(-1.0, f64::NAN); 2];
         let zero = [Vector::zeros(); 2];
-        forces.accumulate::<true>(Simd::Baseline, &bodies, &zero, &zero, &mut f);
+        forces.accumulate::<true>(Simd::Baseline, &bodies, &zero, &zero, 0.0, &mut f);
         assert!(f.iter().flatten().all(|x| x.to_bits() == 0), "{f:?}");
     }
 
@@ -289,6 +456,7 @@ mod tests {
         assert!(matches!(chained.terms(), [ForceTerm::Chain(_)]));
         let listed = Forces::<2> {
             terms: vec![ForceTerm::Springs(springs)],
+            shakes: Vec::new(),
             tether: None,
         };
         let bodies = Bodies::new([None, Some(1.0), Some(2.0), Some(1.0), Some(3.0), None]);
@@ -299,8 +467,8 @@ mod tests {
             .map(|i| Vector::<2>::new(0.2 * i as f64, -0.1))
             .collect();
         let (mut f1, mut f2) = (vec![Vector::zeros(); 6], vec![Vector::zeros(); 6]);
-        let p1 = chained.accumulate::<true>(Simd::Baseline, &bodies, &r, &v, &mut f1);
-        let p2 = listed.accumulate::<true>(Simd::Baseline, &bodies, &r, &v, &mut f2);
+        let p1 = chained.accumulate::<true>(Simd::Baseline, &bodies, &r, &v, 0.0, &mut f1);
+        let p2 = listed.accumulate::<true>(Simd::Baseline, &bodies, &r, &v, 0.0, &mut f2);
         assert_eq!((f1, p1), (f2, p2));
         assert_eq!(
             chained.potential(&bodies, &r),

@@ -17,7 +17,7 @@ pub(crate) use runge_kutta::Stages;
 use verlet::velocity as verlet_velocity;
 pub use verlet::{VelocityPrediction, Verlet, VerletStart};
 
-use super::{Bodies, Forces, Simd, State, Vector};
+use super::{Bodies, Forces, Power, Simd, State, Vector};
 
 /// A method for m·r̈ = F(r, ṙ): an integrator with its options, one value per pane, lane and
 /// report row, with one contract name. Write a = F/m for the acceleration at step n; each
@@ -209,7 +209,7 @@ impl Integrator {
         dt: f64,
     ) -> State<D> {
         let mut state = State::new(position, velocity);
-        state.evaluate_forces(bodies, forces);
+        state.evaluate_forces(bodies, forces, 0.0);
         match self {
             Self::RungeKutta4 => state.stages = Stages::new(state.position.len()),
             Self::Yoshida4 => state.half_step_velocity = state.velocity.clone(),
@@ -229,7 +229,7 @@ impl Integrator {
         state: &mut State<D>,
         dt: f64,
     ) {
-        state.evaluate_forces(bodies, forces);
+        state.evaluate_forces(bodies, forces, state.step as f64 * dt);
         if let Self::Verlet(_) = self {
             let State {
                 velocity: v,
@@ -255,27 +255,36 @@ impl Integrator {
         state: &mut State<D>,
         dt: f64,
     ) -> bool {
+        // t_n, as step·dt (the run's clock, `Run::time`), so that it never accumulates roundoff.
+        let t = state.step as f64 * dt;
         // Checked in the same loops, as an AND that vectorises, instead of in a pass of its own.
         let mut finite = match self {
             Self::RungeKutta4 => {
                 let (tame, work) =
-                    runge_kutta::step::<D, DISSIPATION>(simd, bodies, forces, state, dt);
+                    runge_kutta::step::<D, DISSIPATION>(simd, bodies, forces, state, t, dt);
                 return finish::<D, DISSIPATION>(state, tame, work);
             }
             Self::Yoshida4 => {
-                let (tame, work) = yoshida::step::<D, DISSIPATION>(simd, bodies, forces, state, dt);
+                let (tame, work) =
+                    yoshida::step::<D, DISSIPATION>(simd, bodies, forces, state, t, dt);
                 return finish::<D, DISSIPATION>(state, tame, work);
             }
             Self::Euler => explicit::step::<D, false>(bodies, state, dt), // r moves with v_n
             Self::EulerCromer => explicit::step::<D, true>(bodies, state, dt), // with v_{n+1}
             Self::Verlet(options) => verlet::advance(options, bodies, state, dt),
         };
-        let power = forces.accumulate::<DISSIPATION>(
+        let next = (state.step + 1) as f64 * dt;
+        let dissipated = evaluate::<D, DISSIPATION>(
             simd,
             bodies,
-            &state.position,
-            &state.velocity,
-            &mut state.force,
+            forces,
+            next,
+            Slices {
+                position: &mut state.position,
+                velocity: &mut state.velocity,
+                half_step: &mut state.half_step_velocity,
+                force: &mut state.force,
+            },
         );
         if let Self::Verlet(_) = self {
             let w = &bodies.inverse_mass_per_axis;
@@ -287,24 +296,103 @@ impl Integrator {
                 dt,
             );
         }
-        // The trapezoidal rule on the dissipated power, second order like the methods themselves.
-        let work = (state.dissipated_power + power) * (dt / 2.0);
+        let power = power_at::<D, DISSIPATION>(forces, next, dissipated, state);
+        // The trapezoidal rule on the power, second order like the methods themselves.
+        let work = (state.power + power) * (dt / 2.0);
         if DISSIPATION {
-            state.dissipated_power = power;
+            state.power = power;
         }
         finish::<D, DISSIPATION>(state, finite, work)
     }
 }
 
-/// Ends a step: the dissipated work over it is booked and the step counted; returns `tame`.
+/// The arrays of a state that a force evaluation reads and writes (`half_step` empty for the
+/// methods that carry none).
+pub(super) struct Slices<'a, const D: usize> {
+    pub position: &'a mut [Vector<D>],
+    pub velocity: &'a mut [Vector<D>],
+    pub half_step: &'a mut [Vector<D>],
+    pub force: &'a mut [Vector<D>],
+}
+
+impl<'a, const D: usize> Slices<'a, D> {
+    /// The arrays of a method that carries no half-step velocity.
+    #[inline(always)]
+    pub fn of(
+        position: &'a mut [Vector<D>],
+        velocity: &'a mut [Vector<D>],
+        force: &'a mut [Vector<D>],
+    ) -> Self {
+        Self {
+            position,
+            velocity,
+            half_step: &mut [],
+            force,
+        }
+    }
+}
+
+/// F(r, v, t) into the forces at time `t`, the shaken anchors first moved to their places there:
+/// the one way every family evaluates the forces in a step; returns the dissipated power.
+#[inline(always)]
+pub(super) fn evaluate<const D: usize, const DISSIPATION: bool>(
+    simd: Simd,
+    bodies: &Bodies<D>,
+    forces: &Forces<D>,
+    t: f64,
+    state: Slices<'_, D>,
+) -> f64 {
+    let Slices {
+        position,
+        velocity,
+        half_step,
+        force,
+    } = state;
+    forces.place(t, position, velocity, half_step);
+    forces.accumulate::<DISSIPATION>(simd, bodies, position, velocity, t, force)
+}
+
+/// The power at time `t`: `dissipated`, from the force evaluation, and the forces of time's for
+/// the velocities now final (0 for both without `DISSIPATION`).
+#[inline(always)]
+pub(super) fn power_at<const D: usize, const DISSIPATION: bool>(
+    forces: &Forces<D>,
+    t: f64,
+    dissipated: f64,
+    state: &State<D>,
+) -> Power {
+    power_of::<D, DISSIPATION>(forces, t, dissipated, &state.velocity, &state.force)
+}
+
+/// [`power_at`] from the arrays themselves.
+#[inline(always)]
+pub(super) fn power_of<const D: usize, const DISSIPATION: bool>(
+    forces: &Forces<D>,
+    t: f64,
+    dissipated: f64,
+    velocity: &[Vector<D>],
+    force: &[Vector<D>],
+) -> Power {
+    if !DISSIPATION {
+        return Power::default();
+    }
+    Power {
+        dissipated,
+        driven: forces.driven_power(t, velocity, force),
+    }
+}
+
+/// Ends a step: the work of the dissipative forces and of the forces of time over it is booked
+/// and the step counted; returns `tame`.
 #[inline]
 fn finish<const D: usize, const DISSIPATION: bool>(
     state: &mut State<D>,
     tame: bool,
-    work: f64,
+    work: Power,
 ) -> bool {
     if DISSIPATION {
-        state.dissipated += work;
+        state.dissipated += work.dissipated;
+        state.driven += work.driven;
     }
     state.step += 1;
     tame

@@ -4,7 +4,7 @@ use std::ops::Range;
 
 use super::Vector;
 use super::integrator::Stages;
-use super::{Carried, Forces, Simd};
+use super::{Carried, Forces, Power, Simd};
 
 /// The bodies' constant properties: masses, and the inverse masses the step loop multiplies by.
 ///
@@ -85,8 +85,12 @@ pub struct State<const D: usize> {
     pub(super) step: u64,
     /// Work done so far by the dissipative forces (trapezoidal rule on their power).
     pub(super) dissipated: f64,
-    /// Power of the dissipative forces at step n, kept for the trapezoidal rule.
-    pub(super) dissipated_power: f64,
+    /// Work done so far on the system by the forces of time (drives, shaken anchors), by the
+    /// same rule.
+    pub(super) driven: f64,
+    /// The power of the dissipative forces and of the forces of time at step n, kept for the
+    /// trapezoidal rule.
+    pub(super) power: Power,
     /// Work done on the system so far from outside: the energy the mouse's tether gained or lost
     /// when it was tied, moved or let go (see `Run::set_tether`).
     pub(super) external_work: f64,
@@ -105,7 +109,8 @@ impl<const D: usize> State<D> {
             previous_force: Vec::new(),
             step: 0,
             dissipated: 0.0,
-            dissipated_power: 0.0,
+            driven: 0.0,
+            power: Power::default(),
             external_work: 0.0,
         }
     }
@@ -131,6 +136,11 @@ impl<const D: usize> State<D> {
     /// Work done so far by the dissipative forces.
     pub fn dissipated(&self) -> f64 {
         self.dissipated
+    }
+
+    /// Work done so far on the system by the forces of time.
+    pub fn driven(&self) -> f64 {
+        self.driven
     }
 
     /// Books `work` done on the system from outside.
@@ -182,7 +192,8 @@ impl<const D: usize> State<D> {
             // Counters and bookkeeping, which no step without bookkeeping reads.
             step: _,
             dissipated: _,
-            dissipated_power: _,
+            driven: _,
+            power: _,
             external_work: _,
         } = self;
         let same = |x: &Vector<D>, y: &Vector<D>| {
@@ -205,18 +216,29 @@ impl<const D: usize> State<D> {
                 .all(|((u, r), (v, s))| same(u, v) && same(r, s))
     }
 
-    /// F(r_n, v_n) into the forces the next step starts from, and the dissipated power there,
-    /// outside the step loop (at the start, after the forces changed, after a perturbation of
-    /// linear theory): one evaluation is not worth the vector path, and every path gives the same
-    /// bits.
-    pub fn evaluate_forces(&mut self, bodies: &Bodies<D>, forces: &Forces<D>) {
-        self.dissipated_power = forces.accumulate::<true>(
+    /// F(r_n, v_n, t_n) into the forces the next step starts from (the shaken anchors moved to
+    /// their places at t_n first), and the power there, outside the step loop (at the start,
+    /// after the forces changed, after a perturbation of linear theory): one evaluation is not
+    /// worth the vector path, and every path gives the same bits.
+    pub fn evaluate_forces(&mut self, bodies: &Bodies<D>, forces: &Forces<D>, t: f64) {
+        forces.place(
+            t,
+            &mut self.position,
+            &mut self.velocity,
+            &mut self.half_step_velocity,
+        );
+        let dissipated = forces.accumulate::<true>(
             Simd::Baseline,
             bodies,
             &self.position,
             &self.velocity,
+            t,
             &mut self.force,
         );
+        self.power = Power {
+            dissipated,
+            driven: forces.driven_power(t, &self.velocity, &self.force),
+        };
     }
 
     /// Copies bodies `bodies` of `other` over this state's bodies from `at` on: every array that

@@ -2,7 +2,10 @@
 //! app changed applied (critical damping), the lesson itself left as written.
 
 use super::{ExactFit, Lesson};
-use crate::core::{Bodies, Exact, ForceTerm, Forces, Oscillator, Spring, SpringLaw, Vector};
+use crate::core::{
+    Bodies, Drive, Exact, ForceTerm, Forces, Forcing, Gravitation, Oscillator, Shake, Spring,
+    SpringLaw, Vector,
+};
 use crate::scene::Scene;
 
 /// What the app changes in a lesson's scene without changing the lesson: it is applied where the
@@ -86,11 +89,46 @@ impl Lesson {
             })
             .collect();
         let gravity = vector(&self.gravity);
-        let forces = Forces::new([
-            ForceTerm::Gravity(gravity),
-            ForceTerm::Drag(self.drag),
-            ForceTerm::Springs(springs),
-        ]);
+        let drives: Vec<Drive<D>> = self
+            .drives
+            .iter()
+            .map(|d| Drive {
+                body: d.body,
+                amplitude: vector(&d.amplitude),
+                angular_frequency: d.angular_frequency,
+                phase: d.phase,
+            })
+            .collect();
+        let shakes = self
+            .shakes
+            .iter()
+            .map(|s| Shake {
+                body: s.body,
+                centre: position[s.body],
+                amplitude: vector(&s.amplitude),
+                angular_frequency: s.angular_frequency,
+                phase: s.phase,
+            })
+            .collect();
+        let gravitation = self.gravitation.iter().map(|g| {
+            ForceTerm::Gravitation(Gravitation {
+                bodies: g.bodies.clone(),
+                gm: g.masses.iter().map(|m| g.constant * m).collect(),
+                constant: g.constant,
+                softening: g.softening,
+            })
+        });
+        let forces = Forces::new(
+            [
+                ForceTerm::Gravity(gravity),
+                ForceTerm::Drag(self.drag),
+                ForceTerm::Springs(springs),
+                ForceTerm::Drives(drives.clone()),
+            ]
+            .into_iter()
+            .chain(gravitation),
+        )
+        .shaking(shakes);
         let exact = self.exact.map(|fit| match fit {
             ExactFit::FreeFall => Exact::FreeFall {
                 gravity,
@@ -111,6 +149,11 @@ impl Lesson {
                         gamma: (s.damping + self.drag) / mass,
                         displacement: position[body] - equilibrium,
                         velocity: velocity[body],
+                        drive: drives.first().map(|d| Forcing {
+                            acceleration: d.amplitude / mass,
+                            angular_frequency: d.angular_frequency,
+                            phase: d.phase,
+                        }),
                     },
                     position: position.clone(),
                 }

@@ -16,6 +16,12 @@ pub(super) struct LessonFile {
     #[serde(default)]
     pub chain: Vec<Spanned<Chain>>,
     #[serde(default)]
+    pub drive: Vec<Spanned<Periodic>>,
+    #[serde(default)]
+    pub shake: Vec<Spanned<Periodic>>,
+    #[serde(default)]
+    pub gravitation: Vec<Spanned<Gravitation>>,
+    #[serde(default)]
     pub expect: Vec<Spanned<Expect>>,
 }
 
@@ -69,6 +75,26 @@ pub(super) struct Chain {
     pub mass: Spanned<f64>,
     pub stiffness: Spanned<f64>,
     pub damping: Option<Spanned<f64>>,
+}
+
+/// `[[drive]]` (a force A·cos(Ω·t + φ) on a movable body) and `[[shake]]` (a fixed body moved by
+/// A·cos(Ω·t + φ) about its position): the same keys, A in newtons or in metres.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct Periodic {
+    pub body: Spanned<String>,
+    pub amplitude: Spanned<f64>,
+    pub direction: Option<Spanned<Vec<f64>>>,
+    pub angular_frequency: Spanned<f64>,
+    pub phase: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct Gravitation {
+    pub bodies: Spanned<Vec<Spanned<String>>>,
+    pub constant: Option<Spanned<f64>>,
+    pub softening: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -18,10 +18,14 @@ use crate::units;
 mod energy;
 mod exact;
 mod expect;
+mod gravitation;
+mod time;
 
 use energy::finite_energy;
 use exact::exact;
 use expect::expectation;
+use gravitation::gravitation;
+use time::{Table, periodic};
 
 /// The body names, each with its index in the lesson's bodies.
 type Index = HashMap<String, usize>;
@@ -50,12 +54,21 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
     }
     any_movable(&src, &bodies, &file.sim)?;
     finite_energy(&src, &file, &bodies, &springs, &sim.gravity)?;
+    let d = sim.dimensions;
+    let drives = periodic(&src, &file.drive, Table::Drive, &index, &bodies, d)?;
+    let shakes = periodic(&src, &file.shake, Table::Shake, &index, &bodies, d)?;
+    let gravitation = gravitation(&src, &file, &index, &bodies)?;
     let exact = exact(
         &src,
         file.sim.get_ref().exact.as_ref(),
-        &bodies,
-        &springs,
-        sim.drag,
+        exact::Scene {
+            bodies: &bodies,
+            springs: &springs,
+            drives: &drives,
+            shakes: &shakes,
+            gravitation: &gravitation,
+            drag: sim.drag,
+        },
     )?;
     let expectations = file
         .expect
@@ -78,6 +91,9 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
         exact,
         bodies,
         springs,
+        drives,
+        shakes,
+        gravitation,
         expectations,
     })
 }

@@ -114,6 +114,7 @@ impl<const D: usize> Equilibrium<D> {
             &scene.bodies,
             position,
             velocity,
+            0.0,
             &mut force,
         );
         DVector::from_iterator(

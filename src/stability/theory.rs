@@ -35,6 +35,9 @@ pub enum Theory {
     Never,
     /// No static equilibrium to linearise about: free fall, a free body, a scene that never rests.
     NoEquilibrium,
+    /// Gravitation between bodies: an orbit never rests, and its hard part, the close encounter,
+    /// is as nonlinear as motion gets.
+    Gravitation,
     /// Too many degrees of freedom for a dense eigenproblem.
     TooLarge { degrees_of_freedom: usize },
     /// The eigenvalues of the step at `dt` could not be found (the QR iteration did not
@@ -48,7 +51,10 @@ impl Theory {
         match self {
             Self::Stable { max_dt } => Some(max_dt),
             Self::Never => Some(0.0),
-            Self::NoEquilibrium | Self::TooLarge { .. } | Self::Unconverged { .. } => None,
+            Self::NoEquilibrium
+            | Self::Gravitation
+            | Self::TooLarge { .. }
+            | Self::Unconverged { .. } => None,
         }
     }
 
@@ -58,6 +64,9 @@ impl Theory {
             Self::Stable { .. } => "spectral radius of the linearised step ≤ 1".into(),
             Self::Never => "never stable: the linearised step grows at every dt".into(),
             Self::NoEquilibrium => "no static equilibrium to linearise about".into(),
+            Self::Gravitation => "gravitation between bodies: no static equilibrium, and a close \
+                                  encounter is nonlinear; linear theory does not apply"
+                .into(),
             Self::TooLarge { degrees_of_freedom } => format!(
                 "{degrees_of_freedom} degrees of freedom; linear theory is computed for at most \
                  {MAX_DEGREES_OF_FREEDOM}"
@@ -115,7 +124,7 @@ impl<const D: usize> Equilibrium<D> {
             state.carried_mut(field)[b][k] += by * scale;
             if integrator.carries() == [Carried::Position, Carried::Velocity] {
                 // The forces of a method that carries only r and v are F(r, v) of its state.
-                state.evaluate_forces(&scene.bodies, &scene.forces);
+                state.evaluate_forces(&scene.bodies, &scene.forces, 0.0);
             }
             integrator.step::<D, false>(
                 Simd::Baseline,

@@ -23,5 +23,6 @@ mod report;
 mod shown;
 mod simd;
 mod terminal;
+mod time;
 mod ui;
 mod work;

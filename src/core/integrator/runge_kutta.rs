@@ -5,8 +5,8 @@
 //! previous step ended with). Velocity-dependent forces need nothing special: each stage has its
 //! own r and v, so the method stays fourth order with damping.
 
-use super::{coordinates, flat, flat_mut, is_tame};
-use crate::core::{Bodies, Forces, Simd, State, Vector};
+use super::{Slices, coordinates, evaluate, flat, flat_mut, is_tame, power_of};
+use crate::core::{Bodies, Forces, Power, Simd, State, Vector};
 
 /// What the bodies carry through the stages of a step: y_n, and the weighted sums of the slopes
 /// so far; an array of each, so that the stages' loops run over flat coordinates like the state's.
@@ -33,17 +33,20 @@ impl<const D: usize> Stages<D> {
     }
 }
 
-/// Advances `state` by one RK4 step and leaves F(r_{n+1}, v_{n+1}) in its forces; returns whether
-/// the new state is tame and the work of the dissipative forces over the step, integrated with
-/// the method's own weights h/6·(P1 + 2P2 + 2P3 + P4) (0 without `DISSIPATION`).
+/// Advances `state` from t_n = `t` by one RK4 step and leaves F(r_{n+1}, v_{n+1}, t_{n+1}) in its
+/// forces; returns whether the new state is tame and the work of the dissipative forces and the
+/// forces of time over the step, integrated with the method's own weights
+/// h/6·(P1 + 2P2 + 2P3 + P4) (0 without `DISSIPATION`). Stages 2 and 3 see the forces at
+/// t + h/2, stage 4 at t + h.
 #[inline(always)] // compiled into each instruction set's copy of the step (see `Simd`)
 pub(super) fn step<const D: usize, const DISSIPATION: bool>(
     simd: Simd,
     bodies: &Bodies<D>,
     forces: &Forces<D>,
     state: &mut State<D>,
+    t: f64,
     dt: f64,
-) -> (bool, f64) {
+) -> (bool, Power) {
     let State {
         position: r,
         velocity: v,
@@ -51,6 +54,7 @@ pub(super) fn step<const D: usize, const DISSIPATION: bool>(
         stages,
         ..
     } = state;
+
     let Stages {
         start_position,
         start_velocity,
@@ -68,10 +72,13 @@ pub(super) fn step<const D: usize, const DISSIPATION: bool>(
         *r += *v * half;
         *v += a * half;
     }
-    let mut power = [state.dissipated_power, 0.0, 0.0, 0.0];
-    // Stages 2 and 3: k = f(y), summed twice; the state moves to y_n + c·k with c = h/2, then h.
+    let mut power = [state.power, Power::default(), Power::default(), Power::default()];
+    // Stages 2 and 3: k = f(y) at t + h/2, summed twice; the state moves to y_n + c·k with c = h/2,
+    // then h.
     for (stage, reach) in [(1, half), (2, dt)] {
-        power[stage] = forces.accumulate::<DISSIPATION>(simd, bodies, r, v, f);
+        let dissipated =
+            evaluate::<D, DISSIPATION>(simd, bodies, forces, t + half, Slices::of(r, v, f));
+        power[stage] = power_of::<D, DISSIPATION>(forces, t + half, dissipated, v, f);
         let starts = flat(start_position).zip(flat(start_velocity));
         let slopes = flat_mut(position_slopes).zip(flat_mut(velocity_slopes));
         for ((r, v, f, w), ((r0, v0), (pr, pv))) in coordinates(r, v, f, w).zip(starts.zip(slopes))
@@ -83,7 +90,8 @@ pub(super) fn step<const D: usize, const DISSIPATION: bool>(
             *v = v0 + a * reach;
         }
     }
-    power[3] = forces.accumulate::<DISSIPATION>(simd, bodies, r, v, f);
+    let dissipated = evaluate::<D, DISSIPATION>(simd, bodies, forces, t + dt, Slices::of(r, v, f));
+    power[3] = power_of::<D, DISSIPATION>(forces, t + dt, dissipated, v, f);
     // y_{n+1} = y_n + h/6·(k1 + 2k2 + 2k3 + k4).
     let mut tame = true;
     let starts = flat(start_position).zip(flat(start_velocity));
@@ -94,10 +102,11 @@ pub(super) fn step<const D: usize, const DISSIPATION: bool>(
         *v = v0 + (pv + a) * (dt / 6.0);
         tame &= is_tame(*r) & is_tame(*v);
     }
-    let end = forces.accumulate::<DISSIPATION>(simd, bodies, r, v, f);
-    let work = (power[0] + 2.0 * (power[1] + power[2]) + power[3]) * (dt / 6.0);
+    let dissipated = evaluate::<D, DISSIPATION>(simd, bodies, forces, t + dt, Slices::of(r, v, f));
+    let end = power_of::<D, DISSIPATION>(forces, t + dt, dissipated, v, f);
+    let work = (power[0] + (power[1] + power[2]) * 2.0 + power[3]) * (dt / 6.0);
     if DISSIPATION {
-        state.dissipated_power = end;
+        state.power = end;
     }
     (tame, work)
 }

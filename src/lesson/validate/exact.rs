@@ -4,19 +4,28 @@
 use toml::Spanned;
 
 use super::{BodyDef, ExactFit, ExactKind, LessonError, Source, SpringDef};
+use crate::lesson::{GravitationDef, PeriodicDef};
+
+/// The finished scene, as the closed forms need to see it.
+pub(super) struct Scene<'a> {
+    pub bodies: &'a [BodyDef],
+    pub springs: &'a [SpringDef],
+    pub drives: &'a [PeriodicDef],
+    pub shakes: &'a [PeriodicDef],
+    pub gravitation: &'a [GravitationDef],
+    pub drag: f64,
+}
 
 /// `exact` of `[sim]`: the closed form asked for, if any, fitted to the finished scene.
 pub(super) fn exact(
     src: &Source,
     kind: Option<&Spanned<ExactKind>>,
-    bodies: &[BodyDef],
-    springs: &[SpringDef],
-    drag: f64,
+    scene: Scene,
 ) -> Result<Option<ExactFit>, LessonError> {
     let Some(kind) = kind else {
         return Ok(None);
     };
-    fit(kind.get_ref(), bodies, springs, drag)
+    fit(kind.get_ref(), scene)
         .map(Some)
         .map_err(|why| {
             src.at(
@@ -37,16 +46,29 @@ fn kind_name(kind: &ExactKind) -> &'static str {
 }
 
 /// Whether the closed form of `kind` describes this scene, and how.
-fn fit(
-    kind: &ExactKind,
-    bodies: &[BodyDef],
-    springs: &[SpringDef],
-    drag: f64,
-) -> Result<ExactFit, &'static str> {
+fn fit(kind: &ExactKind, scene: Scene) -> Result<ExactFit, &'static str> {
+    let Scene {
+        bodies,
+        springs,
+        drives,
+        shakes,
+        gravitation,
+        drag,
+    } = scene;
+    if !shakes.is_empty() {
+        return Err("a shaken anchor has no closed form here");
+    }
+    if !gravitation.is_empty() {
+        return Err("gravitation between bodies has no closed form here");
+    }
     match kind {
         ExactKind::FreeFall if !springs.is_empty() => Err("free fall has no springs"),
         ExactKind::FreeFall if drag > 0.0 => Err("free fall has no drag"),
+        ExactKind::FreeFall if !drives.is_empty() => Err("free fall has no drive"),
         ExactKind::FreeFall => Ok(ExactFit::FreeFall),
+        ExactKind::Harmonic if drives.len() > 1 => {
+            Err("the harmonic solution takes at most one drive")
+        }
         ExactKind::Harmonic => {
             let mut movable = bodies
                 .iter()

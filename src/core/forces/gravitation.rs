@@ -1,0 +1,63 @@
+//! Newton's gravitation between listed bodies, with an optional softening length.
+
+use crate::core::Vector;
+
+/// F_a = G·m_a·m_b·d/(|d|² + ε²)^{3/2} on a, with d = r_b − r_a, and −F_a on b, for every pair
+/// of the listed bodies; the potential −G·m_a·m_b/√(|d|² + ε²) is the one these forces derive
+/// from, so the energy is conserved exactly by the flow whatever ε. The pair loop is over the
+/// listed bodies only (a sun and its planets): a scene of many bodies lists none and pays
+/// nothing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gravitation {
+    /// The attracting bodies.
+    pub bodies: Vec<usize>,
+    /// G·m of each listed body, fixed ones included (a fixed sun attracts with its mass).
+    pub gm: Vec<f64>,
+    /// G.
+    pub constant: f64,
+    /// ε, in metres (0: Newton's law itself, singular at a collision).
+    pub softening: f64,
+}
+
+impl Gravitation {
+    /// Every pair (i, j), i < j, of positions in `bodies` and of their bodies' indices.
+    fn pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        (0..self.bodies.len()).flat_map(move |i| (i + 1..self.bodies.len()).map(move |j| (i, j)))
+    }
+
+    /// Adds the pull between every pair into `force`.
+    #[inline]
+    pub(super) fn accumulate<const D: usize>(
+        &self,
+        position: &[Vector<D>],
+        force: &mut [Vector<D>],
+    ) {
+        let eps2 = self.softening * self.softening;
+        for (i, j) in self.pairs() {
+            let (a, b) = (self.bodies[i], self.bodies[j]);
+            let d = position[b] - position[a];
+            let r2 = d.norm_squared() + eps2;
+            // G·m_a·m_b = (G·m_a)(G·m_b)/G.
+            let pull = d * (self.gm[i] * self.gm[j] / self.constant / (r2 * r2.sqrt()));
+            force[a] += pull;
+            force[b] -= pull;
+        }
+    }
+
+    /// −Σ G·m_a·m_b/√(|d|² + ε²) over the pairs in which a body moves (a pair of fixed bodies is
+    /// a constant, and is left out, as a fixed body's weight is).
+    pub(super) fn potential<const D: usize>(
+        &self,
+        position: &[Vector<D>],
+        is_fixed: impl Fn(usize) -> bool,
+    ) -> f64 {
+        let eps2 = self.softening * self.softening;
+        self.pairs()
+            .filter(|&(i, j)| !(is_fixed(self.bodies[i]) && is_fixed(self.bodies[j])))
+            .map(|(i, j)| {
+                let d = position[self.bodies[j]] - position[self.bodies[i]];
+                -self.gm[i] * self.gm[j] / self.constant / (d.norm_squared() + eps2).sqrt()
+            })
+            .sum()
+    }
+}
