@@ -8,7 +8,7 @@ pub mod exact;
 pub mod forces;
 pub mod integrator;
 pub mod modes;
-pub mod orbit;
+pub mod motion;
 pub mod random;
 pub mod simd;
 pub mod state;

@@ -3,7 +3,8 @@
 use std::fmt;
 use std::ops::ControlFlow;
 
-use crate::core::{EnergyTrace, Integrator};
+use crate::core::motion::{Pericentres, Swing, angular_momentum};
+use crate::core::{EnergyTrace, Integrator, Vector};
 use crate::lesson::{Bound, Expectation, Lesson, Quantity};
 use crate::run::Run;
 use crate::scene::Scene;
@@ -232,11 +233,13 @@ fn run_measure<const D: usize>(
     let initial = run.energy(&run.lanes[0]);
     let mut trace = EnergyTrace::new(initial, run.scene.energy_scale(), 2);
     let mut distance = 0.0_f64;
+    let mut motion = Motion::new(&run, e);
     let other_overflowed = run.advance_inspecting(e.steps, |run| {
         if !run.lanes[0].is_running() {
             return ControlFlow::Break(None);
         }
         trace.push(run.energy(&run.lanes[0]));
+        motion.push(run);
         if let [lane, other] = &run.lanes[..] {
             if !other.is_running() {
                 return ControlFlow::Break(Some(format!("{} overflowed", other.integrator.name())));
@@ -279,10 +282,88 @@ fn run_measure<const D: usize>(
                 .map(|(b, r)| (r - exact.state(b, t).0).norm())
                 .fold(0.0, f64::max)
         }
+        Quantity::AngularMomentumError => motion.angular_momentum_error()?,
+        Quantity::Precession => motion.pericentres.precession().ok_or(TOO_FEW_PERICENTRES)?,
+        Quantity::Period => motion.pericentres.period().ok_or(TOO_FEW_PERICENTRES)?,
+        Quantity::Amplitude => motion.swing.amplitude().ok_or("the run took no step")?,
         Quantity::Overflowed | Quantity::TheoryDt | Quantity::StableDt => {
             unreachable!("measured above")
         }
     })
+}
+
+const TOO_FEW_PERICENTRES: &str = "fewer than two pericentres in the run: no orbit to measure";
+
+/// What a claim on the motion follows step by step: the angular momentum's largest change, the
+/// first orbit's pericentres, and the swing of the amplitude's coordinate over the second half.
+struct Motion<const D: usize> {
+    quantity: Quantity,
+    start_momentum: nalgebra::Vector3<f64>,
+    largest_change: f64,
+    /// The two bodies of the orbit, d = r_b − r_a.
+    orbit: Option<(usize, usize)>,
+    pericentres: Pericentres,
+    /// The body and unit direction of the amplitude, and the step from which it is measured.
+    swinging: (usize, Vector<D>, u64),
+    swing: Swing,
+}
+
+impl<const D: usize> Motion<D> {
+    fn new(run: &Run<D>, e: &Expectation) -> Self {
+        let scene = &run.scene;
+        let state = &run.lanes[0].state;
+        let gravitation = scene.forces.gravitation();
+        let mu = gravitation.map_or(1.0, |g| g.relative_mu(|b| scene.bodies.is_fixed(b)));
+        let first_movable = (0..scene.len()).find(|&b| !scene.bodies.is_fixed(b));
+        let axis = Vector::<D>::from_fn(|i, _| if i == 0 { 1.0 } else { 0.0 });
+        let swinging = match scene.forces.first_drive() {
+            Some(d) => (d.body, d.amplitude.try_normalize(0.0).unwrap_or(axis)),
+            None => (first_movable.unwrap_or(0), axis),
+        };
+        Self {
+            quantity: e.quantity,
+            start_momentum: angular_momentum(&scene.bodies, state.position(), state.velocity()),
+            largest_change: 0.0,
+            orbit: gravitation.map(|g| (g.bodies[0], g.bodies[1])),
+            pericentres: Pericentres::new(mu),
+            swinging: (swinging.0, swinging.1, e.steps / 2),
+            swing: Swing::default(),
+        }
+    }
+
+    fn push(&mut self, run: &Run<D>) {
+        let state = &run.lanes[0].state;
+        let (r, v) = (state.position(), state.velocity());
+        match self.quantity {
+            Quantity::AngularMomentumError => {
+                let l = angular_momentum(&run.scene.bodies, r, v);
+                self.largest_change = self.largest_change.max((l - self.start_momentum).norm());
+            }
+            Quantity::Precession | Quantity::Period => {
+                if let Some((a, b)) = self.orbit {
+                    let t = run.time(state.step());
+                    self.pericentres.push(t, r[b] - r[a], v[b] - v[a]);
+                }
+            }
+            Quantity::Amplitude => {
+                let (body, direction, from) = self.swinging;
+                if state.step() >= from {
+                    self.swing.push(r[body].dot(&direction));
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn angular_momentum_error(&self) -> Result<f64, String> {
+        let l0 = self.start_momentum.norm();
+        if l0 == 0.0 {
+            return Err("the angular momentum is 0 at the start: a relative change of it is \
+                        undefined"
+                .into());
+        }
+        Ok(self.largest_change / l0)
+    }
 }
 
 #[cfg(test)]

@@ -147,9 +147,23 @@ impl<const D: usize> Forces<D> {
 
     /// Whether the scene has gravitation between bodies.
     pub fn has_gravitation(&self) -> bool {
-        self.terms
-            .iter()
-            .any(|t| matches!(t, ForceTerm::Gravitation(_)))
+        self.gravitation().is_some()
+    }
+
+    /// The first group of bodies that attract each other, where there is one.
+    pub fn gravitation(&self) -> Option<&Gravitation> {
+        self.terms.iter().find_map(|t| match t {
+            ForceTerm::Gravitation(g) => Some(g),
+            _ => None,
+        })
+    }
+
+    /// The first drive, where there is one.
+    pub fn first_drive(&self) -> Option<&Drive<D>> {
+        self.terms.iter().find_map(|t| match t {
+            ForceTerm::Drives(drives) => drives.first(),
+            _ => None,
+        })
     }
 
     /// The linear drag coefficient, zero where the scene declared none.

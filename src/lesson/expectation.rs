@@ -48,6 +48,19 @@ pub enum Quantity {
     TheoryDt,
     /// The largest stable dt the stability search measures, as `ruch stability` prints it.
     StableDt,
+    /// max over the run of |L − L₀|/|L₀|, L = Σ m·r × v over the movable bodies about the
+    /// origin (2-D and 3-D lessons).
+    AngularMomentumError,
+    /// The mean angle, in radians, by which the pericentre of the first `[[gravitation]]`'s
+    /// second body about its first turns from one pericentre to the next (positive in the
+    /// orbit's sense).
+    Precession,
+    /// The mean time, in seconds, between successive pericentres of that orbit.
+    Period,
+    /// Half the range (max − min) over the second half of the run of the first driven body's
+    /// position along its drive (without a drive: the first movable body's first coordinate), in
+    /// metres: a driven oscillator's steady amplitude once the start has died away.
+    Amplitude,
 }
 
 impl Quantity {
@@ -62,6 +75,10 @@ impl Quantity {
             Self::Overflowed => "overflowed",
             Self::TheoryDt => "theory_dt",
             Self::StableDt => "stable_dt",
+            Self::AngularMomentumError => "angular_momentum_error",
+            Self::Precession => "precession",
+            Self::Period => "period",
+            Self::Amplitude => "amplitude",
         }
     }
 }

@@ -73,7 +73,7 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
     let expectations = file
         .expect
         .iter()
-        .map(|e| expectation(&src, e, &sim, exact.is_some()))
+        .map(|e| expectation(&src, e, &sim, exact.is_some(), !gravitation.is_empty()))
         .collect::<Result<_, _>>()?;
     let meta = file.lesson;
     Ok(Lesson {

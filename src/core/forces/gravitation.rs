@@ -20,6 +20,14 @@ pub struct Gravitation {
 }
 
 impl Gravitation {
+    /// μ of the relative motion d = r_b − r_a of the first two listed bodies, d̈ = −μ·d/|d|³:
+    /// G·m_a pulls b where b moves, G·m_b pulls a where a moves.
+    pub fn relative_mu(&self, is_fixed: impl Fn(usize) -> bool) -> f64 {
+        let (a, b) = (self.bodies[0], self.bodies[1]);
+        let pull = |gm: f64, moves: bool| if moves { gm } else { 0.0 };
+        pull(self.gm[0], !is_fixed(b)) + pull(self.gm[1], !is_fixed(a))
+    }
+
     /// Every pair (i, j), i < j, of positions in `bodies` and of their bodies' indices.
     fn pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         (0..self.bodies.len()).flat_map(move |i| (i + 1..self.bodies.len()).map(move |j| (i, j)))

@@ -13,6 +13,7 @@ pub(super) fn expectation(
     spanned: &Spanned<schema::Expect>,
     sim: &Sim,
     has_exact: bool,
+    has_gravitation: bool,
 ) -> Result<Expectation, LessonError> {
     use schema::ExpectValue;
     let e = spanned.get_ref();
@@ -48,6 +49,19 @@ pub(super) fn expectation(
         return Err(fail(
             "position_error needs a lesson with an exact solution".into(),
         ));
+    }
+    if quantity == Quantity::AngularMomentumError && sim.dimensions == 1 {
+        return Err(fail(
+            "angular_momentum_error needs 2 or 3 dimensions (in 1-D nothing turns)".into(),
+        ));
+    }
+    if matches!(quantity, Quantity::Precession | Quantity::Period)
+        && !(has_gravitation && sim.dimensions >= 2)
+    {
+        return Err(fail(format!(
+            "{} is of an orbit: it needs a [[gravitation]] and 2 or 3 dimensions",
+            quantity.name()
+        )));
     }
     let dt = match &e.dt {
         Some(dt) => src.positive(dt, "expectation: dt")?,

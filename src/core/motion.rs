@@ -1,5 +1,6 @@
-//! What an orbit keeps and what it turns: the angular momentum of the movable bodies, and the
-//! pericentres of one body about another (the orbit's period and its precession).
+//! What a run's motion measures beyond its energy: the angular momentum of the movable bodies,
+//! the pericentres of one body about another (an orbit's period and precession), and the swing
+//! of a coordinate (a driven oscillator's amplitude).
 
 use nalgebra::Vector3;
 
@@ -102,5 +103,33 @@ impl Pericentres {
     /// in the orbit's own sense), where there were at least two.
     pub fn precession(&self) -> Option<f64> {
         (self.passages > 1).then(|| self.turned / (self.passages - 1) as f64)
+    }
+}
+
+/// The range a coordinate swings over: half of max − min of the values pushed.
+#[derive(Clone, Copy, Debug)]
+pub struct Swing {
+    low: f64,
+    high: f64,
+}
+
+impl Default for Swing {
+    fn default() -> Self {
+        Self {
+            low: f64::INFINITY,
+            high: f64::NEG_INFINITY,
+        }
+    }
+}
+
+impl Swing {
+    pub fn push(&mut self, x: f64) {
+        self.low = self.low.min(x);
+        self.high = self.high.max(x);
+    }
+
+    /// (max − min)/2, where anything was pushed.
+    pub fn amplitude(&self) -> Option<f64> {
+        (self.high >= self.low).then(|| (self.high - self.low) / 2.0)
     }
 }
