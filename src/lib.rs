@@ -20,3 +20,4 @@ pub mod simulation;
 pub mod stability;
 pub mod tui;
 pub mod units;
+pub mod watch;

@@ -3,7 +3,8 @@
 //! Data flows one way: [`input`] maps a terminal event to an [`Action`](input::Action),
 //! [`App::apply`] applies it to the [`app`] state (and [`App::tick`] advances time), and [`view`]
 //! draws the state, with [`layout`] and [`camera`] as pure geometry. This module owns the terminal and the frame
-//! loop.
+//! loop, and with it the I/O: the lesson file the app opened is watched here, and what a read of
+//! it finds reaches the app as an action like a key's.
 
 pub mod app;
 pub mod camera;
@@ -14,6 +15,7 @@ pub mod report;
 pub mod view;
 
 use std::io::{self, Stdout};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
@@ -31,7 +33,8 @@ pub use app::{App, Options};
 use input::{Action, Mode, action_for};
 use signal_hook::consts::{SIGABRT, SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGTSTP};
 
-use crate::lesson::{BUILTIN, Lesson, builtin};
+use crate::lesson::{BUILTIN, Lesson, builtin, escape_controls};
+use crate::watch::Watch;
 
 /// The frame rate cap.
 const FRAME: Duration = Duration::from_micros(16_667);
@@ -61,6 +64,46 @@ pub fn lessons_with(extra: Option<Lesson>) -> (Vec<Lesson>, usize) {
             }
         },
         None => (lessons, default),
+    }
+}
+
+/// The lesson file the app opened: read again when it is saved, and on `r`.
+pub struct LessonFile {
+    path: PathBuf,
+    /// The origin of the lessons read from it, as [`Lesson::from_file`] names them.
+    origin: String,
+    watch: Option<Watch>,
+}
+
+impl LessonFile {
+    /// `path`, watched for saves; when its directory cannot be watched, only `r` reads it again,
+    /// and the second value says why.
+    pub fn watch(path: PathBuf) -> (Self, Option<String>) {
+        let (watch, why) = match Watch::new(std::slice::from_ref(&path)) {
+            Ok(watch) => (Some(watch), None),
+            Err(why) => (None, Some(why)),
+        };
+        let origin = escape_controls(&path.display().to_string());
+        (
+            Self {
+                path,
+                origin,
+                watch,
+            },
+            why,
+        )
+    }
+
+    /// Whether the file was saved since the last look (which does not wait).
+    fn saved(&mut self) -> bool {
+        self.watch
+            .as_mut()
+            .is_some_and(|watch| !watch.saved(Duration::ZERO).is_empty())
+    }
+
+    /// The file read again, as the action that brings it to the app.
+    fn read(&self) -> Action {
+        Action::LessonFile(Box::new(Lesson::from_file(&self.path)))
     }
 }
 
@@ -269,8 +312,13 @@ fn loading(lesson: &Lesson, frame: &mut ratatui::Frame) {
 }
 
 /// Runs the app until the user quits (an ending signal ends the process, see
-/// [`end_on_signals`]).
-pub fn run(lessons: Vec<Lesson>, current: usize, options: Options) -> io::Result<()> {
+/// [`end_on_signals`]), reading `file` again when it is saved and on `r` while its lesson runs.
+pub fn run(
+    lessons: Vec<Lesson>,
+    current: usize,
+    options: Options,
+    mut file: Option<LessonFile>,
+) -> io::Result<()> {
     let mut session = Session::start()?;
     let size = session.terminal.size()?;
     let first = lessons[current].clone();
@@ -321,20 +369,37 @@ pub fn run(lessons: Vec<Lesson>, current: usize, options: Options) -> io::Result
             } else {
                 deadline.saturating_duration_since(Instant::now())
             };
-            match session.wait(wait)? {
+            let done = match session.wait(wait)? {
                 Wake::Event(event) => match action_for(&event, app.mode(), app.panes().len()) {
                     Some(Action::Suspend) => {
                         session.suspend()?;
-                        break;
+                        true
                     }
-                    Some(action) => app.apply(action),
-                    None => {}
+                    Some(action) => {
+                        let reset = action == Action::Reset;
+                        app.apply(action);
+                        // `r` reads the file again too: where no save is heard (a network file
+                        // system, a directory that could not be watched) it is the way.
+                        if let Some(file) = &file
+                            && reset
+                            && app.lesson().origin == file.origin
+                        {
+                            app.apply(file.read());
+                        }
+                        app.quit() || app.is_idle()
+                    }
+                    None => app.quit() || app.is_idle(),
                 },
-                Wake::Resumed => break,
-                Wake::Nothing if app.is_idle() => continue,
-                Wake::Nothing => break,
+                Wake::Resumed => true,
+                Wake::Nothing => !app.is_idle(),
+            };
+            if let Some(file) = &mut file
+                && file.saved()
+            {
+                app.apply(file.read());
+                break;
             }
-            if app.quit() || app.is_idle() {
+            if done {
                 break;
             }
         }

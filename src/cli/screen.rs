@@ -109,7 +109,19 @@ pub(super) fn tui(args: &TuiArgs) -> Result<(), Error> {
         theme: args.theme,
         ..Options::default()
     };
-    tui::run(lessons, current, options)?;
+    // A lesson from a file is watched for saves; a built-in one is no file.
+    let file = args
+        .lesson
+        .as_deref()
+        .filter(|name| crate::lesson::builtin(name).is_none())
+        .map(|name| {
+            let (file, unwatched) = tui::LessonFile::watch(name.into());
+            if let Some(why) = unwatched {
+                super::warn(&format!("{why}; r reads the lesson file again"));
+            }
+            file
+        });
+    tui::run(lessons, current, options, file)?;
     Ok(())
 }
 

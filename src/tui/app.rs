@@ -14,7 +14,7 @@ use ratatui::layout::Rect;
 
 use crate::core::Integrator;
 use crate::extent::Extent;
-use crate::lesson::Lesson;
+use crate::lesson::{Lesson, LessonError};
 use crate::palette::Theme;
 use crate::simulation::Simulation;
 
@@ -224,6 +224,12 @@ impl App {
 
     pub fn report(&self) -> Option<&ReportJob> {
         self.lessons.report()
+    }
+
+    /// Why the running lesson's file did not read well when it was last saved (the last good
+    /// lesson runs on), until it reads well again or `Esc` hides it.
+    pub fn failed_read(&self) -> Option<&LessonError> {
+        self.lessons.failed_read()
     }
 
     pub fn camera(&self) -> &Camera {

@@ -5,8 +5,8 @@ use ratatui::crossterm::event::{
     Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEventKind,
 };
 
-/// Everything the user can ask for.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Everything the user can ask for, and what the frame loop brings in from outside.
+#[derive(Clone, Debug, PartialEq)]
 pub enum Action {
     Quit,
     /// Close the open overlay, or quit if there is none.
@@ -64,6 +64,9 @@ pub enum Action {
     },
     /// Ctrl-Z: give the shell the terminal back until `fg` (the frame loop does it, not the app).
     Suspend,
+    /// A lesson file read again, because it was saved or `r` was pressed: the lesson it holds
+    /// now, or why it holds none. The frame loop reads the file; the app takes in what it read.
+    LessonFile(Box<Result<Lesson, LessonError>>),
 }
 
 /// What the keys act on: the bindings depend only on which window is open.
@@ -95,6 +98,7 @@ const fn bind(
 }
 
 use crate::core::Integrator;
+use crate::lesson::{Lesson, LessonError};
 use crate::tui::cells;
 use KeyCode::{BackTab, Char, Down, Enter, Esc, Left, PageDown, PageUp, Right, Tab, Up};
 
@@ -109,7 +113,7 @@ const PANES: &[Binding] = &[
         (Char('-'), Action::ScaleDt(-1)), (Char('_'), Action::ScaleDt(-1)),
     ]),
     bind("] [", "faster / slower", &[(Char(']'), Action::ScaleSpeed(1)), (Char('['), Action::ScaleSpeed(-1))]),
-    bind("r", "reset the run", &[(Char('r'), Action::Reset)]),
+    bind("r", "reset the run (a lesson file is read again)", &[(Char('r'), Action::Reset)]),
     bind("Tab S-Tab", "next / previous lesson", &[(Tab, Action::NextLesson), (BackTab, Action::PreviousLesson)]),
     bind("l", "lesson picker", &[(Char('l'), Action::OpenPicker)]),
     bind("b", "speed against error: the report of this lesson", &[(Char('b'), Action::OpenReport)]),
@@ -223,7 +227,7 @@ fn mapped(table: &[Binding], code: KeyCode) -> Option<Action> {
         .iter()
         .flat_map(|b| b.map)
         .find(|(key, _)| *key == code)
-        .map(|&(_, action)| action)
+        .map(|(_, action)| action.clone())
 }
 
 fn table(mode: Mode) -> &'static [Binding] {

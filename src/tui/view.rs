@@ -69,6 +69,9 @@ impl Widget for &App {
         if let Some(rect) = screen.text {
             lesson_text(self, rect, buf);
         }
+        if let Some(error) = self.failed_read() {
+            overlay::failed_read(self, error, screen.body, buf);
+        }
         match self.overlay() {
             Some(Overlay::Help { scroll }) => overlay::help(self, scroll, area, buf),
             Some(Overlay::Text) => overlay::text(self, self.window_scroll(), screen.body, buf),

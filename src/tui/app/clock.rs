@@ -151,6 +151,24 @@ impl Clock {
         self.dt_doublings = 0;
     }
 
+    /// The current lesson as its file holds it now: dt stays doubled or halved as it was while
+    /// the file's dt is the one it was, else it is the file's new dt; the speed and a pause stay.
+    /// Whether a dt the user had set gave way. The run must then restart.
+    pub fn reload(&mut self, lesson: &Lesson) -> bool {
+        let reset = lesson.dt != self.lesson_dt && self.dt_doublings != 0;
+        if lesson.dt != self.lesson_dt {
+            self.dt_doublings = 0;
+        }
+        self.lesson_dt = lesson.dt;
+        self.duration = lesson.duration;
+        reset
+    }
+
+    /// Whether the run has reached the end of the lesson's duration (where it paused).
+    pub fn is_over(&self) -> bool {
+        self.steps >= self.steps_per_run
+    }
+
     /// Back to t = 0 at the current dt, owing nothing.
     pub fn restart(&mut self) {
         self.steps_per_run = self.steps_in_duration();

@@ -1,9 +1,9 @@
 //! The lesson slot: the lessons the app offers, the one running with what the app has changed in
-//! its scene, and the report measured of it.
+//! its scene, the report measured of it, and the last failed read of a lesson file.
 
 use crate::core::Integrator;
 use crate::extent::Extent;
-use crate::lesson::{ExactFit, Lesson, NoCriticalDamping, SceneOverride};
+use crate::lesson::{ExactFit, Lesson, LessonError, NoCriticalDamping, SceneOverride};
 use crate::simulation::Simulation;
 use crate::units::short;
 
@@ -22,6 +22,21 @@ pub struct Lessons {
     omega: Option<f64>,
     /// The last report asked for with `b`, measured or being measured, with the current changes.
     report: Option<ReportJob>,
+    /// The last read of a lesson file that failed, with the index of the lesson it was read
+    /// for, until the file reads well again (or it is dismissed).
+    failed_read: Option<(usize, LessonError)>,
+}
+
+/// What reading a lesson's file again changed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reload {
+    /// The file holds no lesson: the error is kept, the last good lesson stays.
+    Failed,
+    /// The file holds the lesson as it was; `recovered` if its last read had failed.
+    Unchanged { recovered: bool },
+    /// The file holds a new lesson, which replaced the old; `current` if it is the one running
+    /// (whose run must then restart).
+    Replaced { current: bool },
 }
 
 impl Lessons {
@@ -33,6 +48,7 @@ impl Lessons {
             changes: SceneOverride::default(),
             omega: None,
             report: None,
+            failed_read: None,
         }
     }
 
@@ -77,6 +93,53 @@ impl Lessons {
     pub fn select(&mut self, index: usize) {
         self.current = index;
         self.changes = SceneOverride::default();
+    }
+
+    /// Takes in a lesson file read again: the lesson read replaces the one of the same origin, or
+    /// the error is kept for it; `None` if no lesson came from that file. A new lesson is
+    /// measured anew (its extent, its report), and drops the changes the app made to the old.
+    pub fn reload(&mut self, read: Result<Lesson, LessonError>) -> Option<Reload> {
+        let origin = match &read {
+            Ok(lesson) => &lesson.origin,
+            Err(error) => &error.origin,
+        };
+        let index = self.lessons.iter().position(|l| &l.origin == origin)?;
+        let lesson = match read {
+            Ok(lesson) => lesson,
+            Err(error) => {
+                self.failed_read = Some((index, error));
+                return Some(Reload::Failed);
+            }
+        };
+        let recovered = self.failed_read.take_if(|(i, _)| *i == index).is_some();
+        if self.lessons[index] == lesson {
+            return Some(Reload::Unchanged { recovered });
+        }
+        self.lessons[index] = lesson;
+        self.extents[index] = None;
+        if self.report.as_ref().is_some_and(|job| job.lesson == index) {
+            self.report = None;
+        }
+        let current = index == self.current;
+        if current {
+            self.changes = SceneOverride::default();
+        }
+        Some(Reload::Replaced { current })
+    }
+
+    /// Why the current lesson's file did not read well the last time, if it did not.
+    pub fn failed_read(&self) -> Option<&LessonError> {
+        self.failed_read
+            .as_ref()
+            .filter(|(index, _)| *index == self.current)
+            .map(|(_, error)| error)
+    }
+
+    /// Hides the current lesson's failed read; whether one was shown.
+    pub fn dismiss_failed_read(&mut self) -> bool {
+        self.failed_read
+            .take_if(|(index, _)| *index == self.current)
+            .is_some()
     }
 
     /// What the current lesson's run tells of it: ω_max, and its extent (measured once).

@@ -9,7 +9,9 @@ use ratatui::layout::Rect;
 use crate::units::short;
 
 use super::clock::{DtRefusal, MAX_DT_DOUBLINGS};
+use super::lessons::Reload;
 use super::{App, Grab, Overlay};
+use crate::lesson::{Lesson, LessonError};
 use crate::tui::camera::point_at;
 use crate::tui::input::{Action, action_for};
 use crate::tui::layout::{PaneRects, has_room_for_text};
@@ -37,7 +39,7 @@ impl App {
         match action {
             Action::Quit => self.quit = true,
             Action::Escape => {
-                if !self.windows.close() {
+                if !self.windows.close() && !self.lessons.dismiss_failed_read() {
                     self.quit = true;
                 }
             }
@@ -109,6 +111,48 @@ impl App {
             Action::Resize { width, height } => self.size = (width, height),
             // The frame loop suspends the process; there is nothing to change here.
             Action::Suspend => {}
+            Action::LessonFile(read) => self.reload(*read),
+        }
+    }
+
+    /// A lesson file read again. A new lesson replaces the old and, if it is the one running,
+    /// its run restarts with the keys' state kept where it still applies: the panes and how they
+    /// draw, the speed, a pause (unless the run had reached its end), dt as doubled or halved
+    /// (unless the file's dt changed), the 3-D rotation; the view's fit, critical damping and a
+    /// held body go (docs/guide.md). A failed read is drawn over the panes, and the last good
+    /// lesson runs on.
+    fn reload(&mut self, read: Result<Lesson, LessonError>) {
+        let origin = match &read {
+            Ok(lesson) => lesson.origin.clone(),
+            Err(error) => error.origin.clone(),
+        };
+        match self.lessons.reload(read) {
+            None | Some(Reload::Failed | Reload::Unchanged { recovered: false }) => {}
+            Some(Reload::Unchanged { recovered: true }) => self.windows.say(format!(
+                "{origin} reads well again: the lesson is as it was"
+            )),
+            Some(Reload::Replaced { current: false }) => self.windows.say(format!(
+                "{origin} read again: the new lesson shows when chosen"
+            )),
+            Some(Reload::Replaced { current: true }) => {
+                let over = self.clock.is_over();
+                let dt_reset = self.clock.reload(self.lessons.lesson());
+                self.restart();
+                self.enter_lesson();
+                if over {
+                    self.clock.resume();
+                }
+                if self.overlay() == Some(Overlay::Report) {
+                    self.lessons.open_report(self.shown_methods());
+                }
+                let dt = if dt_reset {
+                    format!("; dt is the file's new {} s", short(self.dt()))
+                } else {
+                    String::new()
+                };
+                self.windows
+                    .say(format!("{origin} reloaded: the run restarted{dt}"));
+            }
         }
     }
 

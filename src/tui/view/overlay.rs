@@ -1,14 +1,16 @@
-//! Windows over the panes: the key help, the lesson picker and the report.
+//! Windows over the panes: the key help, the lesson picker, the report, and a lesson file's
+//! failed read.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Style, Stylize};
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Clear, Gauge, Paragraph, Widget};
+use ratatui::widgets::{Block, Clear, Gauge, Paragraph, Widget, Wrap};
 
 use super::plot::{Axis, Plot, Series, Stroke};
 
 use super::ink;
+use crate::lesson::LessonError;
 use crate::palette::Role;
 use crate::report::format::stable_dt_words;
 use crate::tui::app::App;
@@ -58,6 +60,30 @@ pub fn help(app: &App, scroll: u16, area: Rect, buf: &mut Buffer) {
     Paragraph::new(lines)
         .scroll((scroll, 0))
         .block(Block::bordered().title(" keys ").title_bottom(hint))
+        .render(rect, buf);
+}
+
+/// Why the lesson file, saved, did not read well: the error as `ruch check` prints it, over the
+/// panes, which run on with the last good lesson. No keys of its own: they go to the panes.
+pub fn failed_read(app: &App, error: &LessonError, area: Rect, buf: &mut Buffer) {
+    let lines = vec![
+        Line::from(error.to_string()),
+        Line::from(""),
+        Line::from("The last good lesson runs on; the next good save reloads the file.")
+            .fg(ink(app.theme(), Role::Muted)),
+    ];
+    let width = area.width.saturating_sub(4).min(input::HELP_WIDTH);
+    let paragraph = Paragraph::new(lines).wrap(Wrap { trim: false });
+    let height = paragraph.line_count(width.saturating_sub(2)) as u16 + 2;
+    let rect = centered(area, width, height);
+    Clear.render(rect, buf);
+    paragraph
+        .block(
+            Block::bordered()
+                .title(" the lesson file does not read ")
+                .title_bottom(" Esc hides this ")
+                .border_style(Style::new().fg(ink(app.theme(), Role::Alarm))),
+        )
         .render(rect, buf);
 }
 
