@@ -3,7 +3,7 @@
 use std::fmt;
 use std::ops::ControlFlow;
 
-use crate::core::{EnergyTrace, Integrator};
+use crate::core::{EnergySample, EnergyTrace, Integrator};
 use crate::lesson::{Bound, Expectation, Lesson, Quantity};
 use crate::run::Run;
 use crate::scene::Scene;
@@ -264,10 +264,11 @@ fn run_measure<const D: usize>(
         return Err(format!("overflowed at t = {} s", run.time(step)));
     }
     let end = run.energy(lane);
+    let energy = |value: f64| finite_energy(value, &end);
     Ok(match e.quantity {
-        Quantity::EnergyRatio => end.total() / initial.total(),
-        Quantity::EnergyError => trace.worst_error(),
-        Quantity::KineticEnergy => end.kinetic,
+        Quantity::EnergyRatio => energy_ratio(&initial, &end)?,
+        Quantity::EnergyError => energy(trace.worst_error())?,
+        Quantity::KineticEnergy => energy(end.kinetic)?,
         Quantity::Distance | Quantity::NudgedDistance => distance,
         Quantity::PositionError => {
             let exact = run.scene.exact.as_ref().ok_or("no exact solution")?;
@@ -283,6 +284,41 @@ fn run_measure<const D: usize>(
             unreachable!("measured above")
         }
     })
+}
+
+/// E/E₀ at the end of the run, or why it has no value: E₀ = 0 J (a scene at rest in balance,
+/// or a body at rest at the height of zero potential), or an energy beyond a float's range.
+fn energy_ratio(initial: &EnergySample, end: &EnergySample) -> Result<f64, String> {
+    let (e0, e) = (initial.total(), finite_energy(end.total(), end)?);
+    if e0 != 0.0 {
+        return Ok(e / e0);
+    }
+    let instead = "claim energy_error, which is measured against the scene's energy scale when \
+                   E₀ = 0, or kinetic_energy";
+    Err(if e == 0.0 {
+        format!(
+            "no E/E₀: E₀ = 0 J and E = 0 J at the end, and 0/0 is undefined (a scene that starts \
+             at rest with its forces in balance stays so, and a spring without rest_length rests \
+             at the length it starts at); {instead}"
+        )
+    } else {
+        format!("no E/E₀: E₀ = 0 J and E = {e:e} J at the end, and E/0 is undefined; {instead}")
+    })
+}
+
+/// `value`, an energy measured at the end of the run (or the error of one), if every energy of
+/// the run was a finite number: else why there is none.
+fn finite_energy(value: f64, end: &EnergySample) -> Result<f64, String> {
+    if value.is_finite() {
+        return Ok(value);
+    }
+    Err(format!(
+        "no energy to measure: it left a float's range during the run (E = {} J at the end) \
+         while every position and velocity stayed below {:e}, as a large mass or stiffness \
+         times a square does",
+        end.total(),
+        crate::core::DIVERGED_BEYOND
+    ))
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@ mod common;
 
 mod alloc;
 mod architecture;
+mod claims;
 mod cli;
 mod digits;
 mod docs;
