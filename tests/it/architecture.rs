@@ -15,6 +15,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("run", &["core", "scene", "units"]),
     ("export", &["core", "run", "scene", "units"]),
     ("palette", &["core"]),
+    ("watch", &[]),
     ("simulation", &["core", "lesson", "run", "scene", "units"]),
     ("stability", &["core", "lesson", "run", "scene", "units"]),
     (
@@ -51,6 +52,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "simulation",
             "stability",
             "units",
+            "watch",
         ],
     ),
     (
@@ -70,6 +72,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "stability",
             "tui",
             "units",
+            "watch",
         ],
     ),
 ];
