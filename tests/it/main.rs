@@ -19,6 +19,7 @@ mod lessons;
 mod limits;
 mod numerics;
 mod record;
+mod reload;
 
 mod report;
 mod shown;

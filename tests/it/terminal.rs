@@ -105,6 +105,17 @@ impl Pty {
         })
     }
 
+    /// Whether the screen, as a terminal draws what the app wrote, holds `text` within `limit`:
+    /// the app writes only the cells that changed, so a new text is seldom in its bytes whole.
+    fn screen_shows(&self, limit: Duration, text: &str) -> bool {
+        eventually(limit, || {
+            let size = |n: u16| std::num::NonZero::new(n).unwrap();
+            let mut screen = vt100::Parser::new(size(30), size(100), 0);
+            screen.process(&self.output.lock().unwrap());
+            screen.screen().contents().contains(text)
+        })
+    }
+
     fn type_keys(&mut self, keys: &str) {
         for key in keys.bytes() {
             self.keyboard.write_all(&[key]).unwrap();
@@ -188,5 +199,52 @@ fn an_abort_restores_the_terminal() {
     use std::os::unix::process::ExitStatusExt;
     assert_eq!(status.signal(), Some(6), "ended by SIGABRT");
     assert!(cooked(&pty.slave), "cooked mode again after SIGABRT");
+    assert!(pty.screen_restored());
+}
+
+/// The lesson author's loop in a real terminal: a save of the lesson file the app opened shows
+/// the new lesson, an invalid one its located error over the panes, and `r` reads the file where
+/// no save is heard.
+#[test]
+fn a_saved_lesson_file_is_read_again_under_the_running_app() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("terminal-reload");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("lesson.toml");
+    let lesson = std::fs::read_to_string("docs/examples/my-oscillator.toml").unwrap();
+    std::fs::write(&path, &lesson).unwrap();
+    let mut pty = Pty::start(&[path.to_str().unwrap()]);
+    // Saved as an editor does: written beside the file, then renamed over it.
+    let save = |text: &str| {
+        let swap = dir.join(".lesson.toml.swp");
+        std::fs::write(&swap, text).unwrap();
+        std::fs::rename(&swap, &path).unwrap();
+    };
+    save(&lesson.replace("A mass on a spring", "A saved spring"));
+    assert!(
+        pty.screen_shows(Duration::from_secs(20), "A saved spring"),
+        "the saved lesson's title"
+    );
+    save(&lesson.replace("dt = 0.05", "dt = oops"));
+    assert!(
+        pty.screen_shows(Duration::from_secs(20), "lesson.toml:9:6: "),
+        "the located error"
+    );
+    // Written in place through a hard link in another folder, whose events do not reach the
+    // watch on the file's folder: `r` reads the file all the same.
+    let elsewhere = dir.join("elsewhere");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    let alias = elsewhere.join("alias.toml");
+    std::fs::hard_link(&path, &alias).unwrap();
+    std::fs::write(&alias, lesson.replace("A mass on a spring", "Read on r")).unwrap();
+    assert!(
+        !pty.screen_shows(Duration::from_secs(1), "Read on r"),
+        "no save was heard"
+    );
+    pty.type_keys("r");
+    assert!(pty.screen_shows(Duration::from_secs(20), "Read on r"));
+    pty.type_keys("q");
+    let status = pty.ended_within(Duration::from_secs(5), "q");
+    assert_eq!(status.code(), Some(0));
     assert!(pty.screen_restored());
 }
