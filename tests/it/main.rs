@@ -8,6 +8,7 @@ mod common;
 
 mod alloc;
 mod architecture;
+mod claims;
 mod cli;
 mod digits;
 mod docs;
@@ -18,6 +19,7 @@ mod lessons;
 mod limits;
 mod numerics;
 mod record;
+mod reload;
 
 mod report;
 mod shown;
