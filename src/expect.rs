@@ -97,7 +97,7 @@ pub fn work(lesson: &Lesson, e: &Expectation) -> u128 {
     if matches!(e.quantity, Quantity::StableDt | Quantity::TheoryDt) {
         return 0;
     }
-    let terms = (lesson.bodies.len() + lesson.springs.len()) as u128;
+    let terms = lesson.force_terms() as u128;
     let versus = e.versus.map_or(0, |v| v.force_evaluations());
     let twins = if e.quantity == Quantity::NudgedDistance {
         2
@@ -359,9 +359,11 @@ impl<const D: usize> Motion<D> {
     fn angular_momentum_error(&self) -> Result<f64, String> {
         let l0 = self.start_momentum.norm();
         if l0 == 0.0 {
-            return Err("the angular momentum is 0 at the start: a relative change of it is \
+            return Err(
+                "the angular momentum is 0 at the start: a relative change of it is \
                         undefined"
-                .into());
+                    .into(),
+            );
         }
         Ok(self.largest_change / l0)
     }

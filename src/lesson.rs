@@ -102,6 +102,10 @@ pub struct GravitationDef {
 /// G in SI units (CODATA 2018), the constant of `[[gravitation]]` unless a lesson gives its own.
 pub const GRAVITATIONAL_CONSTANT: f64 = 6.674_30e-11;
 
+/// The most bodies one `[[gravitation]]` may list: its forces are a loop over every pair, and
+/// 1,000 bodies are already 499,500 pairs a force evaluation.
+pub const MAX_GRAVITATING: usize = 1000;
+
 /// What the trajectory canvas plots.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -140,6 +144,20 @@ pub struct LessonError {
     /// 1-based line and column, where the error has a place in the file.
     pub location: Option<(usize, usize)>,
     pub message: String,
+}
+
+impl Lesson {
+    /// The force terms one force evaluation computes: a term a body (its weight and drag), a
+    /// spring, a drive, a shaken anchor and a pair of attracting bodies. What the budgets of
+    /// `ruch check` and the stability trials count.
+    pub fn force_terms(&self) -> usize {
+        let pairs: usize = self
+            .gravitation
+            .iter()
+            .map(|g| g.bodies.len() * (g.bodies.len() - 1) / 2)
+            .sum();
+        self.bodies.len() + self.springs.len() + self.drives.len() + self.shakes.len() + pairs
+    }
 }
 
 impl LessonError {

@@ -41,12 +41,13 @@ pub use trial::{Criterion, Trial};
 pub const MAX_FORCE_TERMS: usize = 100_000;
 
 /// Refuses, before any work, a lesson too big for `what` (the many runs `why` describes) to end
-/// in reasonable time: beyond [`MAX_FORCE_TERMS`] bodies and springs.
+/// in reasonable time: beyond [`MAX_FORCE_TERMS`] force terms (see [`Lesson::force_terms`]).
 pub fn small_enough(lesson: &Lesson, what: &str, why: &str) -> Result<(), String> {
-    let terms = lesson.bodies.len() + lesson.springs.len();
+    let terms = lesson.force_terms();
     if terms > MAX_FORCE_TERMS {
         return Err(format!(
-            "{}: {terms} bodies and springs; {what} takes at most {MAX_FORCE_TERMS} ({why})",
+            "{}: {terms} force terms (bodies, springs, drives, attracting pairs); {what} takes at \
+             most {MAX_FORCE_TERMS} ({why})",
             lesson.origin
         ));
     }

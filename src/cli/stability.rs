@@ -95,7 +95,7 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
                     format!("{} s", significant(dt, 6))
                 });
                 let measured = match (l.max_stable_dt, l.theory) {
-                    (_, Theory::NoEquilibrium) => "—".to_owned(),
+                    (_, Theory::NoEquilibrium | Theory::Gravitation) => "—".to_owned(),
                     (None, _) => "every dt tried".to_owned(),
                     (Some(dt), _) => format!("{} s", significant(dt, 6)),
                 };

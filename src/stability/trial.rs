@@ -28,7 +28,7 @@ impl Criterion {
     /// Up to 10⁶ steps, fewer for big scenes: about 2·10⁷ force terms (bodies plus springs) a
     /// trial, and at least 5,000 steps.
     pub fn for_lesson(lesson: &Lesson) -> Self {
-        let work = (lesson.bodies.len() + lesson.springs.len()).max(1) as u64;
+        let work = lesson.force_terms().max(1) as u64;
         Self {
             steps: (20_000_000 / work).clamp(5_000, 1_000_000),
             // A bounded orbit near a symplectic limit swings its energy up to 1/(1 − (ω·dt/2)²)

@@ -160,14 +160,21 @@ fn critically_and_over_damped_limits_are_measured_too(trials: u64) {
 }
 
 /// A built-in lesson: the measured limits of the symplectic pair agree with linear theory to
-/// 1 % (see [`assert_breaks_at_theory`]); free fall has no equilibrium to be stable about.
+/// 1 % (see [`assert_breaks_at_theory`]); free fall and an orbit have no equilibrium to be stable
+/// about.
 fn breaks_where_its_linearised_step_says(id: &str, trials: u64) {
     let lesson = ruch::lesson::builtin(id).unwrap();
     let criterion = Criterion::for_lesson(&lesson);
     ruch::with_dimension!(lesson.dimensions, D => {
         let scene = lesson.scene::<D>();
         if Equilibrium::of(&scene).is_none() {
-            assert_eq!(id, "free-fall", "only free fall has no equilibrium");
+            // Free fall has nothing to rest on; an orbit never rests, and theory says why.
+            let theory = ruch::stability::Analysis::of(&scene).theory(VERLET, lesson.dt);
+            match id {
+                "free-fall" => assert_eq!(theory, ruch::stability::Theory::NoEquilibrium),
+                "kepler" => assert_eq!(theory, ruch::stability::Theory::Gravitation),
+                _ => panic!("{id} has no equilibrium"),
+            }
             return;
         }
         for integrator in [CROMER, VERLET] {
@@ -224,6 +231,7 @@ limit_tests! {
     braid_limits => "braid",
     goo_bridge_limits => "goo-bridge",
     jelly_cube_limits => "jelly-cube",
+    kepler_limits => "kepler",
 }
 
 /// At ω·dt = 2 exactly the amplification matrix is a Jordan block (linear growth); 2 itself

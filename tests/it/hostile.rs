@@ -630,7 +630,7 @@ fn report_refuses_big_lessons_and_bad_destinations_before_any_work() {
     assert_eq!(o.status.code(), Some(1));
     assert!(
         o.stderr
-            .contains("200003 bodies and springs; a report takes at most 100000"),
+            .contains("200003 force terms (bodies, springs, drives, attracting pairs); a report takes at most 100000"),
         "{}",
         o.stderr
     );

@@ -58,7 +58,7 @@ fn file_names_are_escaped_in_every_message() {
     assert!(
         refusals
             .iter()
-            .all(|o| o.stderr.contains("bodies and springs"))
+            .all(|o| o.stderr.contains("force terms (bodies, springs"))
     );
     assert!(plots.iter().all(|o| o.stderr.contains("--plot ")));
 }

@@ -31,7 +31,13 @@ fn driven_error(integrator: Integrator, dt: f64) -> f64 {
     let lesson = oscillator_with(0.0, DRIVE);
     let steps = (5.0 / dt).round() as u64;
     let run = run_1d(&lesson, &[integrator], dt, steps);
-    let exact = run.scene.exact.as_ref().unwrap().state(1, run.time(steps)).0;
+    let exact = run
+        .scene
+        .exact
+        .as_ref()
+        .unwrap()
+        .state(1, run.time(steps))
+        .0;
     (run.lanes[0].state.position()[1] - exact).norm()
 }
 
@@ -116,12 +122,18 @@ phase = 0.4
             run_1d(&shaken, &[integrator], 0.01, 1000),
             run_1d(&driven, &[integrator], 0.01, 1000),
         );
-        let (x, y) = (a.lanes[0].state.position()[1].x, b.lanes[0].state.position()[1].x);
+        let (x, y) = (
+            a.lanes[0].state.position()[1].x,
+            b.lanes[0].state.position()[1].x,
+        );
         assert!((x - y).abs() < 1e-12, "{integrator:?}: {x} against {y}");
         // The anchor is where its path says at the last evaluation, t = 10 s.
         let anchor = a.lanes[0].state.position()[0].x;
         let path = 0.175 * (1.3_f64 * 10.0 + 0.4).cos();
-        assert!((anchor - path).abs() < 1e-12, "{integrator:?}: anchor at {anchor}");
+        assert!(
+            (anchor - path).abs() < 1e-12,
+            "{integrator:?}: anchor at {anchor}"
+        );
     }
     let error = |dt: f64| {
         let mut run = Run::new(shaken.scene::<1>(), &[Integrator::VERLET], dt);
@@ -176,4 +188,73 @@ fn gravitation_keeps_energy_in_a_band_and_the_symplectic_methods_keep_angular_mo
         let conserved = !matches!(integrator, Integrator::Euler | Integrator::RungeKutta4);
         assert_eq!(drift < 1e-12, conserved, "{integrator:?}: {drift:e}");
     }
+}
+
+/// Every wrong force of time or of distance is refused at its place, saying what is wrong.
+#[test]
+fn wrong_drives_shakes_and_gravitation_are_located_errors() {
+    let base = crate::common::oscillator_text(1.0, 4.0, 0.0, 1.0, 0.5)
+        .replace("exact = \"harmonic\"\n", "");
+    let cases: [(&str, &str); 9] = [
+        (
+            "[[drive]]\nbody = \"anchor\"\namplitude = 1.0\nangular_frequency = 1.0\n",
+            "drive on \"anchor\": \"anchor\" is fixed",
+        ),
+        (
+            "[[shake]]\nbody = \"bob\"\namplitude = 1.0\nangular_frequency = 1.0\n",
+            "shake on \"bob\": \"bob\" moves under its forces",
+        ),
+        (
+            "[[drive]]\nbody = \"bob\"\namplitude = 1.0\ndirection = [0.0]\nangular_frequency = 1.0\n",
+            "drive on \"bob\": direction must not be zero",
+        ),
+        (
+            "[[drive]]\nbody = \"bob\"\namplitude = -1.0\nangular_frequency = 1.0\n",
+            "drive on \"bob\": amplitude must be a finite number >= 0",
+        ),
+        (
+            "[[shake]]\nbody = \"anchor\"\namplitude = 1.0\nangular_frequency = 1.0\n\
+             [[shake]]\nbody = \"anchor\"\namplitude = 1.0\nangular_frequency = 2.0\n",
+            "is shaken by an earlier [[shake]] already",
+        ),
+        (
+            "[[gravitation]]\nbodies = [\"bob\"]\n",
+            "gravitation needs at least 2 bodies",
+        ),
+        (
+            "[[gravitation]]\nbodies = [\"anchor\", \"bob\"]\n",
+            "the fixed body \"anchor\" needs a mass to attract with",
+        ),
+        (
+            "[[gravitation]]\nbodies = [\"bob\", \"nobody\"]\n",
+            "no body is named \"nobody\"",
+        ),
+        (
+            "[[expect]]\nintegrator = \"verlet\"\nquantity = \"precession\"\nbelow = 1.0\n",
+            "precession is of an orbit: it needs a [[gravitation]]",
+        ),
+    ];
+    for (table, said) in cases {
+        let text = format!("{base}{table}");
+        let error = ruch::lesson::Lesson::parse(&text, "t.toml").unwrap_err();
+        let message = error.to_string();
+        assert!(message.contains(said), "{message}");
+        let (line, _) = error.location.expect("located");
+        assert!(
+            line > base.lines().count(),
+            "{message} points into the table"
+        );
+    }
+    // Two attracting bodies at one place pull infinitely hard, unless softened.
+    let coincident = format!(
+        "{}\n[[body]]\nname = \"twin\"\nmass = 1.0\nposition = [1.0]\n[[gravitation]]\nbodies = [\"bob\", \"twin\"]\n",
+        base
+    );
+    let error = ruch::lesson::Lesson::parse(&coincident, "t.toml").unwrap_err();
+    assert!(
+        error.to_string().contains("start at the same place"),
+        "{error}"
+    );
+    let softened = coincident + "softening = 0.1\n";
+    assert!(ruch::lesson::Lesson::parse(&softened, "t.toml").is_ok());
 }

@@ -3,7 +3,7 @@
 use toml::Spanned;
 
 use super::{BodyDef, Index, LessonError, Source, lookup, schema};
-use crate::lesson::{GRAVITATIONAL_CONSTANT, GravitationDef};
+use crate::lesson::{GRAVITATIONAL_CONSTANT, GravitationDef, MAX_GRAVITATING};
 
 /// Every `[[gravitation]]`: at least two different bodies, each with a mass (a fixed body keeps
 /// the one it was given for this), a constant G > 0 (SI's by default) and a softening ε ≥ 0; with
@@ -34,6 +34,16 @@ fn group(
             &g.bodies,
             format!(
                 "gravitation needs at least 2 bodies to attract each other (this names {})",
+                names.len()
+            ),
+        ));
+    }
+    if names.len() > MAX_GRAVITATING {
+        return Err(src.at(
+            &g.bodies,
+            format!(
+                "gravitation lists {} bodies; at most {MAX_GRAVITATING} may attract each other \
+                 (every pair is a term of every force evaluation)",
                 names.len()
             ),
         ));
