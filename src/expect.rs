@@ -299,6 +299,9 @@ const TOO_FEW_PERICENTRES: &str = "fewer than two pericentres in the run: no orb
 /// first orbit's pericentres, and the swing of the amplitude's coordinate over the second half.
 struct Motion<const D: usize> {
     quantity: Quantity,
+    /// The point the angular momentum is taken about: the first fixed body of the first
+    /// `[[gravitation]]` (a sun), else the origin.
+    centre: Vector<D>,
     start_momentum: nalgebra::Vector3<f64>,
     largest_change: f64,
     /// The two bodies of the orbit, d = r_b − r_a.
@@ -321,9 +324,18 @@ impl<const D: usize> Motion<D> {
             Some(d) => (d.body, d.amplitude.try_normalize(0.0).unwrap_or(axis)),
             None => (first_movable.unwrap_or(0), axis),
         };
+        let centre = gravitation
+            .and_then(|g| g.bodies.iter().find(|&&b| scene.bodies.is_fixed(b)))
+            .map_or_else(Vector::zeros, |&sun| scene.position[sun]);
         Self {
             quantity: e.quantity,
-            start_momentum: angular_momentum(&scene.bodies, state.position(), state.velocity()),
+            centre,
+            start_momentum: angular_momentum(
+                &scene.bodies,
+                centre,
+                state.position(),
+                state.velocity(),
+            ),
             largest_change: 0.0,
             orbit: gravitation.map(|g| (g.bodies[0], g.bodies[1])),
             pericentres: Pericentres::new(mu),
@@ -337,7 +349,7 @@ impl<const D: usize> Motion<D> {
         let (r, v) = (state.position(), state.velocity());
         match self.quantity {
             Quantity::AngularMomentumError => {
-                let l = angular_momentum(&run.scene.bodies, r, v);
+                let l = angular_momentum(&run.scene.bodies, self.centre, r, v);
                 self.largest_change = self.largest_change.max((l - self.start_momentum).norm());
             }
             Quantity::Precession | Quantity::Period => {

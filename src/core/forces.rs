@@ -366,7 +366,9 @@ impl<const D: usize> Forces<D> {
                     .map(|pair| c.law.potential(pair[1] - pair[0]))
                     .sum(),
                 ForceTerm::Drives(_) => 0.0,
-                ForceTerm::Gravitation(g) => g.potential(position, |b| bodies.is_fixed(b)),
+                ForceTerm::Gravitation(g) => g.potential(position, |b| {
+                    bodies.is_fixed(b) && !self.shakes.iter().any(|s| s.body == b)
+                }),
             })
             .sum();
         terms + tether

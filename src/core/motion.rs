@@ -11,12 +11,12 @@ fn three<const D: usize>(x: &Vector<D>) -> Vector3<f64> {
     Vector3::from_fn(|i, _| if i < D { x[i] } else { 0.0 })
 }
 
-/// Σ m·r × v over the movable bodies, about the origin, as a 3-vector (in 2-D along z; in 1-D
-/// always zero). Conserved when every force is central about the origin or acts between pairs
-/// along their line: a Kepler orbit about a fixed sun at the origin, free bodies that attract
-/// each other.
+/// Σ m·(r − c) × v over the movable bodies, about the point `centre`, as a 3-vector (in 2-D along
+/// z; in 1-D always zero). Conserved when every force is central about c or acts between pairs
+/// along their line: a Kepler orbit about a fixed sun at c, free bodies that attract each other.
 pub fn angular_momentum<const D: usize>(
     bodies: &Bodies<D>,
+    centre: Vector<D>,
     position: &[Vector<D>],
     velocity: &[Vector<D>],
 ) -> Vector3<f64> {
@@ -24,7 +24,7 @@ pub fn angular_momentum<const D: usize>(
         .iter()
         .zip(velocity)
         .zip(bodies.mass())
-        .map(|((r, v), m)| three(r).cross(&three(v)) * *m)
+        .map(|((r, v), m)| three(&(r - centre)).cross(&three(v)) * *m)
         .sum()
 }
 

@@ -48,8 +48,9 @@ pub enum Quantity {
     TheoryDt,
     /// The largest stable dt the stability search measures, as `ruch stability` prints it.
     StableDt,
-    /// max over the run of |L − L₀|/|L₀|, L = Σ m·r × v over the movable bodies about the
-    /// origin (2-D and 3-D lessons).
+    /// max over the run of |L − L₀|/|L₀|, L = Σ m·(r − c) × v over the movable bodies about c,
+    /// the first fixed body of the first `[[gravitation]]` (a sun), else the origin (2-D and 3-D
+    /// lessons).
     AngularMomentumError,
     /// The mean angle, in radians, by which the pericentre of the first `[[gravitation]]`'s
     /// second body about its first turns from one pericentre to the next (positive in the

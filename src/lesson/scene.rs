@@ -113,7 +113,7 @@ impl Lesson {
         let gravitation = self.gravitation.iter().map(|g| {
             ForceTerm::Gravitation(Gravitation {
                 bodies: g.bodies.clone(),
-                gm: g.masses.iter().map(|m| g.constant * m).collect(),
+                mass: g.masses.clone(),
                 constant: g.constant,
                 softening: g.softening,
             })

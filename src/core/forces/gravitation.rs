@@ -11,8 +11,8 @@ use crate::core::Vector;
 pub struct Gravitation {
     /// The attracting bodies.
     pub bodies: Vec<usize>,
-    /// G·m of each listed body, fixed ones included (a fixed sun attracts with its mass).
-    pub gm: Vec<f64>,
+    /// The mass of each listed body, fixed ones included (a fixed sun attracts with its mass).
+    pub mass: Vec<f64>,
     /// G.
     pub constant: f64,
     /// ε, in metres (0: Newton's law itself, singular at a collision).
@@ -24,11 +24,11 @@ impl Gravitation {
     /// G·m_a pulls b where b moves, G·m_b pulls a where a moves.
     pub fn relative_mu(&self, is_fixed: impl Fn(usize) -> bool) -> f64 {
         let (a, b) = (self.bodies[0], self.bodies[1]);
-        let pull = |gm: f64, moves: bool| if moves { gm } else { 0.0 };
-        pull(self.gm[0], !is_fixed(b)) + pull(self.gm[1], !is_fixed(a))
+        let pull = |m: f64, moves: bool| if moves { self.constant * m } else { 0.0 };
+        pull(self.mass[0], !is_fixed(b)) + pull(self.mass[1], !is_fixed(a))
     }
 
-    /// Every pair (i, j), i < j, of positions in `bodies` and of their bodies' indices.
+    /// Every pair (i, j), i < j, of places in the list `bodies`.
     fn pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         (0..self.bodies.len()).flat_map(move |i| (i + 1..self.bodies.len()).map(move |j| (i, j)))
     }
@@ -45,26 +45,25 @@ impl Gravitation {
             let (a, b) = (self.bodies[i], self.bodies[j]);
             let d = position[b] - position[a];
             let r2 = d.norm_squared() + eps2;
-            // G·m_a·m_b = (G·m_a)(G·m_b)/G.
-            let pull = d * (self.gm[i] * self.gm[j] / self.constant / (r2 * r2.sqrt()));
+            let pull = d * (self.constant * self.mass[i] * self.mass[j] / (r2 * r2.sqrt()));
             force[a] += pull;
             force[b] -= pull;
         }
     }
 
-    /// −Σ G·m_a·m_b/√(|d|² + ε²) over the pairs in which a body moves (a pair of fixed bodies is
-    /// a constant, and is left out, as a fixed body's weight is).
+    /// −Σ G·m_a·m_b/√(|d|² + ε²) over the pairs in which a body moves (a pair of bodies that
+    /// stay put is a constant, and is left out, as a fixed body's weight is).
     pub(super) fn potential<const D: usize>(
         &self,
         position: &[Vector<D>],
-        is_fixed: impl Fn(usize) -> bool,
+        stays: impl Fn(usize) -> bool,
     ) -> f64 {
         let eps2 = self.softening * self.softening;
         self.pairs()
-            .filter(|&(i, j)| !(is_fixed(self.bodies[i]) && is_fixed(self.bodies[j])))
+            .filter(|&(i, j)| !(stays(self.bodies[i]) && stays(self.bodies[j])))
             .map(|(i, j)| {
                 let d = position[self.bodies[j]] - position[self.bodies[i]];
-                -self.gm[i] * self.gm[j] / self.constant / (d.norm_squared() + eps2).sqrt()
+                -self.constant * self.mass[i] * self.mass[j] / (d.norm_squared() + eps2).sqrt()
             })
             .sum()
     }

@@ -5,6 +5,10 @@ use toml::Spanned;
 use super::{BodyDef, Index, LessonError, Source, lookup, schema};
 use crate::lesson::{GRAVITATIONAL_CONSTANT, GravitationDef, MAX_GRAVITATING};
 
+/// The most attracting pairs of all `[[gravitation]]` tables together: one table of
+/// [`MAX_GRAVITATING`] bodies.
+const MAX_PAIRS: usize = MAX_GRAVITATING * (MAX_GRAVITATING - 1) / 2;
+
 /// Every `[[gravitation]]`: at least two different bodies, each with a mass (a fixed body keeps
 /// the one it was given for this), a constant G > 0 (SI's by default) and a softening ε ≥ 0; with
 /// ε = 0, no two of them may start at the same place, where the attraction is infinite.
@@ -14,10 +18,23 @@ pub(super) fn gravitation(
     index: &Index,
     bodies: &[BodyDef],
 ) -> Result<Vec<GravitationDef>, LessonError> {
-    file.gravitation
-        .iter()
-        .map(|spanned| group(src, spanned, file, index, bodies))
-        .collect()
+    let mut pairs = 0;
+    let mut groups = Vec::with_capacity(file.gravitation.len());
+    for spanned in &file.gravitation {
+        let group = group(src, spanned, file, index, bodies)?;
+        pairs += group.bodies.len() * (group.bodies.len() - 1) / 2;
+        if pairs > MAX_PAIRS {
+            return Err(src.at(
+                spanned,
+                format!(
+                    "the [[gravitation]] tables so far have {pairs} attracting pairs; at most \
+                     {MAX_PAIRS} are allowed (every pair is a term of every force evaluation)"
+                ),
+            ));
+        }
+        groups.push(group);
+    }
+    Ok(groups)
 }
 
 fn group(
@@ -82,17 +99,30 @@ fn group(
         None => GRAVITATIONAL_CONSTANT,
     };
     let softening = src.non_negative(g.softening.as_ref(), "gravitation: softening")?;
-    if softening == 0.0 {
-        for (i, &a) in listed.iter().enumerate() {
-            if let Some(&b) = listed[i + 1..]
-                .iter()
-                .find(|&&b| bodies[b].position == bodies[a].position)
-            {
+    // The pull and the potential at the start must be numbers: two bodies at one place without
+    // softening, or masses so large that G·m_a·m_b/r² overflows, give none.
+    for (i, &a) in listed.iter().enumerate() {
+        for (j, &b) in listed.iter().enumerate().skip(i + 1) {
+            let (p, q) = (bodies[a].position, bodies[b].position);
+            let r2 = (0..3).map(|k| (q[k] - p[k]) * (q[k] - p[k])).sum::<f64>()
+                + softening * softening;
+            let pull = constant * masses[i] * masses[j] / r2;
+            if r2 == 0.0 {
                 return Err(src.at(
                     &g.bodies,
                     format!(
                         "gravitation: {:?} and {:?} start at the same place, where their \
                          attraction is infinite (give a softening > 0, or move one)",
+                        bodies[a].name, bodies[b].name
+                    ),
+                ));
+            }
+            if !pull.is_finite() {
+                return Err(src.at(
+                    &g.bodies,
+                    format!(
+                        "gravitation: the pull between {:?} and {:?} at the start, \
+                         G·m_a·m_b/r², is beyond a float's range",
                         bodies[a].name, bodies[b].name
                     ),
                 ));
