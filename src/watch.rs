@@ -2,7 +2,8 @@
 //! --watch` checks its files again. An editor saves by writing the file in place, or by writing
 //! another file and renaming it over this one (or by removing it and creating it anew), which
 //! ends a watch on the file itself: so each file's directory is watched, and its events are
-//! matched by the file's name. The writes of one save (a truncation, then the text) come as a
+//! matched by the file's name (a file that is a symbolic link is heard in its target's directory
+//! too, under the target's name: an editor saves the target). The writes of one save (a truncation, then the text) come as a
 //! burst, taken as one save once the file has been quiet for [`QUIET`], so that a half-written
 //! file is not read.
 
@@ -23,8 +24,9 @@ pub struct Watch {
     /// Kept for its events: dropping it ends the watch.
     _watcher: RecommendedWatcher,
     events: Receiver<notify::Result<Event>>,
-    /// Each file's directory (absolute, symbolic links resolved, as the events name it) and name.
-    files: Vec<(PathBuf, OsString)>,
+    /// Per file, where its saves are heard: its directory (absolute, symbolic links resolved, as
+    /// the events name it) and name, and for a symbolic link its target's too.
+    files: Vec<Vec<(PathBuf, OsString)>>,
     /// Per file, whether it changed since its last save was given.
     changed: Vec<bool>,
     /// When the last event of a file came, while a save is pending.
@@ -33,7 +35,8 @@ pub struct Watch {
 
 impl Watch {
     /// Watches `files` (which need not exist yet; their directories must): the directory of each,
-    /// once, not recursively. The error says which directory could not be watched and why.
+    /// and of a symbolic link's target, once, not recursively. The error says which directory
+    /// could not be watched and why.
     pub fn new(files: &[PathBuf]) -> Result<Self, String> {
         let (sender, events) = mpsc::channel();
         // Creation, removal, renames, writes and the close after a write: not an open or a read
@@ -53,17 +56,30 @@ impl Watch {
                 Some(parent) if !parent.as_os_str().is_empty() => parent,
                 _ => Path::new("."),
             };
-            let cannot = |e: &dyn std::fmt::Display| {
+            let cannot = |directory: &Path, e: &dyn std::fmt::Display| {
                 format!("{}: cannot watch for saves: {e}", directory.display())
             };
-            let directory = std::fs::canonicalize(directory).map_err(|e| cannot(&e))?;
-            if !watched.contains(&directory) {
-                watcher
-                    .watch(&directory, RecursiveMode::NonRecursive)
-                    .map_err(|e| cannot(&e))?;
-                watched.push(directory.clone());
+            let mut places = vec![(
+                std::fs::canonicalize(directory).map_err(|e| cannot(directory, &e))?,
+                name.to_owned(),
+            )];
+            // A symbolic link's target, as its link is at this moment (a file not there yet has
+            // none; nor is a link made later followed).
+            if let Ok(target) = std::fs::canonicalize(file)
+                && let (Some(directory), Some(name)) = (target.parent(), target.file_name())
+                && places[0] != (directory.to_path_buf(), name.to_owned())
+            {
+                places.push((directory.to_path_buf(), name.to_owned()));
             }
-            named.push((directory, name.to_owned()));
+            for (directory, _) in &places {
+                if !watched.contains(directory) {
+                    watcher
+                        .watch(directory, RecursiveMode::NonRecursive)
+                        .map_err(|e| cannot(directory, &e))?;
+                    watched.push(directory.clone());
+                }
+            }
+            named.push(places);
         }
         Ok(Self {
             _watcher: watcher,
@@ -116,10 +132,11 @@ impl Watch {
             Ok(event) if !counts(&event.kind) => Vec::new(),
             Ok(event) => (0..self.files.len())
                 .filter(|&i| {
-                    let (directory, name) = &self.files[i];
-                    event.paths.iter().any(|path| {
-                        path.parent() == Some(directory.as_path())
-                            && path.file_name() == Some(name.as_os_str())
+                    self.files[i].iter().any(|(directory, name)| {
+                        event.paths.iter().any(|path| {
+                            path.parent() == Some(directory.as_path())
+                                && path.file_name() == Some(name.as_os_str())
+                        })
                     })
                 })
                 .collect(),
@@ -157,17 +174,50 @@ mod tests {
         dir
     }
 
-    /// The saves seen within 10 s (a save is seen in milliseconds; the limit only stops a test
-    /// that would otherwise wait for ever).
-    fn saves(watch: &mut Watch) -> Vec<usize> {
-        let start = Instant::now();
-        while start.elapsed() < Duration::from_secs(10) {
-            let saved = watch.saved(Duration::from_millis(100));
-            if !saved.is_empty() {
-                return saved;
+    /// A watch of `files` and of marks (files of `dir` of their own, the last watched), which
+    /// tells apart the saves of one action from the next's.
+    struct Marked {
+        watch: Watch,
+        /// How many files are watched before the marks.
+        files: usize,
+        marks: Vec<PathBuf>,
+        /// How many marks were saved.
+        looks: usize,
+    }
+
+    impl Marked {
+        fn new(files: &[PathBuf], dir: &Path) -> Self {
+            // One mark a look: a mark's own events may be seen after its look ended.
+            let marks: Vec<PathBuf> = (0..8).map(|i| dir.join(format!("mark-{i}"))).collect();
+            Self {
+                watch: Watch::new(&[files, &marks].concat()).unwrap(),
+                files: files.len(),
+                marks,
+                looks: 0,
             }
         }
-        Vec::new()
+
+        /// The files (of those given, not the marks) that `act` saved. A fresh mark is saved
+        /// after `act`: the watch's events come in the order of the changes, so once the mark's
+        /// save is seen, every save of `act` has been, and none is left over for the next look,
+        /// however late the events come. The limit of 10 s only stops a test that would
+        /// otherwise wait for ever.
+        fn saves_of(&mut self, act: impl FnOnce()) -> Vec<usize> {
+            act();
+            std::fs::write(&self.marks[self.looks], "").unwrap();
+            let mark = self.files + self.looks;
+            self.looks += 1;
+            let mut seen = std::collections::BTreeSet::new();
+            let start = Instant::now();
+            while !seen.contains(&mark) {
+                assert!(
+                    start.elapsed() < Duration::from_secs(10),
+                    "the mark's save was never seen"
+                );
+                seen.extend(self.watch.saved(Duration::from_millis(100)));
+            }
+            seen.into_iter().filter(|&i| i < self.files).collect()
+        }
     }
 
     #[test]
@@ -176,16 +226,40 @@ mod tests {
         let (file, other) = (dir.join("lesson.toml"), dir.join("other.toml"));
         std::fs::write(&file, "a").unwrap();
         std::fs::write(&other, "a").unwrap();
-        let mut watch = Watch::new(&[file.clone(), other.clone()]).unwrap();
-        std::fs::write(&file, "b").unwrap();
-        assert_eq!(saves(&mut watch), [0]);
-        let swap = dir.join(".lesson.toml.swp");
-        std::fs::write(&swap, "c").unwrap();
-        std::fs::rename(&swap, &other).unwrap();
-        assert_eq!(saves(&mut watch), [1]);
+        let mut watch = Marked::new(&[file.clone(), other.clone()], &dir);
+        let write = || std::fs::write(&file, "b").unwrap();
+        assert_eq!(watch.saves_of(write), [0]);
+        let rename = || {
+            let swap = dir.join(".lesson.toml.swp");
+            std::fs::write(&swap, "c").unwrap();
+            std::fs::rename(&swap, &other).unwrap();
+        };
+        assert_eq!(watch.saves_of(rename), [1]);
         // Reading the file is no save.
-        std::fs::read(&file).unwrap();
-        assert_eq!(watch.saved(QUIET * 4), Vec::<usize>::new());
+        let read = || drop(std::fs::read(&file).unwrap());
+        assert_eq!(watch.saves_of(read), Vec::<usize>::new());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// An editor writes a symbolic link's target, in place or by a rename over it, in the
+    /// target's folder.
+    #[test]
+    fn a_save_of_a_symbolic_links_target_in_another_folder_is_a_save_of_the_link() {
+        let dir = directory("link");
+        let real = dir.join("real");
+        std::fs::create_dir_all(&real).unwrap();
+        let (target, link) = (real.join("target.toml"), dir.join("lesson.toml"));
+        std::fs::write(&target, "a").unwrap();
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        let mut watch = Marked::new(std::slice::from_ref(&link), &dir);
+        let write = || std::fs::write(&target, "b").unwrap();
+        assert_eq!(watch.saves_of(write), [0]);
+        let rename = || {
+            let swap = real.join(".target.toml.swp");
+            std::fs::write(&swap, "c").unwrap();
+            std::fs::rename(&swap, &target).unwrap();
+        };
+        assert_eq!(watch.saves_of(rename), [0]);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
