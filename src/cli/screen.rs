@@ -103,24 +103,25 @@ pub(super) fn tui(args: &TuiArgs) -> Result<(), Error> {
             if term.is_empty() { "<unset>" } else { &term }
         )));
     }
+    // A lesson from a file is watched for saves (a built-in one is no file), from before its
+    // first read: a save between the read and the watch would go unheard.
+    let file = args
+        .lesson
+        .as_deref()
+        .filter(|name| crate::lesson::builtin(name).is_none())
+        .map(|name| tui::LessonFile::watch(name.into()));
     let (lessons, current) = lessons(args.lesson.as_deref())?;
     let options = Options {
         ascii: args.ascii,
         theme: args.theme,
         ..Options::default()
     };
-    // A lesson from a file is watched for saves; a built-in one is no file.
-    let file = args
-        .lesson
-        .as_deref()
-        .filter(|name| crate::lesson::builtin(name).is_none())
-        .map(|name| {
-            let (file, unwatched) = tui::LessonFile::watch(name.into());
-            if let Some(why) = unwatched {
-                super::warn(&format!("{why}; r reads the lesson file again"));
-            }
-            file
-        });
+    let file = file.map(|(file, unwatched)| {
+        if let Some(why) = unwatched {
+            super::warn(&format!("{why}; r reads the lesson file again"));
+        }
+        file
+    });
     tui::run(lessons, current, options, file)?;
     Ok(())
 }

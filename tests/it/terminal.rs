@@ -4,6 +4,7 @@
 
 use std::io::{Read, Write};
 use std::os::fd::AsFd;
+use std::path::Path;
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -41,6 +42,11 @@ struct Pty {
 impl Pty {
     /// Starts `ruch args…` and waits for its first frame.
     fn start(args: &[&str]) -> Self {
+        Self::start_in(Path::new("."), args)
+    }
+
+    /// Starts `ruch args…` in the folder `cwd` and waits for its first frame.
+    fn start_in(cwd: &Path, args: &[&str]) -> Self {
         // Close-on-exec: the other tests of this binary start processes at the same time, which
         // must not inherit the terminal.
         let master =
@@ -63,6 +69,7 @@ impl Pty {
         assert!(cooked(&slave), "a new pseudo-terminal starts cooked");
         let child = Command::new(env!("CARGO_BIN_EXE_ruch"))
             .args(args)
+            .current_dir(cwd)
             .env("TERM", "xterm-256color")
             .stdin(Stdio::from(slave.try_clone().unwrap()))
             .stdout(Stdio::from(slave.try_clone().unwrap()))
@@ -207,19 +214,27 @@ fn an_abort_restores_the_terminal() {
 /// no save is heard.
 #[test]
 fn a_saved_lesson_file_is_read_again_under_the_running_app() {
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("terminal-reload");
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("terminal-reload");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("lesson.toml");
     let lesson = std::fs::read_to_string("docs/examples/my-oscillator.toml").unwrap();
     std::fs::write(&path, &lesson).unwrap();
-    let mut pty = Pty::start(&[path.to_str().unwrap()]);
+    // Named from its folder, so that its errors name it in a few columns whatever the folder's
+    // path.
+    let mut pty = Pty::start_in(&dir, &["lesson.toml"]);
     // Saved as an editor does: written beside the file, then renamed over it.
     let save = |text: &str| {
         let swap = dir.join(".lesson.toml.swp");
         std::fs::write(&swap, text).unwrap();
         std::fs::rename(&swap, &path).unwrap();
     };
+    // The first save after the lesson is shown, so that it is heard by the watch and not read
+    // with the first look.
+    assert!(
+        pty.screen_shows(Duration::from_secs(20), "A mass on a spring"),
+        "the lesson's title"
+    );
     save(&lesson.replace("A mass on a spring", "A saved spring"));
     assert!(
         pty.screen_shows(Duration::from_secs(20), "A saved spring"),
