@@ -408,3 +408,23 @@ pub fn run(
         last = now;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `r` knows the lesson of the file by its origin: a file whose name has control and format
+    /// characters names the lessons read from it as their origin does, escaped both.
+    #[test]
+    fn a_lesson_files_origin_is_its_lessons_whatever_its_name() {
+        let dir = std::env::temp_dir().join(format!("ruch-tui-origin-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("a\u{1b}[31m\u{202e}\n.toml");
+        std::fs::copy("docs/examples/my-oscillator.toml", &path).unwrap();
+        let (file, _) = LessonFile::watch(path.clone());
+        let lesson = Lesson::from_file(&path).unwrap();
+        assert_eq!(file.origin, lesson.origin);
+        assert!(file.origin.ends_with("a\\u{1b}[31m\\u{202e}\\n.toml"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
