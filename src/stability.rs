@@ -227,14 +227,16 @@ mod tests {
             Criterion::for_lesson(&lesson),
         );
         // Pinned from `ruch stability damped-oscillator --format json` before trials stopped
-        // early (and before the methods ran in parallel).
+        // early (and before the methods ran in parallel); two-point Verlet's again, with the
+        // repeat check switched off, when the search first asked just below theory's limit
+        // (0.9512483122952277 before, from twenty questions).
         let measured: Vec<_> = found.iter().map(|l| l.max_stable_dt).collect();
         assert_eq!(
             measured,
             [
                 Some(0.05004572868347171),
                 Some(0.9512492194771768),
-                Some(0.9512483122952277)
+                Some(0.9512487438525671)
             ]
         );
     }

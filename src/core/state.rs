@@ -219,6 +219,28 @@ impl<const D: usize> State<D> {
         );
     }
 
+    /// Brings the state `factor` times closer to `rest`, a state of the same integrator, in every
+    /// array a step carries or reports (r, v, u, F, F_{n−1}), and drops the compensation terms of
+    /// the sums (they were the roundoff of the sums before): about an equilibrium, where the step is
+    /// linear, the run goes on as before, scaled down (a stability trial keeps its deviation in the
+    /// linear range so).
+    pub fn shrink_toward(&mut self, rest: &State<D>, factor: f64) {
+        for (mine, rest) in [
+            (&mut self.position, &rest.position),
+            (&mut self.velocity, &rest.velocity),
+            (&mut self.half_step_velocity, &rest.half_step_velocity),
+            (&mut self.force, &rest.force),
+            (&mut self.previous_force, &rest.previous_force),
+        ] {
+            for (x, r) in mine.iter_mut().zip(rest) {
+                *x = r + (*x - r) / factor;
+            }
+        }
+        self.carry
+            .iter_mut()
+            .for_each(|c| *c = (Vector::zeros(), Vector::zeros()));
+    }
+
     /// Copies bodies `bodies` of `other` over this state's bodies from `at` on: every array that
     /// carries from one step to the next (a scene cut into segments refreshes the copies of its
     /// neighbours' bodies so; see `bench::Segments`).

@@ -5,7 +5,10 @@ use std::sync::atomic::{AtomicU8, Ordering};
 
 /// The largest dt at which `stable` holds, by doubling or halving from `start` to bracket it,
 /// then bisection to `relative`; `Some(0)` if unstable down to 2⁻⁴⁰·start, `None` if stable
-/// up to 2⁴⁰·start. Shared by the theory and the measured search.
+/// up to 2⁴⁰·start. Shared by the theory and the measured search. Unstable at `start`, it asks
+/// first just below it, (1 − `relative`/2)·start: a start at the limit (the measured search starts
+/// at theory's) is then found with two questions, not some twenty that each run a full trial;
+/// unstable there too, the search goes on from `start` as if it had not asked.
 ///
 /// Each dt asked about is tried beside the dt the search will ask about next if this one is
 /// stable: by a core that would otherwise idle, which takes that question up (rayon's work
@@ -73,6 +76,8 @@ enum Phase {
     Start,
     /// Stable at `lo` and below: doubling.
     Up { lo: f64 },
+    /// Unstable at `start`: just below it next.
+    Beside,
     /// Unstable at `hi`: halving.
     Down { hi: f64 },
     /// Stable at `lo`, unstable at `hi`: bisecting.
@@ -87,6 +92,7 @@ impl Search {
         } = *self;
         match self.phase {
             Phase::Start => Ok(start),
+            Phase::Beside => Ok(beside(start, relative)),
             Phase::Up { lo } if lo > start * 2f64.powi(40) => Err(None),
             Phase::Up { lo } => Ok(2.0 * lo),
             Phase::Down { hi } if hi < start * 2f64.powi(-40) || hi / 2.0 == 0.0 => Err(Some(0.0)),
@@ -110,6 +116,15 @@ impl Search {
     fn after(self, dt: f64, stable: bool) -> Self {
         let phase = match (self.phase, stable) {
             (Phase::Start | Phase::Up { .. }, true) => Phase::Up { lo: dt },
+            // Only where just below is a dt of its own (not for a tolerance of 0 or NaN).
+            (Phase::Start, false) if beside(self.start, self.relative) < self.start => {
+                Phase::Beside
+            }
+            (Phase::Beside, true) => Phase::Between {
+                lo: dt,
+                hi: self.start,
+            },
+            (Phase::Beside, false) => Phase::Down { hi: self.start },
             (Phase::Start | Phase::Down { .. }, false) => Phase::Down { hi: dt },
             (Phase::Up { lo }, false) => Phase::Between { lo, hi: dt },
             (Phase::Down { hi }, true) => Phase::Between { lo: dt, hi },
@@ -117,6 +132,16 @@ impl Search {
             (Phase::Between { lo, .. }, false) => Phase::Between { lo, hi: dt },
         };
         Self { phase, ..self }
+    }
+}
+
+/// The dt just below `start` a search asks about when `start` is unstable: within half the
+/// tolerance, so that the two bracket the limit narrowly enough whatever the rounding; positive.
+fn beside(start: f64, relative: f64) -> f64 {
+    if relative > 0.0 && relative < 1.0 {
+        start * (1.0 - relative / 2.0)
+    } else {
+        start
     }
 }
 
@@ -148,6 +173,8 @@ mod tests {
                     }
                     lo *= 2.0;
                 }
+            } else if relative > 0.0 && relative < 1.0 && ask(start * (1.0 - relative / 2.0)) {
+                (start * (1.0 - relative / 2.0), start)
             } else {
                 let mut hi = start;
                 loop {
@@ -190,6 +217,7 @@ mod tests {
         type Stable = Box<dyn Fn(f64) -> bool + Sync>;
         let cases: Vec<(Stable, f64, f64)> = vec![
             (Box::new(below(0.3)), 1.0, 1e-6),
+            (Box::new(below(0.3)), 0.3 * (1.0 + 1e-7), 1e-6),
             (Box::new(below(0.3)), 0.001, 1e-9),
             (Box::new(below(1.7e-4)), 6e-8, 1e-6),
             (Box::new(below(5.0)), 5.0, 1e-6),
@@ -226,9 +254,13 @@ mod tests {
             assert!(asked.iter().all(|dt| called.contains(dt)), "from {start}");
             assert!(called.len() <= 2 * asked.len(), "from {start}");
         }
-        // And the oracle itself finds the limit to the tolerance asked.
-        let (found, _) = one_at_a_time(below(0.3), 1.0, 1e-6);
-        let found = found.unwrap();
-        assert!(found <= 0.3 && 0.3 - found <= 1e-6 * 0.3);
+        // And the oracle itself finds the limit to the tolerance asked; from a start just above
+        // it (the measured search starts at theory's limit), with two questions.
+        for start in [1.0, 0.3 * (1.0 + 1e-7)] {
+            let (found, asked) = one_at_a_time(below(0.3), start, 1e-6);
+            let found = found.unwrap();
+            assert!(found <= 0.3 && 0.3 - found <= 1e-6 * 0.3);
+            assert!(start == 1.0 || asked.len() == 2, "{asked:?}");
+        }
     }
 }

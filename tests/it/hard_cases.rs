@@ -8,7 +8,7 @@ use ruch::core::{Integrator, VerletStart};
 use ruch::lesson::Lesson;
 use ruch::run::Run;
 use ruch::scene::Scene;
-use ruch::stability::{Criterion, Equilibrium, Theory, Trial, oscillator_limit};
+use ruch::stability::{Criterion, Equilibrium, Theory, Trial, limits, oscillator_limit};
 
 const EULER: Integrator = Integrator::Euler;
 const CROMER: Integrator = Integrator::EulerCromer;
@@ -17,6 +17,14 @@ const VERLET: Integrator = Integrator::VERLET;
 /// N equal masses on N + 1 springs between two fixed ends, in 1-D, springs of rest length `rest`
 /// (0: linear; the spacing: an L > 0 chain at its rest state, nonlinear once a link flips).
 fn chain_text(n: usize, rest: f64) -> Lesson {
+    unequal_chain_text(&vec![0.2; n], &vec![50.0; n + 1], rest)
+}
+
+/// Masses `mass` on springs of stiffness `stiffness` (one more) between two fixed ends, in 1-D,
+/// springs of rest length `rest`, as [`chain_text`].
+fn unequal_chain_text(mass: &[f64], stiffness: &[f64], rest: f64) -> Lesson {
+    let n = mass.len();
+    assert_eq!(stiffness.len(), n + 1);
     let mut text = String::from(
         "[lesson]\nid = \"c\"\ntitle = \"t\"\nsummary = \"s\"\n[sim]\ndimensions = 1\ndt = 0.01\n",
     );
@@ -24,17 +32,32 @@ fn chain_text(n: usize, rest: f64) -> Lesson {
         let kind = if i == 0 || i == n + 1 {
             "fixed = true".to_owned()
         } else {
-            "mass = 0.2".to_owned()
+            format!("mass = {:?}", mass[i - 1])
         };
         text += &format!("[[body]]\nname = \"b{i}\"\n{kind}\nposition = [{i}.0]\n");
     }
-    for i in 0..=n {
+    for (i, k) in stiffness.iter().enumerate() {
         text += &format!(
-            "[[spring]]\nbetween = [\"b{i}\", \"b{}\"]\nstiffness = 50.0\nrest_length = {rest:?}\n",
+            "[[spring]]\nbetween = [\"b{i}\", \"b{}\"]\nstiffness = {k:?}\nrest_length = {rest:?}\n",
             i + 1
         );
     }
     lesson(&text)
+}
+
+/// The fastest angular frequency of a fixed–fixed 1-D chain: the largest ω² of K·x = ω²·M·x,
+/// from the symmetric M^−½·K·M^−½.
+fn fastest_omega(mass: &[f64], stiffness: &[f64]) -> f64 {
+    let n = mass.len();
+    let scaled = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+        let k = match i.abs_diff(j) {
+            0 => stiffness[i] + stiffness[i + 1],
+            1 => -stiffness[i.max(j)],
+            _ => 0.0,
+        };
+        k / (mass[i] * mass[j]).sqrt()
+    });
+    scaled.symmetric_eigenvalues().max().sqrt()
 }
 
 /// How long the run at 0.99× a limit lasts, in trials of the lesson's criterion: one in every
@@ -224,6 +247,38 @@ limit_tests! {
     braid_limits => "braid",
     goo_bridge_limits => "goo-bridge",
     jelly_cube_limits => "jelly-cube",
+}
+
+/// Undamped, a symplectic method's energy δ below its limit swings up to about 1/δ times its start
+/// and back, every beat: the trial tells that from growth, so the measured limits of Euler-Cromer,
+/// Verlet and Yoshida 4 are the closed form's to the search's resolution (10⁻⁶ relative, below it)
+/// on an oscillator and on a 1-D chain of unequal masses and stiffnesses. A bound alone (10⁴ × the
+/// start at any step) found Euler-Cromer's 10⁻⁴ and Yoshida's 3·10⁻⁵ low.
+#[test]
+fn undamped_symplectic_limits_are_measured_to_the_search_resolution() {
+    let mass = [0.3, 0.1, 0.25, 0.15, 0.2, 0.05, 0.4];
+    let stiffness = [50.0, 30.0, 80.0, 40.0, 60.0, 20.0, 70.0, 45.0];
+    let scenes = [
+        ("oscillator", oscillator(1.0, 4.0, 0.0, 1.0, 0.0), 2.0),
+        (
+            "unequal chain",
+            unequal_chain_text(&mass, &stiffness, 1.0),
+            fastest_omega(&mass, &stiffness),
+        ),
+    ];
+    for (what, lesson, omega_max) in &scenes {
+        let methods = [CROMER, VERLET, Integrator::Yoshida4];
+        for limit in limits(lesson, &methods, Criterion::for_lesson(lesson)) {
+            let closed = oscillator_limit(limit.integrator, *omega_max, 0.0).unwrap();
+            let below = 1.0 - limit.max_stable_dt.unwrap() / closed;
+            assert!(
+                (-1e-9..=1.000_001e-6).contains(&below),
+                "{what}, {:?}: measured {:?}, closed form {closed}",
+                limit.integrator,
+                limit.max_stable_dt
+            );
+        }
+    }
 }
 
 /// At ω·dt = 2 exactly the amplification matrix is a Jordan block (linear growth); 2 itself
