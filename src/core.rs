@@ -14,7 +14,7 @@ pub mod simd;
 pub mod state;
 
 pub use energy::{EnergySample, EnergyTrace};
-pub use exact::{Exact, Forcing, Oscillator};
+pub use exact::{Exact, Forcing, Oscillator, steady_gain};
 pub use forces::{
     Chain, Drive, ForceTerm, Forces, Gravitation, Power, Shake, Spring, SpringLaw, Tether,
 };

@@ -3,9 +3,10 @@
 use std::fmt;
 use std::ops::ControlFlow;
 
-use crate::core::motion::{Pericentres, Swing, angular_momentum};
-use crate::core::{EnergyTrace, Integrator, Vector};
+use crate::core::motion::{Pericentres, angular_momentum};
+use crate::core::{EnergyTrace, Integrator};
 use crate::lesson::{Bound, Expectation, Lesson, Quantity};
+use crate::resonance::{PEAK_RUNS, Resonator, steady_amplitude};
 use crate::run::Run;
 use crate::scene::Scene;
 use crate::stability::{Analysis, Criterion, Theory, limits};
@@ -99,10 +100,10 @@ pub fn work(lesson: &Lesson, e: &Expectation) -> u128 {
     }
     let terms = (lesson.bodies.len() + lesson.springs.len()) as u128;
     let versus = e.versus.map_or(0, |v| v.force_evaluations());
-    let twins = if e.quantity == Quantity::NudgedDistance {
-        2
-    } else {
-        1
+    let twins = match e.quantity {
+        Quantity::NudgedDistance => 2,
+        Quantity::ResonancePeak => PEAK_RUNS as u32,
+        _ => 1,
     };
     e.integrators
         .iter()
@@ -207,6 +208,12 @@ pub fn measure(lesson: &Lesson, e: &Expectation, integrator: Integrator) -> Resu
             let theory = Analysis::of(&scene).theory(integrator, lesson.dt);
             theory.dt().ok_or_else(|| theory.explain())
         }),
+        Quantity::Amplitude => with_dimension!(lesson.dimensions, D => {
+            steady_amplitude(lesson.scene::<D>(), integrator, e.dt, e.steps)
+        }),
+        Quantity::ResonancePeak => Resonator::with_steps(lesson, e.dt, e.steps, &[integrator])?
+            .peak(integrator)
+            .map(|peak| peak.frequency),
         _ => {
             with_dimension!(lesson.dimensions, D => run_measure(lesson.scene::<D>(), e, integrator))
         }
@@ -285,8 +292,11 @@ fn run_measure<const D: usize>(
         Quantity::AngularMomentumError => motion.angular_momentum_error()?,
         Quantity::Precession => motion.pericentres.precession().ok_or(TOO_FEW_PERICENTRES)?,
         Quantity::Period => motion.pericentres.period().ok_or(TOO_FEW_PERICENTRES)?,
-        Quantity::Amplitude => motion.swing.amplitude().ok_or("the run took no step")?,
-        Quantity::Overflowed | Quantity::TheoryDt | Quantity::StableDt => {
+        Quantity::Overflowed
+        | Quantity::TheoryDt
+        | Quantity::StableDt
+        | Quantity::Amplitude
+        | Quantity::ResonancePeak => {
             unreachable!("measured above")
         }
     })
@@ -294,44 +304,33 @@ fn run_measure<const D: usize>(
 
 const TOO_FEW_PERICENTRES: &str = "fewer than two pericentres in the run: no orbit to measure";
 
-/// What a claim on the motion follows step by step: the angular momentum's largest change, the
-/// first orbit's pericentres, and the swing of the amplitude's coordinate over the second half.
-struct Motion<const D: usize> {
+/// What a claim on the motion follows step by step: the angular momentum's largest change and the
+/// first orbit's pericentres.
+struct Motion {
     quantity: Quantity,
     start_momentum: nalgebra::Vector3<f64>,
     largest_change: f64,
     /// The two bodies of the orbit, d = r_b − r_a.
     orbit: Option<(usize, usize)>,
     pericentres: Pericentres,
-    /// The body and unit direction of the amplitude, and the step from which it is measured.
-    swinging: (usize, Vector<D>, u64),
-    swing: Swing,
 }
 
-impl<const D: usize> Motion<D> {
-    fn new(run: &Run<D>, e: &Expectation) -> Self {
+impl Motion {
+    fn new<const D: usize>(run: &Run<D>, e: &Expectation) -> Self {
         let scene = &run.scene;
         let state = &run.lanes[0].state;
         let gravitation = scene.forces.gravitation();
         let mu = gravitation.map_or(1.0, |g| g.relative_mu(|b| scene.bodies.is_fixed(b)));
-        let first_movable = (0..scene.len()).find(|&b| !scene.bodies.is_fixed(b));
-        let axis = Vector::<D>::from_fn(|i, _| if i == 0 { 1.0 } else { 0.0 });
-        let swinging = match scene.forces.first_drive() {
-            Some(d) => (d.body, d.amplitude.try_normalize(0.0).unwrap_or(axis)),
-            None => (first_movable.unwrap_or(0), axis),
-        };
         Self {
             quantity: e.quantity,
             start_momentum: angular_momentum(&scene.bodies, state.position(), state.velocity()),
             largest_change: 0.0,
             orbit: gravitation.map(|g| (g.bodies[0], g.bodies[1])),
             pericentres: Pericentres::new(mu),
-            swinging: (swinging.0, swinging.1, e.steps / 2),
-            swing: Swing::default(),
         }
     }
 
-    fn push(&mut self, run: &Run<D>) {
+    fn push<const D: usize>(&mut self, run: &Run<D>) {
         let state = &run.lanes[0].state;
         let (r, v) = (state.position(), state.velocity());
         match self.quantity {
@@ -343,12 +342,6 @@ impl<const D: usize> Motion<D> {
                 if let Some((a, b)) = self.orbit {
                     let t = run.time(state.step());
                     self.pericentres.push(t, r[b] - r[a], v[b] - v[a]);
-                }
-            }
-            Quantity::Amplitude => {
-                let (body, direction, from) = self.swinging;
-                if state.step() >= from {
-                    self.swing.push(r[body].dot(&direction));
                 }
             }
             _ => {}

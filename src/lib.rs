@@ -14,6 +14,7 @@ pub mod extent;
 pub mod lesson;
 pub mod palette;
 pub mod report;
+pub mod resonance;
 pub mod run;
 pub mod scene;
 pub mod simulation;

@@ -1,10 +1,12 @@
 //! Speed against error: dt sweeps of every integrator on a lesson, timed and checked, with the
-//! observed orders, the largest stable dt and a verdict; as tables, CSV, JSON or an SVG plot.
+//! observed orders, the largest stable dt and a verdict; the long-time behaviour and the resonance
+//! sweep as sections of their own; as tables, CSV, JSON or an SVG plot.
 
 pub mod format;
 pub mod long;
 pub mod plot;
 mod progress;
+pub mod resonance;
 pub mod sweep;
 mod timing;
 
@@ -15,6 +17,7 @@ use crate::units;
 
 pub use long::{LongError, LongReport, long_run};
 pub use progress::{Progress, SweepError};
+pub use resonance::{ResonancePeak, ResonancePoint, ResonanceReport, resonance};
 pub use sweep::{planned_runs, roundoff, sweep, sweeps};
 pub use timing::{MIN_TIMED_RUNS, Timing};
 

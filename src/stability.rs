@@ -137,6 +137,19 @@ impl<'s, const D: usize> Analysis<'s, D> {
         spectrum::eigenvalues(jacobian)
     }
 
+    /// The eigenvalue of the motion among those of [`Analysis::step_eigenvalues`]: the one of
+    /// largest argument within a factor two of the spectral radius. That leaves out the
+    /// eigenvalues of the forces Verlet and Yoshida carry, which are roundoff-sized without
+    /// damping (any argument) and about a tenth with it, far from the unit circle.
+    pub fn motion_eigenvalue(&self, integrator: Integrator, dt: f64) -> Option<Complex<f64>> {
+        let lambda = self.step_eigenvalues(integrator, dt)?;
+        let radius = lambda.iter().map(|l| l.norm()).fold(0.0, f64::max);
+        lambda
+            .into_iter()
+            .filter(|l| l.norm() >= 0.5 * radius)
+            .max_by(|a, b| a.arg().abs().total_cmp(&b.arg().abs()))
+    }
+
     /// Theory and the measured search for `integrator`, the search started at theory's limit (or
     /// at `start` where theory has none).
     pub fn limit(&self, integrator: Integrator, start: f64, criterion: Criterion) -> Limit {

@@ -39,6 +39,12 @@ pub struct ReportArgs {
     /// error against t and the numerical frequency.
     #[arg(long, conflicts_with_all = ["compensated", "duration"])]
     pub long: bool,
+    /// Instead of the sweep: the steady amplitude of a driven damped oscillator against the
+    /// drive's angular frequency, each method's runs beside the exact curve, and each method's
+    /// peak against the peak its step predicts (default lesson: resonance). The lesson needs
+    /// exactly one [[drive]] on a harmonic scene.
+    #[arg(long, conflicts_with_all = ["compensated", "long"])]
+    pub resonance: bool,
     /// How many periods `--long` runs (at least 100).
     #[arg(long, value_name = "N", default_value_t = 1e6, requires = "long", value_parser = values::long_periods)]
     pub periods: f64,
@@ -58,11 +64,15 @@ pub enum ReportFormat {
 /// The lessons `--long` runs when none are named: the linear oscillator, and a nonlinear one.
 const LONG_LESSONS: [&str; 2] = ["oscillator", "elastic-pendulum"];
 
+/// The lesson `--resonance` sweeps when none is named.
+const RESONANCE_LESSON: &str = "resonance";
+
 pub(super) fn report<W: Write>(args: &ReportArgs, out: &mut W) -> Result<(), Error> {
-    let names: Vec<String> = match (args.lessons.is_empty(), args.long) {
-        (false, _) => args.lessons.clone(),
-        (true, true) => LONG_LESSONS.map(String::from).to_vec(),
-        (true, false) => BUILTIN.iter().map(|(id, _)| id.to_string()).collect(),
+    let names: Vec<String> = match (args.lessons.is_empty(), args.long, args.resonance) {
+        (false, _, _) => args.lessons.clone(),
+        (true, true, _) => LONG_LESSONS.map(String::from).to_vec(),
+        (true, _, true) => vec![RESONANCE_LESSON.to_owned()],
+        (true, false, false) => BUILTIN.iter().map(|(id, _)| id.to_string()).collect(),
     };
     let lessons = names
         .iter()
@@ -86,6 +96,18 @@ pub(super) fn report<W: Write>(args: &ReportArgs, out: &mut W) -> Result<(), Err
         .map(|path| Plot::open(path))
         .transpose()?;
     let methods = MethodChoice::integrators(&args.integrator, VerletStart::Taylor);
+    if args.resonance {
+        let measured = lessons
+            .iter()
+            .map(|lesson| report::resonance(lesson, &methods, args.duration))
+            .collect::<Result<Vec<_>, _>>();
+        let print = |reports: &[_], out: &mut W| match args.format {
+            ReportFormat::Md => format::resonance_markdown(reports, out),
+            ReportFormat::Csv => format::resonance_csv(reports, out),
+            ReportFormat::Json => format::resonance_json(reports, out),
+        };
+        return deliver(measured, plot, out, print, report::plot::resonance_svg);
+    }
     if args.long {
         // A spinner naming the lesson being run, for a person watching; pipes get silence.
         let spinner = if std::io::stderr().is_terminal() {

@@ -85,11 +85,17 @@ impl<const D: usize> Forcing<D> {
             let k = 1.0 / (2.0 * omega);
             return (a * (k * t * sin), a * (k * (sin + omega * t * cos)));
         }
-        let gain = 1.0 / detuning.hypot(gamma * big_omega);
+        let gain = steady_gain(omega, gamma, big_omega);
         let lag = (gamma * big_omega).atan2(detuning);
         let (sin, cos) = (big_omega * t + self.phase - lag).sin_cos();
         (a * (gain * cos), a * (-gain * big_omega * sin))
     }
+}
+
+/// |H(Ω)| = 1/|ω² − Ω² + iγΩ|: the steady amplitude of ÿ + γ·ẏ + ω²·y = a·cos(Ω·t + φ) per unit
+/// of a (infinite at Ω = ω without damping). It peaks at Ω = √(ω² − γ²/2) where γ² < 2ω².
+pub fn steady_gain(omega: f64, gamma: f64, drive_frequency: f64) -> f64 {
+    1.0 / (omega * omega - drive_frequency * drive_frequency).hypot(gamma * drive_frequency)
 }
 
 impl<const D: usize> Oscillator<D> {

@@ -25,6 +25,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("braid", include_str!("../../lessons/braid.toml")),
     ("goo-bridge", include_str!("../../lessons/goo-bridge.toml")),
     ("jelly-cube", include_str!("../../lessons/jelly-cube.toml")),
+    ("resonance", include_str!("../../lessons/resonance.toml")),
 ];
 
 /// The built-in lesson with this id.

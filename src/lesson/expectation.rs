@@ -61,6 +61,11 @@ pub enum Quantity {
     /// position along its drive (without a drive: the first movable body's first coordinate), in
     /// metres: a driven oscillator's steady amplitude once the start has died away.
     Amplitude,
+    /// The drive angular frequency Ω, in rad/s, at which [`Amplitude`](Self::Amplitude) peaks,
+    /// found by the resonance sweep's search (`ruch report --resonance`): a grid of runs over Ω,
+    /// then a golden-section search between the largest one's neighbours. Needs exactly one
+    /// `[[drive]]` on a harmonic scene.
+    ResonancePeak,
 }
 
 impl Quantity {
@@ -79,6 +84,7 @@ impl Quantity {
             Self::Precession => "precession",
             Self::Period => "period",
             Self::Amplitude => "amplitude",
+            Self::ResonancePeak => "resonance_peak",
         }
     }
 }

@@ -73,7 +73,11 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
     let expectations = file
         .expect
         .iter()
-        .map(|e| expectation(&src, e, &sim, exact.is_some(), !gravitation.is_empty()))
+        .map(|e| {
+            let resonant =
+                matches!(exact, Some(ExactFit::Harmonic { .. })) && drives.len() == 1;
+            expectation(&src, e, &sim, exact.is_some(), !gravitation.is_empty(), resonant)
+        })
         .collect::<Result<_, _>>()?;
     let meta = file.lesson;
     Ok(Lesson {

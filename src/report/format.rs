@@ -4,7 +4,7 @@ use std::io::{self, Write};
 
 use serde::Serialize;
 
-use super::{LessonReport, LongReport, Row};
+use super::{LessonReport, LongReport, ResonanceReport, Row};
 use crate::core::Integrator;
 use crate::units::{duration, number};
 
@@ -317,6 +317,127 @@ pub fn long_json(reports: &[LongReport], out: &mut impl Write) -> io::Result<()>
         frequencies: reports.iter().flat_map(|r| &r.frequencies).collect(),
     };
     serde_json::to_writer_pretty(&mut *out, &document)?;
+    writeln!(out)
+}
+
+/// The exact CSV header of the resonance sweep's points.
+pub const RESONANCE_CSV_HEADER: &str =
+    "lesson,integrator,drive_frequency,amplitude,exact_amplitude,overflowed";
+
+/// Frequencies to 6 significant digits: a peak moves by less than 3 digits show.
+fn frequency(x: Option<f64>) -> String {
+    x.map_or_else(|| "—".into(), |x| crate::units::significant(x, 6))
+}
+
+/// The resonance sweeps as tables: the amplitude against Ω, one column per method beside the
+/// exact one, then each method's peak against its prediction.
+pub fn resonance_markdown(reports: &[ResonanceReport], out: &mut impl Write) -> io::Result<()> {
+    writeln!(out, "# Resonance\n")?;
+    for report in reports {
+        let methods: Vec<Integrator> = report.peaks.iter().map(|p| p.integrator).collect();
+        writeln!(
+            out,
+            "## {} — dt = {} s, ω = {} rad/s, γ = {} 1/s, F₀/m = {} m/s²\n",
+            report.lesson,
+            number(report.dt),
+            number(report.natural_frequency),
+            number(report.damping_rate),
+            number(report.force_per_mass),
+        )?;
+        writeln!(
+            out,
+            "Steady amplitude (m) against the drive's angular frequency Ω: half of max − min of the \
+             driven body's position along its drive over the second half of a run of {} steps \
+             ({} s); exact: |H(Ω)|·F₀/m. {} runs.\n",
+            crate::units::count(report.steps),
+            number(report.steps as f64 * report.dt),
+            crate::units::count(report.runs),
+        )?;
+        let names: Vec<&str> = methods.iter().map(|m| m.name()).collect();
+        writeln!(out, "| Ω (rad/s) | exact | {} |", names.join(" | "))?;
+        writeln!(out, "| ---: | ---: |{}", " ---: |".repeat(methods.len()))?;
+        let first = methods.first().copied();
+        for point in report.points.iter().filter(|p| Some(p.integrator) == first) {
+            let cells: Vec<String> = methods
+                .iter()
+                .map(|&m| {
+                    report
+                        .points
+                        .iter()
+                        .find(|p| p.integrator == m && p.drive_frequency == point.drive_frequency)
+                        .map_or_else(String::new, |p| {
+                            p.amplitude.map_or_else(|| "overflowed".into(), number)
+                        })
+                })
+                .collect();
+            writeln!(
+                out,
+                "| {} | {} | {} |",
+                frequency(Some(point.drive_frequency)),
+                number(point.exact_amplitude),
+                cells.join(" | ")
+            )?;
+        }
+        writeln!(
+            out,
+            "\nPeaks: Ω of the largest steady amplitude, by a golden-section search between the \
+             grid's best point's neighbours; predicted: √(ω̃² − γ̃²/4) of the step's eigenvalue of \
+             the motion λ = e^((−γ̃/2 ± iω̃)·dt). The exact peak √(ω² − γ²/2) is at {} rad/s.\n",
+            frequency(report.exact_peak)
+        )?;
+        writeln!(
+            out,
+            "| integrator | peak Ω (rad/s) | peak amplitude (m) | ω̃ (rad/s) | γ̃ (1/s) | predicted Ω | measured − predicted |"
+        )?;
+        writeln!(out, "| --- | ---: | ---: | ---: | ---: | ---: | ---: |")?;
+        for p in &report.peaks {
+            let difference = p
+                .peak_frequency
+                .zip(p.predicted_frequency)
+                .map(|(m, t)| m - t);
+            let peak = match &p.why {
+                Some(why) => crate::lesson::escape_controls(why),
+                None => frequency(p.peak_frequency),
+            };
+            writeln!(
+                out,
+                "| {} | {peak} | {} | {} | {} | {} | {} |",
+                p.integrator.name(),
+                optional(p.peak_amplitude),
+                frequency(p.numerical_frequency),
+                optional(p.numerical_damping_rate),
+                frequency(p.predicted_frequency),
+                optional(difference),
+            )?;
+        }
+        writeln!(out)?;
+    }
+    Ok(())
+}
+
+pub fn resonance_csv(reports: &[ResonanceReport], out: &mut impl Write) -> io::Result<()> {
+    writeln!(out, "{RESONANCE_CSV_HEADER}")?;
+    for p in reports.iter().flat_map(|r| &r.points) {
+        writeln!(
+            out,
+            "{},{},{},{},{},{}",
+            p.lesson,
+            p.integrator.name(),
+            p.drive_frequency,
+            csv_number(p.amplitude),
+            p.exact_amplitude,
+            p.overflowed
+        )?;
+    }
+    Ok(())
+}
+
+pub fn resonance_json(reports: &[ResonanceReport], out: &mut impl Write) -> io::Result<()> {
+    #[derive(Serialize)]
+    struct Resonance<'a> {
+        sweeps: &'a [ResonanceReport],
+    }
+    serde_json::to_writer_pretty(&mut *out, &Resonance { sweeps: reports })?;
     writeln!(out)
 }
 

@@ -153,22 +153,14 @@ fn long_run_in<const D: usize>(
     })
 }
 
-/// The largest arg λ / dt among the eigenvalues of the method's linearised step within a factor
-/// two of its spectral radius: the modes of the motion. That leaves out the eigenvalues of the
-/// forces Verlet and Yoshida carry, which are roundoff-sized without damping (any argument) and
-/// about a tenth with it, far from the unit circle.
+/// arg λ / dt of the motion's eigenvalue of the method's linearised step (see
+/// [`Analysis::motion_eigenvalue`]), where it turns at all.
 fn step_frequency<const D: usize>(
     analysis: &Analysis<'_, D>,
     integrator: Integrator,
     dt: f64,
 ) -> Option<f64> {
-    let lambda = analysis.step_eigenvalues(integrator, dt)?;
-    let radius = lambda.iter().map(|l| l.norm()).fold(0.0, f64::max);
-    let fastest = lambda
-        .iter()
-        .filter(|l| l.norm() >= 0.5 * radius)
-        .map(|l| l.arg().abs())
-        .fold(0.0, f64::max);
+    let fastest = analysis.motion_eigenvalue(integrator, dt)?.arg().abs();
     (fastest > 0.0).then_some(fastest / dt)
 }
 

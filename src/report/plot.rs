@@ -1,9 +1,10 @@
 //! The work-precision diagram as SVG: per lesson, time and force evaluations against error, and
-//! error against dt, one line per integrator in the app's colours, the fitted orders in the legend.
+//! error against dt, one line per integrator in the app's colours, the fitted orders in the legend;
+//! the long runs' errors against t; the resonance curves.
 
 use plotters::prelude::*;
 
-use super::{LessonReport, LongReport, Row};
+use super::{LessonReport, LongReport, ResonanceReport, Row};
 use crate::core::Integrator;
 
 /// The method's print colour: the app's hue, dark enough for white paper.
@@ -236,6 +237,111 @@ where
             .label(f.integrator.label())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
         chart.draw_series(line.into_iter().map(|p| Circle::new(p, 3, c.filled())))?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
+/// The resonance sweeps as SVG: per lesson, the steady amplitude against Ω, linear axes, the exact
+/// curve in black and each method's runs in its colour, a cross at each measured peak and the
+/// peaks, measured and predicted, in the legend.
+pub fn resonance_svg(reports: &[ResonanceReport]) -> Result<String, Failure> {
+    let mut svg = String::new();
+    {
+        let height = 500 * reports.len().max(1) as u32;
+        let root = SVGBackend::with_string(&mut svg, (1100, height)).into_drawing_area();
+        root.fill(&WHITE)?;
+        for (report, area) in reports.iter().zip(root.split_evenly((reports.len(), 1))) {
+            resonance_panel(&area, report)?;
+        }
+        root.present()?;
+    }
+    Ok(svg)
+}
+
+fn resonance_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    report: &ResonanceReport,
+) -> Result<(), Failure>
+where
+    DB::ErrorType: 'static,
+{
+    let (low, high) = report
+        .points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+            (l.min(p.drive_frequency), h.max(p.drive_frequency))
+        });
+    if !low.is_finite() || low >= high {
+        return Err("no drive frequencies to draw".into());
+    }
+    let exact: Vec<(f64, f64)> = (0..=400)
+        .map(|k| low + (high - low) * f64::from(k) / 400.0)
+        .map(|w| (w, report.exact_amplitude(w)))
+        .collect();
+    let top = report
+        .points
+        .iter()
+        .filter_map(|p| p.amplitude)
+        .chain(exact.iter().map(|p| p.1))
+        .fold(0.0, f64::max);
+    let mut chart = ChartBuilder::on(area)
+        .caption(
+            format!(
+                "{}: steady amplitude against the drive's angular frequency, dt = {} s",
+                report.lesson,
+                crate::units::number(report.dt)
+            ),
+            ("sans-serif", 18),
+        )
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(low..high, 0.0..top * 1.05)?;
+    chart
+        .configure_mesh()
+        .x_desc("Ω (rad/s)")
+        .y_desc("steady amplitude (m)")
+        .draw()?;
+    let peak = report
+        .exact_peak
+        .map_or_else(String::new, |w| format!(", peak {w:.5} rad/s"));
+    chart
+        .draw_series(LineSeries::new(exact, BLACK.stroke_width(2)))?
+        .label(format!("exact |H(Ω)|·F₀/m{peak}"))
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    for p in &report.peaks {
+        let line: Vec<(f64, f64)> = report
+            .points
+            .iter()
+            .filter(|q| q.integrator == p.integrator)
+            .filter_map(|q| Some((q.drive_frequency, q.amplitude?)))
+            .collect();
+        if line.is_empty() {
+            continue;
+        }
+        let c = colour(p.integrator);
+        let label = match (p.peak_frequency, p.predicted_frequency) {
+            (Some(m), Some(t)) => format!(
+                "{}: peak {m:.5} rad/s (predicted {t:.5})",
+                p.integrator.label()
+            ),
+            (Some(m), None) => format!("{}: peak {m:.5} rad/s", p.integrator.label()),
+            _ => format!("{}: no peak", p.integrator.label()),
+        };
+        chart
+            .draw_series(LineSeries::new(line.clone(), c.stroke_width(2)))?
+            .label(label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        chart.draw_series(line.into_iter().map(|q| Circle::new(q, 2, c.filled())))?;
+        if let (Some(w), Some(a)) = (p.peak_frequency, p.peak_amplitude) {
+            chart.draw_series([Cross::new((w, a), 6, c.stroke_width(2))])?;
+        }
     }
     chart
         .configure_series_labels()

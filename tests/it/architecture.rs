@@ -18,8 +18,20 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("simulation", &["core", "lesson", "run", "scene", "units"]),
     ("stability", &["core", "lesson", "run", "scene", "units"]),
     (
-        "expect",
+        "resonance",
         &["core", "lesson", "run", "scene", "stability", "units"],
+    ),
+    (
+        "expect",
+        &[
+            "core",
+            "lesson",
+            "resonance",
+            "run",
+            "scene",
+            "stability",
+            "units",
+        ],
     ),
     (
         "extent",
@@ -32,6 +44,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "core",
             "lesson",
             "palette",
+            "resonance",
             "run",
             "scene",
             "stability",
@@ -64,6 +77,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "lesson",
             "palette",
             "report",
+            "resonance",
             "run",
             "scene",
             "simulation",

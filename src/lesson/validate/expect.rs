@@ -7,13 +7,15 @@ use super::{Bound, Expectation, LessonError, Quantity, Sim, Source};
 use crate::core::Integrator;
 
 /// One `[[expect]]`: known methods, a dt > 0, one of `at` and `steps`, a bound that fits the
-/// quantity, and what the quantity needs (an exact solution, a second method).
+/// quantity, and what the quantity needs (an exact solution, a second method, an orbit, one drive
+/// on a harmonic scene).
 pub(super) fn expectation(
     src: &Source,
     spanned: &Spanned<schema::Expect>,
     sim: &Sim,
     has_exact: bool,
     has_gravitation: bool,
+    resonant: bool,
 ) -> Result<Expectation, LessonError> {
     use schema::ExpectValue;
     let e = spanned.get_ref();
@@ -62,6 +64,12 @@ pub(super) fn expectation(
             "{} is of an orbit: it needs a [[gravitation]] and 2 or 3 dimensions",
             quantity.name()
         )));
+    }
+    if quantity == Quantity::ResonancePeak && !resonant {
+        return Err(fail(
+            "resonance_peak needs exactly one [[drive]] on a harmonic scene (exact = \"harmonic\")"
+                .into(),
+        ));
     }
     let dt = match &e.dt {
         Some(dt) => src.positive(dt, "expectation: dt")?,
