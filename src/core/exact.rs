@@ -201,7 +201,11 @@ mod tests {
                 drive,
                 ..oscillator(omega, gamma)
             };
-            let f = |t: f64| drive.map_or(0.0, |d| d.acceleration.x * (d.angular_frequency * t + d.phase).cos());
+            let f = |t: f64| {
+                drive.map_or(0.0, |d| {
+                    d.acceleration.x * (d.angular_frequency * t + d.phase).cos()
+                })
+            };
             let (r0, v0) = o.state(0.0);
             assert!((r0.x - 1.5).abs() < 1e-14 && (v0.x + 0.3).abs() < 1e-14);
             let h = 1e-4;

@@ -324,7 +324,11 @@ impl<const D: usize> Forces<D> {
                 _ => 0.0,
             })
             .sum();
-        let drag = if self.shakes.is_empty() { 0.0 } else { self.drag() };
+        let drag = if self.shakes.is_empty() {
+            0.0
+        } else {
+            self.drag()
+        };
         let movers: f64 = self
             .shakes
             .iter()

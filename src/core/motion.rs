@@ -84,7 +84,10 @@ impl Pericentres {
         let at = t1 + shift * (t1 - t0);
         if let Some((_, previous)) = self.last {
             let normal = d.cross(&w);
-            let turn = previous.cross(&e1).dot(&normal.normalize()).atan2(previous.dot(&e1));
+            let turn = previous
+                .cross(&e1)
+                .dot(&normal.normalize())
+                .atan2(previous.dot(&e1));
             self.turned += turn;
         } else {
             self.first = Some(at);

@@ -31,7 +31,13 @@ fn driven_error(integrator: Integrator, dt: f64) -> f64 {
     let lesson = oscillator_with(0.0, DRIVE);
     let steps = (5.0 / dt).round() as u64;
     let run = run_1d(&lesson, &[integrator], dt, steps);
-    let exact = run.scene.exact.as_ref().unwrap().state(1, run.time(steps)).0;
+    let exact = run
+        .scene
+        .exact
+        .as_ref()
+        .unwrap()
+        .state(1, run.time(steps))
+        .0;
     (run.lanes[0].state.position()[1] - exact).norm()
 }
 
@@ -116,12 +122,18 @@ phase = 0.4
             run_1d(&shaken, &[integrator], 0.01, 1000),
             run_1d(&driven, &[integrator], 0.01, 1000),
         );
-        let (x, y) = (a.lanes[0].state.position()[1].x, b.lanes[0].state.position()[1].x);
+        let (x, y) = (
+            a.lanes[0].state.position()[1].x,
+            b.lanes[0].state.position()[1].x,
+        );
         assert!((x - y).abs() < 1e-12, "{integrator:?}: {x} against {y}");
         // The anchor is where its path says at the last evaluation, t = 10 s.
         let anchor = a.lanes[0].state.position()[0].x;
         let path = 0.175 * (1.3_f64 * 10.0 + 0.4).cos();
-        assert!((anchor - path).abs() < 1e-12, "{integrator:?}: anchor at {anchor}");
+        assert!(
+            (anchor - path).abs() < 1e-12,
+            "{integrator:?}: anchor at {anchor}"
+        );
     }
     let error = |dt: f64| {
         let mut run = Run::new(shaken.scene::<1>(), &[Integrator::VERLET], dt);

@@ -72,7 +72,12 @@ pub(super) fn step<const D: usize, const DISSIPATION: bool>(
         *r += *v * half;
         *v += a * half;
     }
-    let mut power = [state.power, Power::default(), Power::default(), Power::default()];
+    let mut power = [
+        state.power,
+        Power::default(),
+        Power::default(),
+        Power::default(),
+    ];
     // Stages 2 and 3: k = f(y) at t + h/2, summed twice; the state moves to y_n + c·k with c = h/2,
     // then h.
     for (stage, reach) in [(1, half), (2, dt)] {

@@ -25,17 +25,15 @@ pub(super) fn exact(
     let Some(kind) = kind else {
         return Ok(None);
     };
-    fit(kind.get_ref(), scene)
-        .map(Some)
-        .map_err(|why| {
-            src.at(
-                kind,
-                format!(
-                    "exact = {:?} does not fit this scene: {why}",
-                    kind_name(kind.get_ref())
-                ),
-            )
-        })
+    fit(kind.get_ref(), scene).map(Some).map_err(|why| {
+        src.at(
+            kind,
+            format!(
+                "exact = {:?} does not fit this scene: {why}",
+                kind_name(kind.get_ref())
+            ),
+        )
+    })
 }
 
 fn kind_name(kind: &ExactKind) -> &'static str {
