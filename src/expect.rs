@@ -351,9 +351,11 @@ impl Motion {
     fn angular_momentum_error(&self) -> Result<f64, String> {
         let l0 = self.start_momentum.norm();
         if l0 == 0.0 {
-            return Err("the angular momentum is 0 at the start: a relative change of it is \
+            return Err(
+                "the angular momentum is 0 at the start: a relative change of it is \
                         undefined"
-                .into());
+                    .into(),
+            );
         }
         Ok(self.largest_change / l0)
     }

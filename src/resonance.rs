@@ -70,7 +70,9 @@ pub fn steady_amplitude<const D: usize>(
     if let Some(step) = run.lanes[0].diverged_at {
         return Err(format!("overflowed at t = {} s", run.time(step)));
     }
-    swing.amplitude().ok_or_else(|| "the run took no step".into())
+    swing
+        .amplitude()
+        .ok_or_else(|| "the run took no step".into())
 }
 
 /// A lesson with exactly one drive on a harmonic scene (`exact = "harmonic"`), ready to be swept:
@@ -189,7 +191,8 @@ impl Resonator {
 
     /// The exact steady amplitude at Ω: |H(Ω)|·F₀/m.
     pub fn exact_amplitude(&self, drive_frequency: f64) -> f64 {
-        self.force_per_mass * steady_gain(self.natural_frequency, self.damping_rate, drive_frequency)
+        self.force_per_mass
+            * steady_gain(self.natural_frequency, self.damping_rate, drive_frequency)
     }
 
     /// The exact curve's peak √(ω² − γ²/2), where γ² < 2ω² (else it falls from Ω = 0).

@@ -74,9 +74,15 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
         .expect
         .iter()
         .map(|e| {
-            let resonant =
-                matches!(exact, Some(ExactFit::Harmonic { .. })) && drives.len() == 1;
-            expectation(&src, e, &sim, exact.is_some(), !gravitation.is_empty(), resonant)
+            let resonant = matches!(exact, Some(ExactFit::Harmonic { .. })) && drives.len() == 1;
+            expectation(
+                &src,
+                e,
+                &sim,
+                exact.is_some(),
+                !gravitation.is_empty(),
+                resonant,
+            )
         })
         .collect::<Result<_, _>>()?;
     let meta = file.lesson;

@@ -45,7 +45,8 @@ fn lessons_lists_the_builtins() {
             "elastic-pendulum",
             "braid",
             "goo-bridge",
-            "jelly-cube"
+            "jelly-cube",
+            "resonance"
         ]
     );
     assert!(out.contains("Harmonic oscillator"));

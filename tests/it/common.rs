@@ -53,7 +53,7 @@ pub fn run_1d(lesson: &Lesson, integrators: &[Integrator], dt: f64, steps: u64) 
 }
 
 /// A few seconds into each built-in lesson: long enough for the methods to differ.
-pub const A_FEW_SECONDS: [(&str, f64); 9] = [
+pub const A_FEW_SECONDS: [(&str, f64); 10] = [
     ("free-fall", 1.2),
     ("oscillator", 5.0),
     ("spring-chain", 2.0),
@@ -63,4 +63,5 @@ pub const A_FEW_SECONDS: [(&str, f64); 9] = [
     ("braid", 3.0),
     ("goo-bridge", 3.0),
     ("jelly-cube", 2.0),
+    ("resonance", 10.0),
 ];

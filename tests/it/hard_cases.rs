@@ -160,12 +160,18 @@ fn critically_and_over_damped_limits_are_measured_too(trials: u64) {
 }
 
 /// A built-in lesson: the measured limits of the symplectic pair agree with linear theory to
-/// 1 % (see [`assert_breaks_at_theory`]); free fall has no equilibrium to be stable about.
+/// 1 % (see [`assert_breaks_at_theory`]); free fall has no equilibrium to be stable about. A drive
+/// is left out, as `stability` leaves it out: it adds to the motion, not to how a perturbation
+/// grows.
 fn breaks_where_its_linearised_step_says(id: &str, trials: u64) {
     let lesson = ruch::lesson::builtin(id).unwrap();
     let criterion = Criterion::for_lesson(&lesson);
     ruch::with_dimension!(lesson.dimensions, D => {
         let scene = lesson.scene::<D>();
+        let scene = ruch::scene::Scene {
+            forces: scene.forces.autonomous(),
+            ..scene
+        };
         if Equilibrium::of(&scene).is_none() {
             assert_eq!(id, "free-fall", "only free fall has no equilibrium");
             return;
@@ -224,6 +230,7 @@ limit_tests! {
     braid_limits => "braid",
     goo_bridge_limits => "goo-bridge",
     jelly_cube_limits => "jelly-cube",
+    resonance_limits => "resonance",
 }
 
 /// At ω·dt = 2 exactly the amplification matrix is a Jordan block (linear growth); 2 itself

@@ -20,6 +20,7 @@ mod numerics;
 mod record;
 
 mod report;
+mod resonance;
 mod shown;
 mod simd;
 mod terminal;
