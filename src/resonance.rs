@@ -296,12 +296,14 @@ impl Resonator {
     }
 
     /// The peak `integrator`'s step predicts at the sweep's dt; `None` without an eigenvalue of
-    /// the motion.
+    /// the motion, or with a positive real one (an overdamped step does not oscillate: its two
+    /// decay rates are no ω̃ and γ̃).
     pub fn prediction(&self, integrator: Integrator) -> Option<Prediction> {
         let lambda = with_dimension!(self.lesson.dimensions, D => {
             let scene = self.lesson.scene::<D>();
             Analysis::of(&scene).motion_eigenvalue(integrator, self.dt)
-        })?;
+        })
+        .filter(|l| l.arg() != 0.0)?;
         let frequency = lambda.arg().abs() / self.dt;
         let damping_rate = -2.0 * lambda.norm().ln() / self.dt;
         let square = frequency * frequency - damping_rate * damping_rate / 4.0;

@@ -232,3 +232,20 @@ fn a_sweep_refuses_what_it_cannot_measure() {
     assert_eq!(o.status.code(), Some(2));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Overdamped (ζ = 1.25) the curve falls from Ω = 0: the largest amplitude is at the grid's low
+/// end, so there is no peak, and the step's real eigenvalue predicts none.
+#[test]
+fn an_overdamped_oscillator_has_no_peak() {
+    let mut lesson = builtin("resonance").unwrap();
+    lesson.springs[0].damping = 5.0;
+    lesson.dt = 0.01;
+    let resonator = Resonator::of(&lesson, Some(200.0), &[VERLET]).unwrap();
+    assert_eq!(resonator.exact_peak(), None);
+    let why = resonator.peak(VERLET).unwrap_err();
+    assert!(
+        why.starts_with("no peak within the sweep: its largest amplitude is at its end"),
+        "{why}"
+    );
+    assert_eq!(resonator.prediction(VERLET), None);
+}
