@@ -3,9 +3,10 @@
 use std::fmt;
 use std::ops::ControlFlow;
 
-use crate::core::motion::{Pericentres, Swing, angular_momentum};
+use crate::core::motion::{Pericentres, angular_momentum};
 use crate::core::{EnergySample, EnergyTrace, Integrator, Vector};
 use crate::lesson::{Bound, Expectation, Lesson, Quantity};
+use crate::resonance::{PEAK_RUNS, Resonator, steady_amplitude};
 use crate::run::Run;
 use crate::scene::Scene;
 use crate::stability::{Analysis, Criterion, Theory, limits};
@@ -99,10 +100,10 @@ pub fn work(lesson: &Lesson, e: &Expectation) -> u128 {
     }
     let terms = lesson.force_terms() as u128;
     let versus = e.versus.map_or(0, |v| v.force_evaluations());
-    let twins = if e.quantity == Quantity::NudgedDistance {
-        2
-    } else {
-        1
+    let twins = match e.quantity {
+        Quantity::NudgedDistance => 2,
+        Quantity::ResonancePeak => PEAK_RUNS as u32,
+        _ => 1,
     };
     e.integrators
         .iter()
@@ -207,6 +208,12 @@ pub fn measure(lesson: &Lesson, e: &Expectation, integrator: Integrator) -> Resu
             let theory = Analysis::of(&scene).theory(integrator, lesson.dt);
             theory.dt().ok_or_else(|| theory.explain())
         }),
+        Quantity::Amplitude => with_dimension!(lesson.dimensions, D => {
+            steady_amplitude(lesson.scene::<D>(), integrator, e.dt, e.steps)
+        }),
+        Quantity::ResonancePeak => Resonator::with_steps(lesson, e.dt, e.steps, &[integrator])?
+            .peak(integrator)
+            .map(|peak| peak.frequency),
         _ => {
             with_dimension!(lesson.dimensions, D => run_measure(lesson.scene::<D>(), e, integrator))
         }
@@ -286,8 +293,11 @@ fn run_measure<const D: usize>(
         Quantity::AngularMomentumError => motion.angular_momentum_error()?,
         Quantity::Precession => motion.pericentres.precession().ok_or(TOO_FEW_PERICENTRES)?,
         Quantity::Period => motion.pericentres.period().ok_or(TOO_FEW_PERICENTRES)?,
-        Quantity::Amplitude => motion.swing.amplitude().ok_or("the run took no step")?,
-        Quantity::Overflowed | Quantity::TheoryDt | Quantity::StableDt => {
+        Quantity::Overflowed
+        | Quantity::TheoryDt
+        | Quantity::StableDt
+        | Quantity::Amplitude
+        | Quantity::ResonancePeak => {
             unreachable!("measured above")
         }
     })
@@ -295,8 +305,8 @@ fn run_measure<const D: usize>(
 
 const TOO_FEW_PERICENTRES: &str = "fewer than two pericentres in the run: no orbit to measure";
 
-/// What a claim on the motion follows step by step: the angular momentum's largest change, the
-/// first orbit's pericentres, and the swing of the amplitude's coordinate over the second half.
+/// What a claim on the motion follows step by step: the angular momentum's largest change and the
+/// first orbit's pericentres.
 struct Motion<const D: usize> {
     quantity: Quantity,
     /// The point the angular momentum is taken about: the first fixed body of the first
@@ -307,9 +317,6 @@ struct Motion<const D: usize> {
     /// The two bodies of the orbit, d = r_b − r_a.
     orbit: Option<(usize, usize)>,
     pericentres: Pericentres,
-    /// The body and unit direction of the amplitude, and the step from which it is measured.
-    swinging: (usize, Vector<D>, u64),
-    swing: Swing,
 }
 
 impl<const D: usize> Motion<D> {
@@ -318,12 +325,6 @@ impl<const D: usize> Motion<D> {
         let state = &run.lanes[0].state;
         let gravitation = scene.forces.gravitation();
         let mu = gravitation.map_or(1.0, |g| g.relative_mu(|b| scene.bodies.is_fixed(b)));
-        let first_movable = (0..scene.len()).find(|&b| !scene.bodies.is_fixed(b));
-        let axis = Vector::<D>::from_fn(|i, _| if i == 0 { 1.0 } else { 0.0 });
-        let swinging = match scene.forces.first_drive() {
-            Some(d) => (d.body, d.amplitude.try_normalize(0.0).unwrap_or(axis)),
-            None => (first_movable.unwrap_or(0), axis),
-        };
         let centre = gravitation
             .and_then(|g| g.bodies.iter().find(|&&b| scene.bodies.is_fixed(b)))
             .map_or_else(Vector::zeros, |&sun| scene.position[sun]);
@@ -339,8 +340,6 @@ impl<const D: usize> Motion<D> {
             largest_change: 0.0,
             orbit: gravitation.map(|g| (g.bodies[0], g.bodies[1])),
             pericentres: Pericentres::new(mu),
-            swinging: (swinging.0, swinging.1, e.steps / 2),
-            swing: Swing::default(),
         }
     }
 
@@ -356,12 +355,6 @@ impl<const D: usize> Motion<D> {
                 if let Some((a, b)) = self.orbit {
                     let t = run.time(state.step());
                     self.pericentres.push(t, r[b] - r[a], v[b] - v[a]);
-                }
-            }
-            Quantity::Amplitude => {
-                let (body, direction, from) = self.swinging;
-                if state.step() >= from {
-                    self.swing.push(r[body].dot(&direction));
                 }
             }
             _ => {}

@@ -26,6 +26,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("goo-bridge", include_str!("../../lessons/goo-bridge.toml")),
     ("jelly-cube", include_str!("../../lessons/jelly-cube.toml")),
     ("kepler", include_str!("../../lessons/kepler.toml")),
+    ("resonance", include_str!("../../lessons/resonance.toml")),
 ];
 
 /// The built-in lesson with this id.

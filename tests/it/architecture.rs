@@ -19,8 +19,20 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("simulation", &["core", "lesson", "run", "scene", "units"]),
     ("stability", &["core", "lesson", "run", "scene", "units"]),
     (
-        "expect",
+        "resonance",
         &["core", "lesson", "run", "scene", "stability", "units"],
+    ),
+    (
+        "expect",
+        &[
+            "core",
+            "lesson",
+            "resonance",
+            "run",
+            "scene",
+            "stability",
+            "units",
+        ],
     ),
     (
         "extent",
@@ -33,6 +45,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "core",
             "lesson",
             "palette",
+            "resonance",
             "run",
             "scene",
             "stability",
@@ -66,6 +79,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "lesson",
             "palette",
             "report",
+            "resonance",
             "run",
             "scene",
             "simulation",

@@ -46,7 +46,8 @@ fn lessons_lists_the_builtins() {
             "braid",
             "goo-bridge",
             "jelly-cube",
-            "kepler"
+            "kepler",
+            "resonance"
         ]
     );
     assert!(out.contains("Harmonic oscillator"));

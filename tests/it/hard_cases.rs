@@ -184,12 +184,16 @@ fn critically_and_over_damped_limits_are_measured_too(trials: u64) {
 
 /// A built-in lesson: the measured limits of the symplectic pair agree with linear theory to
 /// 1 % (see [`assert_breaks_at_theory`]); free fall and an orbit have no equilibrium to be stable
-/// about.
+/// about. A drive is left out, as `stability` leaves it out.
 fn breaks_where_its_linearised_step_says(id: &str, trials: u64) {
     let lesson = ruch::lesson::builtin(id).unwrap();
     let criterion = Criterion::for_lesson(&lesson);
     ruch::with_dimension!(lesson.dimensions, D => {
         let scene = lesson.scene::<D>();
+        let scene = ruch::scene::Scene {
+            forces: scene.forces.autonomous(),
+            ..scene
+        };
         if Equilibrium::of(&scene).is_none() {
             // Free fall has nothing to rest on; an orbit never rests, and theory says why.
             let theory = ruch::stability::Analysis::of(&scene).theory(VERLET, lesson.dt);
@@ -255,6 +259,7 @@ limit_tests! {
     goo_bridge_limits => "goo-bridge",
     jelly_cube_limits => "jelly-cube",
     kepler_limits => "kepler",
+    resonance_limits => "resonance",
 }
 
 /// Undamped, a symplectic method's energy δ below its limit swings up to about 1/δ times its start

@@ -22,6 +22,7 @@ mod record;
 mod reload;
 
 mod report;
+mod resonance;
 mod shown;
 mod simd;
 mod terminal;
