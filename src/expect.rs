@@ -291,8 +291,8 @@ fn run_measure<const D: usize>(
                 .fold(0.0, f64::max)
         }
         Quantity::AngularMomentumError => motion.angular_momentum_error()?,
-        Quantity::Precession => motion.pericentres.precession().ok_or(TOO_FEW_PERICENTRES)?,
-        Quantity::Period => motion.pericentres.period().ok_or(TOO_FEW_PERICENTRES)?,
+        Quantity::Precession => motion.pericentres.precession()?,
+        Quantity::Period => motion.pericentres.period()?,
         Quantity::Overflowed
         | Quantity::TheoryDt
         | Quantity::StableDt
@@ -302,8 +302,6 @@ fn run_measure<const D: usize>(
         }
     })
 }
-
-const TOO_FEW_PERICENTRES: &str = "fewer than two pericentres in the run: no orbit to measure";
 
 /// What a claim on the motion follows step by step: the angular momentum's largest change and the
 /// first orbit's pericentres.

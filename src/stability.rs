@@ -77,6 +77,31 @@ pub fn searchable(lesson: &Lesson) -> Result<(), String> {
     Ok(())
 }
 
+/// What a stability analysis of `lesson` leaves out, where it has forces of time, in a sentence.
+pub fn forces_of_time_left_out(lesson: &Lesson) -> Option<String> {
+    let (drives, shakes) = (lesson.drives.len(), lesson.shakes.len());
+    if drives + shakes == 0 {
+        return None;
+    }
+    let plural =
+        |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+    let what = match (drives, shakes) {
+        (_, 0) => plural(drives, "drive", "drives"),
+        (0, _) => plural(shakes, "shaken anchor", "shaken anchors"),
+        _ => format!(
+            "{} and {}",
+            plural(drives, "drive", "drives"),
+            plural(shakes, "shaken anchor", "shaken anchors")
+        ),
+    };
+    Some(format!(
+        "left out: the {what}; theory and trials are of the scene without its forces of time. A \
+         drive on springs without rest length leaves the limits as they are; a shaken anchor, or \
+         a drive on a nonlinear scene, can move them (parametric resonance), which this does not \
+         measure"
+    ))
+}
+
 /// What stability can say about one scene: its equilibrium, found once, and the questions every
 /// caller asks of it.
 #[derive(Clone, Debug)]
@@ -89,8 +114,9 @@ pub struct Analysis<'s, const D: usize> {
 }
 
 impl<'s, const D: usize> Analysis<'s, D> {
-    /// The analysis of `scene`'s autonomous part: a drive adds to the motion but does not change
-    /// how a perturbation grows, so stability is a property of the scene without it.
+    /// The analysis of `scene`'s autonomous part, its forces of time left out (a linear scene's
+    /// stability does not depend on them; a nonlinear one's or a shaken anchor's can, which this
+    /// does not measure: see [`forces_of_time_left_out`]).
     pub fn of(scene: &'s Scene<D>) -> Self {
         let scene = if scene.forces.is_autonomous() {
             Cow::Borrowed(scene)

@@ -83,7 +83,11 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
                  which a measured run stays bounded for {} steps",
                 lesson.id, criterion.steps
             )?;
-            writeln!(out, "criterion: {}\n", criterion.describe())?;
+            writeln!(out, "criterion: {}", criterion.describe())?;
+            if let Some(left_out) = crate::stability::forces_of_time_left_out(&lesson) {
+                writeln!(out, "{left_out}")?;
+            }
+            writeln!(out)?;
             let bounded = format!("bounded {} steps", criterion.steps);
             writeln!(
                 out,

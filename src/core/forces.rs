@@ -130,8 +130,9 @@ impl<const D: usize> Forces<D> {
     }
 
     /// The forces without their dependence on time: the drives left out and the shaken anchors
-    /// held at their paths' centres. Stability is a property of this part alone: a force of time
-    /// adds to the motion, it does not change how a perturbation grows.
+    /// held at their paths' centres, the part linear theory and the stability trials analyse (on
+    /// springs without rest length a drive only adds to the motion; on a nonlinear scene, or
+    /// through a shaken anchor, a force of time can change how a perturbation grows).
     pub fn autonomous(&self) -> Self {
         Self {
             terms: self

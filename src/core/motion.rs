@@ -34,7 +34,8 @@ pub fn angular_momentum<const D: usize>(
 /// e = w × (d × w)/μ − d/|d| there, which points at the pericentre of the osculating orbit
 /// (d the separation, w the relative velocity, μ = G·(the masses that pull)). Its turn from one
 /// pericentre to the next is the orbit's precession: the numerical orbit's e oscillates within an
-/// orbit, but alike at every pericentre, so the turn between pericentres is the secular part.
+/// orbit, nearly alike at every pericentre (each falls at another point of a step), so the mean
+/// turn from the first to the last is the secular part.
 #[derive(Clone, Debug)]
 pub struct Pericentres {
     mu: f64,
@@ -47,7 +48,14 @@ pub struct Pericentres {
     last: Option<(f64, Vector3<f64>)>,
     passages: usize,
     turned: f64,
+    /// The smallest |e| at a pericentre.
+    least_eccentricity: f64,
 }
+
+/// The smallest eccentricity at which [`Pericentres::precession`] measures a turn.
+pub const LEAST_ECCENTRICITY: f64 = 0.01;
+
+const TOO_FEW_PERICENTRES: &str = "fewer than two pericentres in the run: no orbit to measure";
 
 impl Pericentres {
     /// A tracker for a relative orbit under d̈ = −μ·d/|d|³.
@@ -60,6 +68,7 @@ impl Pericentres {
             last: None,
             passages: 0,
             turned: 0.0,
+            least_eccentricity: f64::INFINITY,
         }
     }
 
@@ -82,13 +91,14 @@ impl Pericentres {
             0.0
         };
         let at = t1 + shift * (t1 - t0);
+        self.least_eccentricity = self.least_eccentricity.min(e1.norm());
         if let Some((_, previous)) = self.last {
-            let normal = d.cross(&w);
-            let turn = previous
-                .cross(&e1)
-                .dot(&normal.normalize())
-                .atan2(previous.dot(&e1));
-            self.turned += turn;
+            // The orbit's normal orients the turn; a radial fall has none, and no turn.
+            let normal = d
+                .cross(&w)
+                .try_normalize(0.0)
+                .unwrap_or_else(Vector3::zeros);
+            self.turned += previous.cross(&e1).dot(&normal).atan2(previous.dot(&e1));
         } else {
             self.first = Some(at);
         }
@@ -96,16 +106,31 @@ impl Pericentres {
         self.passages += 1;
     }
 
-    /// The mean time between successive pericentres, where there were at least two.
-    pub fn period(&self) -> Option<f64> {
-        let (first, (last, _)) = (self.first?, self.last?);
-        (self.passages > 1).then(|| (last - first) / (self.passages - 1) as f64)
+    /// The mean time between successive pericentres, or why there is none.
+    pub fn period(&self) -> Result<f64, &'static str> {
+        match (self.first, self.last) {
+            (Some(first), Some((last, _))) if self.passages > 1 => {
+                Ok((last - first) / (self.passages - 1) as f64)
+            }
+            _ => Err(TOO_FEW_PERICENTRES),
+        }
     }
 
     /// The mean angle, in radians, by which the pericentre turns from one to the next (positive
-    /// in the orbit's own sense), where there were at least two.
-    pub fn precession(&self) -> Option<f64> {
-        (self.passages > 1).then(|| self.turned / (self.passages - 1) as f64)
+    /// in the orbit's own sense), or why there is none: fewer than two pericentres, or an orbit
+    /// so nearly circular (e < [`LEAST_ECCENTRICITY`] at a pericentre) that its pericentre is
+    /// where the method's wobble within an orbit puts it.
+    pub fn precession(&self) -> Result<f64, &'static str> {
+        if self.passages < 2 {
+            return Err(TOO_FEW_PERICENTRES);
+        }
+        if self.least_eccentricity < LEAST_ECCENTRICITY {
+            return Err(
+                "the orbit is nearly circular (e < 0.01 at a pericentre): its pericentre \
+                        is where the method's wobble puts it, and its turn is no precession",
+            );
+        }
+        Ok(self.turned / (self.passages - 1) as f64)
     }
 }
 

@@ -189,7 +189,9 @@ impl<const D: usize> State<D> {
             previous_force,
             // RK4's stages, written afresh before they are read in every step.
             stages: _,
-            // Counters and bookkeeping, which no step without bookkeeping reads.
+            // Counters and bookkeeping, which no step without bookkeeping reads; the step count
+            // is read as the time t = n·dt, but only by forces of time, which no repeating run
+            // has (stability trials analyse the scene without them).
             step: _,
             dissipated: _,
             driven: _,

@@ -114,6 +114,11 @@ pub struct Trial<const D: usize> {
 
 impl<const D: usize> Trial<D> {
     pub fn new(scene: &Scene<D>, equilibrium: &Equilibrium<D>) -> Self {
+        // A trial stops at a repeated state, which forces of time would make a different future.
+        debug_assert!(
+            scene.forces.is_autonomous(),
+            "a trial's scene has no forces of time"
+        );
         let rest = scene.forces.potential(&scene.bodies, &equilibrium.position);
         let mut trial = scene.clone();
         trial.position = equilibrium.position.clone();

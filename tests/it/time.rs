@@ -143,37 +143,12 @@ phase = 0.4
     assert!((p - 2.0).abs() <= 0.1, "order {p}");
 }
 
-/// HLW's Kepler orbit: e = 0.6, G·M = 1, a fixed sun at the origin.
-pub const KEPLER: &str = r#"
-[lesson]
-id = "k"
-title = "t"
-summary = "s"
-[sim]
-dimensions = 2
-dt = 0.01
-duration = 20.0
-[[body]]
-name = "sun"
-fixed = true
-mass = 1.0
-position = [0.0, 0.0]
-[[body]]
-name = "planet"
-mass = 1.0
-position = [0.4, 0.0]
-velocity = [0.0, 2.0]
-[[gravitation]]
-bodies = ["sun", "planet"]
-constant = 1.0
-"#;
-
 /// The planet's energy is ½v² − 1/r = −½ at the start, and the symplectic methods keep it there
 /// within a band; r × v, 0.8, is kept to roundoff by Euler-Cromer, Verlet and Yoshida 4 (every
 /// kick is along r), not by Euler or RK4.
 #[test]
 fn gravitation_keeps_energy_in_a_band_and_the_symplectic_methods_keep_angular_momentum() {
-    let lesson = lesson(KEPLER);
+    let lesson = ruch::lesson::builtin("kepler").unwrap();
     let mut run = Run::new(lesson.scene::<2>(), &Integrator::EVERY, 0.01);
     let e0 = run.energy(&run.lanes[0]).total();
     assert!((e0 + 0.5).abs() < 1e-15, "{e0}");
@@ -257,4 +232,57 @@ fn wrong_drives_shakes_and_gravitation_are_located_errors() {
     );
     let softened = coincident + "softening = 0.1\n";
     assert!(ruch::lesson::Lesson::parse(&softened, "t.toml").is_ok());
+}
+
+/// Euler and Euler-Cromer see the drive at t_n: on a free body the first two kicks are exactly
+/// dt·F(0)/m and dt·F(dt)/m, bit for bit (at another time each would stay first order, so the
+/// orders cannot tell).
+#[test]
+fn the_euler_pair_kick_with_the_drive_at_the_start_of_the_step() {
+    let lesson = lesson(
+        r#"
+[lesson]
+id = "push"
+title = "t"
+summary = "s"
+[sim]
+dimensions = 1
+dt = 0.1
+[[body]]
+name = "ball"
+mass = 2.0
+position = [0.0]
+[[drive]]
+body = "ball"
+amplitude = 3.0
+angular_frequency = 1.7
+phase = 0.4
+"#,
+    );
+    let force = |t: f64| 3.0 * (1.7 * t + 0.4).cos();
+    for integrator in [Integrator::Euler, Integrator::EulerCromer] {
+        let mut run = run_1d(&lesson, &[integrator], 0.1, 1);
+        let v1 = 0.0 + force(0.0) * (1.0 / 2.0 * 0.1);
+        assert_eq!(run.lanes[0].state.velocity()[0].x, v1, "{integrator:?}");
+        run.step();
+        let v2 = v1 + force(0.1) * (1.0 / 2.0 * 0.1);
+        assert_eq!(run.lanes[0].state.velocity()[0].x, v2, "{integrator:?}");
+    }
+}
+
+/// A shaken anchor on a damped spring under drag: the damper pulls on the anchor and drag acts on
+/// it, and neither is the system's loss or gain but its mover's; the ledger still closes at
+/// Verlet's order.
+#[test]
+fn a_shaken_anchor_under_drag_and_damping_keeps_the_ledger() {
+    let source = crate::common::oscillator_text(1.0, 4.0, 0.3, 1.0, 0.5)
+        .replace("exact = \"harmonic\"\n", "drag = 0.1\n")
+        + "[[shake]]\nbody = \"anchor\"\namplitude = 0.2\nangular_frequency = 1.3\n";
+    let shaken = lesson(&source);
+    let error = |dt: f64| {
+        let mut run = Run::new(shaken.scene::<1>(), &[Integrator::VERLET], dt);
+        worst_ledger_error(&mut run, (10.0 / dt).round() as u64)
+    };
+    let p = pairwise(error, 0.005);
+    assert!((p - 2.0).abs() <= 0.1, "order {p}");
 }

@@ -104,8 +104,8 @@ fn group(
     for (i, &a) in listed.iter().enumerate() {
         for (j, &b) in listed.iter().enumerate().skip(i + 1) {
             let (p, q) = (bodies[a].position, bodies[b].position);
-            let r2 = (0..3).map(|k| (q[k] - p[k]) * (q[k] - p[k])).sum::<f64>()
-                + softening * softening;
+            let r2 =
+                (0..3).map(|k| (q[k] - p[k]) * (q[k] - p[k])).sum::<f64>() + softening * softening;
             let pull = constant * masses[i] * masses[j] / r2;
             if r2 == 0.0 {
                 return Err(src.at(
