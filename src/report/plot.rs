@@ -15,26 +15,41 @@ fn colour(integrator: Integrator) -> RGBColor {
 
 type Failure = Box<dyn std::error::Error>;
 
-/// The SVG document of the reports.
-pub fn svg(reports: &[LessonReport]) -> Result<String, Failure> {
+/// A white SVG document `width` wide, a row `row_height` high for each report, drawn by `draw`.
+fn document<R>(
+    reports: &[R],
+    (width, row_height): (u32, u32),
+    mut draw: impl FnMut(
+        &R,
+        &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
+    ) -> Result<(), Failure>,
+) -> Result<String, Failure> {
     let mut svg = String::new();
     {
-        let height = 380 * reports.len().max(1) as u32;
-        let root = SVGBackend::with_string(&mut svg, (1650, height)).into_drawing_area();
+        let height = row_height * reports.len().max(1) as u32;
+        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
         root.fill(&WHITE)?;
         for (report, row) in reports.iter().zip(root.split_evenly((reports.len(), 1))) {
-            let panels = row.split_evenly((1, 3));
-            for (area, axes) in
-                panels
-                    .iter()
-                    .zip([Axes::WorkPrecision, Axes::Evaluations, Axes::Convergence])
-            {
-                panel(area, report, axes)?;
-            }
+            draw(report, &row)?;
         }
         root.present()?;
     }
     Ok(svg)
+}
+
+/// The SVG document of the reports.
+pub fn svg(reports: &[LessonReport]) -> Result<String, Failure> {
+    document(reports, (1650, 380), |report, row| {
+        let panels = row.split_evenly((1, 3));
+        for (area, axes) in
+            panels
+                .iter()
+                .zip([Axes::WorkPrecision, Axes::Evaluations, Axes::Convergence])
+        {
+            panel(area, report, axes)?;
+        }
+        Ok(())
+    })
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -165,27 +180,19 @@ where
 /// The long runs as SVG: per lesson, the energy error and the size of the phase error against t,
 /// log-log, one line per method.
 pub fn long_svg(reports: &[LongReport]) -> Result<String, Failure> {
-    let mut svg = String::new();
-    {
-        let height = 380 * reports.len().max(1) as u32;
-        let root = SVGBackend::with_string(&mut svg, (1100, height)).into_drawing_area();
-        root.fill(&WHITE)?;
-        for (report, row) in reports.iter().zip(root.split_evenly((reports.len(), 1))) {
-            let energy = |s: &super::long::LongSample| s.energy_error;
-            let phase = |s: &super::long::LongSample| s.phase_error.map(f64::abs);
-            let what = "energy error, max |ΔE|/E₀ so far";
-            // Without an exact solution there is no phase to plot: the energy takes the row.
-            if report.samples.iter().any(|s| s.phase_error.is_some()) {
-                let (left, right) = row.split_horizontally(550);
-                long_panel(&left, report, what, &energy)?;
-                long_panel(&right, report, "|phase error| (rad)", &phase)?;
-            } else {
-                long_panel(&row, report, what, &energy)?;
-            }
+    document(reports, (1100, 380), |report, row| {
+        let energy = |s: &super::long::LongSample| s.energy_error;
+        let phase = |s: &super::long::LongSample| s.phase_error.map(f64::abs);
+        let what = "energy error, max |ΔE|/E₀ so far";
+        // Without an exact solution there is no phase to plot: the energy takes the row.
+        if report.samples.iter().any(|s| s.phase_error.is_some()) {
+            let (left, right) = row.split_horizontally(550);
+            long_panel(&left, report, what, &energy)?;
+            long_panel(&right, report, "|phase error| (rad)", &phase)
+        } else {
+            long_panel(row, report, what, &energy)
         }
-        root.present()?;
-    }
-    Ok(svg)
+    })
 }
 
 fn long_panel<DB: DrawingBackend>(
@@ -251,17 +258,9 @@ where
 /// curve in black and each method's runs in its colour, a cross at each measured peak and the
 /// peaks, measured and predicted, in the legend.
 pub fn resonance_svg(reports: &[ResonanceReport]) -> Result<String, Failure> {
-    let mut svg = String::new();
-    {
-        let height = 500 * reports.len().max(1) as u32;
-        let root = SVGBackend::with_string(&mut svg, (1100, height)).into_drawing_area();
-        root.fill(&WHITE)?;
-        for (report, area) in reports.iter().zip(root.split_evenly((reports.len(), 1))) {
-            resonance_panel(&area, report)?;
-        }
-        root.present()?;
-    }
-    Ok(svg)
+    document(reports, (1100, 500), |report, row| {
+        resonance_panel(row, report)
+    })
 }
 
 fn resonance_panel<DB: DrawingBackend>(

@@ -52,6 +52,14 @@ pub fn run_1d(lesson: &Lesson, integrators: &[Integrator], dt: f64, steps: u64) 
     run
 }
 
+/// The largest distance of body 1 from the exact solution after `seconds` of a 1-D lesson at `dt`.
+pub fn exact_error_after(lesson: &Lesson, integrator: Integrator, dt: f64, seconds: f64) -> f64 {
+    let steps = (seconds / dt).round() as u64;
+    let run = run_1d(lesson, &[integrator], dt, steps);
+    let exact = run.scene.exact.as_ref().expect("an exact solution");
+    (run.lanes[0].state.position()[1] - exact.state(1, run.time(steps)).0).norm()
+}
+
 /// A few seconds into each built-in lesson: long enough for the methods to differ.
 pub const A_FEW_SECONDS: [(&str, f64); 11] = [
     ("free-fall", 1.2),

@@ -1,6 +1,6 @@
 //! Exact numerical facts about the three integrators, true on any machine.
 
-use crate::common::{lesson, oscillator, run_1d};
+use crate::common::{exact_error_after, lesson, oscillator, run_1d};
 use ruch::core::{EnergySample, Integrator, Vector, VelocityPrediction, Verlet, VerletStart};
 use ruch::report::observed_order;
 use ruch::run::Run;
@@ -97,16 +97,7 @@ fn order_from(integrator: Integrator, damping: f64, coarsest: f64, rows: i32) ->
     let points: Vec<(f64, f64)> = (0..rows)
         .map(|k| {
             let dt = coarsest / f64::powi(2.0, k);
-            let steps = (5.0 / dt).round() as u64;
-            let run = run_1d(&lesson, &[integrator], dt, steps);
-            let exact = run
-                .scene
-                .exact
-                .as_ref()
-                .unwrap()
-                .state(1, run.time(steps))
-                .0;
-            (dt, (run.lanes[0].state.position()[1] - exact).norm())
+            (dt, exact_error_after(&lesson, integrator, dt, 5.0))
         })
         .collect();
     observed_order(&points).unwrap()

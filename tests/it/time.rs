@@ -2,7 +2,7 @@
 //! against the exact driven solution), the ledger books a drive's and a shaken anchor's work, and
 //! gravitation conserves what it must.
 
-use crate::common::{lesson, oscillator_text, run_1d};
+use crate::common::{exact_error_after, lesson, oscillator_text, run_1d};
 use ruch::core::{EnergySample, Integrator};
 use ruch::run::Run;
 
@@ -28,17 +28,7 @@ phase = 0.4
 
 /// The position error at t = 5 against the exact driven solution.
 fn driven_error(integrator: Integrator, dt: f64) -> f64 {
-    let lesson = oscillator_with(0.0, DRIVE);
-    let steps = (5.0 / dt).round() as u64;
-    let run = run_1d(&lesson, &[integrator], dt, steps);
-    let exact = run
-        .scene
-        .exact
-        .as_ref()
-        .unwrap()
-        .state(1, run.time(steps))
-        .0;
-    (run.lanes[0].state.position()[1] - exact).norm()
+    exact_error_after(&oscillator_with(0.0, DRIVE), integrator, dt, 5.0)
 }
 
 /// The order log₂(e(dt)/e(dt/2)) of a pair of errors.
