@@ -4,6 +4,7 @@ use std::ops::Range;
 
 use super::Vector;
 use super::integrator::Stages;
+use super::integrator::{Slices, evaluate, power_of};
 use super::{Carried, Forces, Power, Simd};
 
 /// The bodies' constant properties: masses, and the inverse masses the step loop multiplies by.
@@ -223,24 +224,29 @@ impl<const D: usize> State<D> {
     /// after the forces changed, after a perturbation of linear theory): one evaluation is not
     /// worth the vector path, and every path gives the same bits.
     pub fn evaluate_forces(&mut self, bodies: &Bodies<D>, forces: &Forces<D>, t: f64) {
-        forces.place(
-            t,
-            &mut self.position,
-            &mut self.velocity,
-            &mut self.half_step_velocity,
-        );
-        let dissipated = forces.accumulate::<true>(
-            Simd::Baseline,
-            bodies,
-            &self.position,
-            &self.velocity,
-            t,
-            &mut self.force,
-        );
-        self.power = Power {
-            dissipated,
-            driven: forces.driven_power(t, &self.velocity, &self.force),
+        let slices = Slices {
+            position: &mut self.position,
+            velocity: &mut self.velocity,
+            half_step: &mut self.half_step_velocity,
+            force: &mut self.force,
         };
+        let dissipated = evaluate::<D, true>(Simd::Baseline, bodies, forces, t, slices);
+        self.power = power_of::<D, true>(forces, t, dissipated, &self.velocity, &self.force);
+    }
+
+    /// Each per-body array this state carries or reports (r, v, u, F, F_{n−1}), beside the same
+    /// array of `other`.
+    fn arrays_beside<'a>(
+        &'a mut self,
+        other: &'a State<D>,
+    ) -> [(&'a mut Vec<Vector<D>>, &'a Vec<Vector<D>>); 5] {
+        [
+            (&mut self.position, &other.position),
+            (&mut self.velocity, &other.velocity),
+            (&mut self.half_step_velocity, &other.half_step_velocity),
+            (&mut self.force, &other.force),
+            (&mut self.previous_force, &other.previous_force),
+        ]
     }
 
     /// Brings the state `factor` times closer to `rest`, a state of the same integrator, in every
@@ -249,13 +255,7 @@ impl<const D: usize> State<D> {
     /// linear, the run goes on as before, scaled down (a stability trial keeps its deviation in the
     /// linear range so).
     pub fn shrink_toward(&mut self, rest: &State<D>, factor: f64) {
-        for (mine, rest) in [
-            (&mut self.position, &rest.position),
-            (&mut self.velocity, &rest.velocity),
-            (&mut self.half_step_velocity, &rest.half_step_velocity),
-            (&mut self.force, &rest.force),
-            (&mut self.previous_force, &rest.previous_force),
-        ] {
+        for (mine, rest) in self.arrays_beside(rest) {
             for (x, r) in mine.iter_mut().zip(rest) {
                 *x = r + (*x - r) / factor;
             }
@@ -270,13 +270,7 @@ impl<const D: usize> State<D> {
     /// neighbours' bodies so; see `bench::Segments`).
     pub(crate) fn copy_bodies(&mut self, at: usize, other: &State<D>, bodies: Range<usize>) {
         let to = at..at + bodies.len();
-        for (mine, theirs) in [
-            (&mut self.position, &other.position),
-            (&mut self.velocity, &other.velocity),
-            (&mut self.half_step_velocity, &other.half_step_velocity),
-            (&mut self.force, &other.force),
-            (&mut self.previous_force, &other.previous_force),
-        ] {
+        for (mine, theirs) in self.arrays_beside(other) {
             if !theirs.is_empty() {
                 mine[to.clone()].copy_from_slice(&theirs[bodies.clone()]);
             }

@@ -7,6 +7,23 @@ use plotters::prelude::*;
 use super::{LessonReport, LongReport, ResonanceReport, Row};
 use crate::core::Integrator;
 
+/// The legend of a chart's labelled series, in `corner`, on a white box.
+fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    corner: SeriesLabelPosition,
+) -> Result<(), Failure>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .position(corner)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
 /// The method's print colour: the app's hue, dark enough for white paper.
 fn colour(integrator: Integrator) -> RGBColor {
     let [r, g, b] = crate::palette::swatch(integrator).print;
@@ -168,13 +185,7 @@ where
         Axes::WorkPrecision | Axes::Evaluations => SeriesLabelPosition::LowerLeft,
         Axes::Convergence => SeriesLabelPosition::LowerRight,
     };
-    chart
-        .configure_series_labels()
-        .position(corner)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()?;
-    Ok(())
+    legend(&mut chart, corner)
 }
 
 /// The long runs as SVG: per lesson, the energy error and the size of the phase error against t,
@@ -245,13 +256,7 @@ where
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
         chart.draw_series(line.into_iter().map(|p| Circle::new(p, 3, c.filled())))?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()?;
-    Ok(())
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)
 }
 
 /// The resonance sweeps as SVG: per lesson, the steady amplitude against Ω, linear axes, the exact
@@ -342,11 +347,5 @@ where
             chart.draw_series([Cross::new((w, a), 6, c.stroke_width(2))])?;
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()?;
-    Ok(())
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)
 }
