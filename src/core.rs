@@ -1,4 +1,4 @@
-//! The integrator core: bodies, force terms, the five methods and the energy bookkeeping.
+//! The integrator core: bodies, force terms, the eight methods and the energy bookkeeping.
 //!
 //! No I/O and no UI live here, and nothing in the step loop allocates. Everything is generic over
 //! the dimension `D` (1, 2 or 3), fixed once where a lesson becomes a [`Scene`](crate::scene::Scene).
@@ -7,6 +7,7 @@ pub mod energy;
 pub mod exact;
 pub mod forces;
 pub mod integrator;
+pub mod linear_system;
 pub mod modes;
 pub mod motion;
 pub mod random;
@@ -22,7 +23,7 @@ pub use integrator::{
     Carried, DIVERGED_BEYOND, Integrator, VelocityPrediction, Verlet, VerletStart,
 };
 pub use simd::Simd;
-pub use state::{Bodies, State, largest_distance};
+pub use state::{Bodies, State, Work, largest_distance};
 
 /// A position, velocity or force in `D` dimensions.
 pub type Vector<const D: usize> = nalgebra::SVector<f64, D>;

@@ -142,6 +142,24 @@ pub fn swatch(integrator: Integrator) -> Swatch {
             print: [160, 40, 170],
             symbol: 'y',
         },
+        Integrator::ImplicitEuler => Swatch {
+            dark: [240, 140, 60],
+            light: [170, 75, 0],
+            print: [190, 85, 0],
+            symbol: 'i',
+        },
+        Integrator::ImplicitMidpoint => Swatch {
+            dark: [70, 200, 200],
+            light: [0, 115, 120],
+            print: [0, 125, 130],
+            symbol: 'm',
+        },
+        Integrator::Xpbd { .. } => Swatch {
+            dark: [190, 190, 240],
+            light: [80, 70, 170],
+            print: [80, 70, 170],
+            symbol: 'x',
+        },
     }
 }
 

@@ -32,7 +32,7 @@ use crate::with_dimension;
 use bisection::bisect;
 pub use closed_forms::oscillator_limit;
 pub use equilibrium::{Equilibrium, degrees_of_freedom};
-pub use theory::Theory;
+pub use theory::{Theory, trial_factors};
 pub use trial::{Criterion, Trial};
 
 /// The most force terms (bodies plus springs) a lesson may have for a stability search or a
@@ -194,7 +194,24 @@ impl<'s, const D: usize> Analysis<'s, D> {
         let bounded = |dt, abandoned: &dyn Fn() -> bool| {
             trial.is_bounded_unless(integrator, dt, criterion, abandoned)
         };
-        let max_stable_dt = bisect(bounded, from, 1e-6);
+        let max_stable_dt = if theory == Theory::Unconditional {
+            // Trials at a few dts up to 1000 × the lesson's, not a search to 2⁴⁰ × it; from the
+            // first that grows, if one does, the search for its limit.
+            let short = Criterion {
+                steps: criterion.steps.min(UNCONDITIONAL_TRIAL_STEPS),
+                ..criterion
+            };
+            let bounded = |dt, abandoned: &dyn Fn() -> bool| {
+                trial.is_bounded_unless(integrator, dt, short, abandoned)
+            };
+            UNCONDITIONAL_TRIALS
+                .iter()
+                .map(|&factor| start * factor)
+                .find(|&dt| bounded(dt, &|| false) == Some(false))
+                .and_then(|dt| bisect(bounded, dt, 1e-6))
+        } else {
+            bisect(bounded, from, 1e-6)
+        };
         let small = !matches!(theory, Theory::TooLarge { .. });
         let growth_at_measured = max_stable_dt
             .filter(|&dt| dt > 0.0 && small)
@@ -208,12 +225,22 @@ impl<'s, const D: usize> Analysis<'s, D> {
     }
 }
 
+/// The dts, as multiples of the lesson's, at which a method theory calls unconditionally stable
+/// is tried.
+pub const UNCONDITIONAL_TRIALS: [f64; 4] = [1.0, 10.0, 100.0, 1000.0];
+
+/// The steps of each trial of a method theory calls unconditionally stable: past the 22,215 steps
+/// in which a bounded swing comes back (see [`Criterion`]), and short enough for an implicit step
+/// of a few hundred unknowns (some 80 µs on spring-chain) to end in seconds.
+pub const UNCONDITIONAL_TRIAL_STEPS: u64 = 25_000;
+
 /// One integrator's limit, measured and in theory.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Limit {
     pub integrator: Integrator,
     /// The largest dt the criterion calls stable; `None` if stable at every dt tried (up to
-    /// 2⁴⁰ times the lesson's) or when there is no equilibrium to be stable about.
+    /// 2⁴⁰ times the lesson's; for an unconditionally stable method, at each of
+    /// [`UNCONDITIONAL_TRIALS`]) or when there is no equilibrium to be stable about.
     pub max_stable_dt: Option<f64>,
     pub theory: Theory,
     /// The growth per step the linear theory predicts at `max_stable_dt`, where both exist.

@@ -26,11 +26,12 @@ pub struct ReportArgs {
     /// Simulated seconds per run (default: each lesson's duration).
     #[arg(long, value_name = "S", value_parser = values::positive_seconds)]
     pub duration: Option<f64>,
-    /// Which integrators to sweep, comma-separated; `all` is the three.
+    /// Which integrators to sweep, comma-separated; `all` is the three (default: the five
+    /// explicit methods).
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = values::EVERY_METHOD.as_str(),
+        default_value = values::EXPLICIT_METHODS.as_str(),
         value_parser = values::method_choice()
     )]
     pub integrator: Vec<MethodChoice>,

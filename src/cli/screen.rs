@@ -69,7 +69,7 @@ pub(super) fn within_work(
     what: &str,
 ) -> Result<(), Error> {
     // The app runs every method, a lane each, whichever panes are shown.
-    let evaluations = Integrator::force_evaluations_of(Integrator::EVERY);
+    let evaluations = Integrator::force_evaluations_of(Integrator::EXPLICIT);
     let bodies = lesson.bodies.len() as u64;
     let work = u128::from(steps) * u128::from(evaluations * bodies);
     if work <= u128::from(MAX_APP_WORK) {

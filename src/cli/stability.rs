@@ -89,15 +89,23 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
             }
             writeln!(out)?;
             let bounded = format!("bounded {} steps", criterion.steps);
+            // As wide as the longest name shown, and at least "integrator" and a space.
+            let name_width = found
+                .iter()
+                .map(|l| l.integrator.name().chars().count() + 1)
+                .fold(14, usize::max);
             writeln!(
                 out,
-                "{:<14}{:>18}{bounded:>28}{:>12}",
+                "{:<name_width$}{:>18}{bounded:>28}{:>12}",
                 "integrator", "largest stable dt", "ratio"
             )?;
             for l in &found {
-                let theory = crate::report::format::stable_dt_words(l.theory_dt(), |dt| {
-                    format!("{} s", significant(dt, 6))
-                });
+                let theory = match l.theory {
+                    Theory::Unconditional => "every dt".to_owned(),
+                    _ => crate::report::format::stable_dt_words(l.theory_dt(), |dt| {
+                        format!("{} s", significant(dt, 6))
+                    }),
+                };
                 let measured = match (l.max_stable_dt, l.theory) {
                     (_, Theory::NoEquilibrium | Theory::Gravitation) => "—".to_owned(),
                     (None, _) => "every dt tried".to_owned(),
@@ -109,7 +117,7 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
                 };
                 writeln!(
                     out,
-                    "{:<14}{theory:>18}{measured:>28}{ratio:>12}",
+                    "{:<name_width$}{theory:>18}{measured:>28}{ratio:>12}",
                     l.integrator.name()
                 )?;
             }
@@ -120,6 +128,17 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
                         "{}: theory: {}",
                         l.integrator.name(),
                         l.theory.explain()
+                    )?;
+                }
+                if l.theory == Theory::Unconditional && l.max_stable_dt.is_none() {
+                    writeln!(
+                        out,
+                        "{}: measured: bounded for {} steps at {} × the lesson's dt",
+                        l.integrator.name(),
+                        criterion
+                            .steps
+                            .min(crate::stability::UNCONDITIONAL_TRIAL_STEPS),
+                        crate::stability::trial_factors()
                     )?;
                 }
                 if let Some(note) = l.disagreement(criterion) {

@@ -15,8 +15,10 @@ use crate::scene::MAX_STEPS;
 /// The three by name, comma-separated as `--integrator` takes a list: a default.
 pub(super) static THE_THREE: LazyLock<String> = LazyLock::new(|| listed(&Integrator::THREE));
 
-/// Every method by name, comma-separated: a default.
-pub(super) static EVERY_METHOD: LazyLock<String> = LazyLock::new(|| listed(&Integrator::EVERY));
+/// The explicit methods by name, comma-separated: the report's default (the stiff methods are
+/// swept when asked for).
+pub(super) static EXPLICIT_METHODS: LazyLock<String> =
+    LazyLock::new(|| listed(&Integrator::EXPLICIT));
 
 fn listed(methods: &[Integrator]) -> String {
     let names: Vec<&str> = methods.iter().map(|m| m.name()).collect();

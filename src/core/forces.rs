@@ -4,6 +4,7 @@
 mod chain;
 mod drive;
 mod gravitation;
+mod linearise;
 mod spring;
 mod tether;
 
@@ -15,6 +16,7 @@ pub use chain::Chain;
 use chain::find_chains;
 pub use drive::{Drive, Shake};
 pub use gravitation::Gravitation;
+pub use linearise::{Block, Coupling, Part};
 pub use spring::{Spring, SpringLaw};
 pub use tether::Tether;
 
@@ -241,6 +243,35 @@ impl<const D: usize> Forces<D> {
         t: f64,
         force: &mut [Vector<D>],
     ) -> f64 {
+        self.sum::<DISSIPATION, true>(simd, bodies, position, velocity, t, force)
+    }
+
+    /// [`Forces::accumulate`] without the springs: the forces XPBD applies as forces, its springs
+    /// being constraints.
+    #[inline(always)]
+    pub fn accumulate_besides_springs<const DISSIPATION: bool>(
+        &self,
+        simd: Simd,
+        bodies: &Bodies<D>,
+        position: &[Vector<D>],
+        velocity: &[Vector<D>],
+        t: f64,
+        force: &mut [Vector<D>],
+    ) -> f64 {
+        self.sum::<DISSIPATION, false>(simd, bodies, position, velocity, t, force)
+    }
+
+    /// The sum of the terms, the springs and chains only with `SPRINGS`.
+    #[inline(always)]
+    fn sum<const DISSIPATION: bool, const SPRINGS: bool>(
+        &self,
+        simd: Simd,
+        bodies: &Bodies<D>,
+        position: &[Vector<D>],
+        velocity: &[Vector<D>],
+        t: f64,
+        force: &mut [Vector<D>],
+    ) -> f64 {
         // The forces start as m·g, with g = 0 when the scene has no gravity (0·m is +0, masses
         // being finite and not negative). Zeros written by a fill would be a call to memset,
         // whose masked stores (AVX-512 machines) the loads that follow cannot take their value
@@ -268,6 +299,7 @@ impl<const D: usize> Forces<D> {
                         }
                     }
                 }
+                ForceTerm::Springs(_) | ForceTerm::Chain(_) if !SPRINGS => {}
                 ForceTerm::Springs(springs) => {
                     for s in springs {
                         let d = position[s.b] - position[s.a];

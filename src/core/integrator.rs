@@ -1,21 +1,27 @@
 //! The methods, side by side: the value that names one, with its options, its contract name, its
 //! label and what a step costs and carries — the one place a method is written down — and the
-//! dispatch of a step to its family's file: `explicit` (Euler, Euler-Cromer), `verlet`, and the
-//! two reference methods of fourth order, `runge_kutta` and `yoshida`.
+//! dispatch of a step to its family's file: `explicit` (Euler, Euler-Cromer), `verlet`, the two
+//! reference methods of fourth order, `runge_kutta` and `yoshida`, and the methods for stiff
+//! scenes, `implicit` (backward Euler, the implicit midpoint rule) and `xpbd`.
 //!
 //! Every step starts from a state whose forces F_n = F(r_n, v_n) are already known (they were
 //! evaluated at the end of the previous step), so the three cost one force evaluation per step.
 
 mod explicit;
+mod implicit;
 mod runge_kutta;
 mod verlet;
+mod xpbd;
 mod yoshida;
 
 use std::fmt;
 
+use implicit::Rule;
+pub use implicit::{NEWTON_LIMIT, NEWTON_TOLERANCE, Workspace};
 pub(crate) use runge_kutta::Stages;
 use verlet::velocity as verlet_velocity;
 pub use verlet::{VelocityPrediction, Verlet, VerletStart};
+pub use xpbd::DEFAULT_SUBSTEPS;
 
 use super::{Bodies, Forces, Power, Simd, State, Vector};
 
@@ -38,6 +44,14 @@ pub enum Integrator {
     /// Yoshida's symplectic fourth-order composition of three Verlet substeps. Three force
     /// evaluations per step; its energy error stays bounded. Second order with damping.
     Yoshida4,
+    /// Backward (implicit) Euler, one linearised Newton step with a sparse linear solve (Baraff and
+    /// Witkin's cloth step): first order, stable at every dt on springs, and it damps every mode.
+    ImplicitEuler,
+    /// The implicit midpoint rule, Newton iterations to a tolerance: second order, symplectic,
+    /// stable at every dt on linear springs, whose energy it keeps.
+    ImplicitMidpoint,
+    /// XPBD: springs as compliant constraints, `substeps` substeps of one projection each.
+    Xpbd { substeps: u32 },
 }
 
 /// A per-body array of the state that one step reads and that is not recomputed from the others
@@ -68,15 +82,35 @@ impl Integrator {
     /// the command line and in a lesson's `[[expect]]`).
     pub const THREE: [Self; 3] = [Self::Euler, Self::EulerCromer, Self::VERLET];
 
-    /// Every method ruch has: the three, then the two fourth-order references the app shows on
-    /// request (`4`, `5`) and the report measures beside them. Their names are the names the
-    /// command line and lesson files take.
-    pub const EVERY: [Self; 5] = [
+    /// XPBD with [`DEFAULT_SUBSTEPS`] substeps.
+    pub const XPBD: Self = Self::Xpbd {
+        substeps: DEFAULT_SUBSTEPS,
+    };
+
+    /// The explicit methods: the three, then the two fourth-order references the app shows on
+    /// request (`4`, `5`) and the report measures beside them.
+    pub const EXPLICIT: [Self; 5] = [
         Self::Euler,
         Self::EulerCromer,
         Self::VERLET,
         Self::RungeKutta4,
         Self::Yoshida4,
+    ];
+
+    /// The methods for stiff scenes: backward Euler, the implicit midpoint rule and XPBD.
+    pub const STIFF: [Self; 3] = [Self::ImplicitEuler, Self::ImplicitMidpoint, Self::XPBD];
+
+    /// Every method ruch has: the explicit ones, then the stiff ones. Their names are the names
+    /// the command line and lesson files take.
+    pub const EVERY: [Self; 8] = [
+        Self::Euler,
+        Self::EulerCromer,
+        Self::VERLET,
+        Self::RungeKutta4,
+        Self::Yoshida4,
+        Self::ImplicitEuler,
+        Self::ImplicitMidpoint,
+        Self::XPBD,
     ];
 
     /// The word for [`THREE`](Self::THREE) on the command line and in a lesson's `[[expect]]`.
@@ -88,8 +122,9 @@ impl Integrator {
     }
 
     /// The method of [`EVERY`](Self::EVERY) a contract name names: `euler`, `euler-cromer`,
-    /// `verlet`, `rk4` or `yoshida4`. (Verlet's variants are named in what is written, and chosen
-    /// by options, not by name.)
+    /// `verlet`, `rk4`, `yoshida4`, `implicit-euler`, `implicit-midpoint` or `xpbd`. (Verlet's
+    /// variants and XPBD's substeps are named in what is written, and chosen by options, not by
+    /// name.)
     pub fn from_name(name: &str) -> Option<Self> {
         Self::EVERY.into_iter().find(|method| method.name() == name)
     }
@@ -103,13 +138,25 @@ impl Integrator {
             .sum()
     }
 
-    /// Force evaluations per step: the machine-independent cost of a step.
+    /// Force evaluations per step: the machine-independent cost of a step. The implicit midpoint
+    /// rule's iterations vary; this is its usual count (two Newton iterations, the second finding
+    /// the first converged, and the step's end), which budgets count with; the runs count what
+    /// each step did (see [`State::work`]). XPBD's are its substeps' forces besides the springs
+    /// and the step's end.
     pub fn force_evaluations(self) -> u32 {
         match self {
-            Self::Euler | Self::EulerCromer | Self::Verlet(_) => 1,
+            Self::Euler | Self::EulerCromer | Self::Verlet(_) | Self::ImplicitEuler => 1,
             Self::RungeKutta4 => 4,
-            Self::Yoshida4 => 3,
+            Self::Yoshida4 | Self::ImplicitMidpoint => 3,
+            Self::Xpbd { substeps } => substeps.saturating_add(1),
         }
+    }
+
+    /// Whether the method is meant to be stable at every dt on springs (the implicit methods and
+    /// XPBD, whose springs are constraints): their stability is asked at a few dts, not searched
+    /// for (see `stability::Analysis::limit`).
+    pub fn is_unconditionally_stable(self) -> bool {
+        Integrator::STIFF.contains(&self)
     }
 
     /// What one step reads and does not recompute from the rest: r and v for Euler, Euler-Cromer
@@ -119,7 +166,12 @@ impl Integrator {
     pub fn carries(self) -> &'static [Carried] {
         use Carried::*;
         match self {
-            Self::Euler | Self::EulerCromer | Self::RungeKutta4 => &[Position, Velocity],
+            Self::Euler
+            | Self::EulerCromer
+            | Self::RungeKutta4
+            | Self::ImplicitEuler
+            | Self::ImplicitMidpoint
+            | Self::Xpbd { .. } => &[Position, Velocity],
             // The forces of the last substep saw a predicted velocity, as Verlet's do.
             Self::Yoshida4 => &[Position, Velocity, Force],
             Self::Verlet(Verlet {
@@ -176,6 +228,9 @@ impl Integrator {
             Self::Verlet(_) => "verlet",
             Self::RungeKutta4 => "rk4",
             Self::Yoshida4 => "yoshida4",
+            Self::ImplicitEuler => "implicit-euler",
+            Self::ImplicitMidpoint => "implicit-midpoint",
+            Self::Xpbd { .. } => "xpbd",
         }
     }
 
@@ -194,6 +249,9 @@ impl Integrator {
             Self::Verlet(_) => "Verlet",
             Self::RungeKutta4 => "RK4",
             Self::Yoshida4 => "Yoshida 4",
+            Self::ImplicitEuler => "Implicit Euler",
+            Self::ImplicitMidpoint => "Implicit midpoint",
+            Self::Xpbd { .. } => "XPBD",
         }
     }
 
@@ -214,6 +272,10 @@ impl Integrator {
             Self::RungeKutta4 => state.stages = Stages::new(state.position.len()),
             Self::Yoshida4 => state.half_step_velocity = state.velocity.clone(),
             Self::Verlet(options) => verlet::start(options, bodies, &mut state, dt),
+            Self::ImplicitEuler | Self::ImplicitMidpoint => {
+                state.implicit = Some(Box::new(Workspace::new(bodies, forces, &state.position)));
+            }
+            Self::Xpbd { .. } => state.previous_position = state.position.clone(),
             Self::Euler | Self::EulerCromer => {}
         }
         state
@@ -258,7 +320,25 @@ impl Integrator {
         // t_n, as step·dt (the run's clock, `Run::time`), so that it never accumulates roundoff.
         let t = state.step as f64 * dt;
         // Checked in the same loops, as an AND that vectorises, instead of in a pass of its own.
+        state.work.force_evaluations += match self {
+            // Counted where they vary.
+            Self::ImplicitEuler | Self::ImplicitMidpoint | Self::Xpbd { .. } => 0,
+            fixed => u64::from(fixed.force_evaluations()),
+        };
         let mut finite = match self {
+            Self::ImplicitEuler | Self::ImplicitMidpoint => {
+                let rule = match self {
+                    Self::ImplicitEuler => Rule::BackwardEuler,
+                    _ => Rule::Midpoint,
+                };
+                let (tame, work) =
+                    implicit::step::<D, DISSIPATION>(simd, bodies, forces, state, (t, dt), rule);
+                return finish::<D, DISSIPATION>(state, tame, work);
+            }
+            Self::Xpbd { substeps } => {
+                state.work.force_evaluations += 1; // the step's end, below
+                xpbd::step(simd, bodies, forces, state, (t, dt), substeps)
+            }
             Self::RungeKutta4 => {
                 let (tame, work) =
                     runge_kutta::step::<D, DISSIPATION>(simd, bodies, forces, state, t, dt);

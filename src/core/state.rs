@@ -3,8 +3,8 @@
 use std::ops::Range;
 
 use super::Vector;
-use super::integrator::Stages;
 use super::integrator::{Slices, evaluate, power_of};
+use super::integrator::{Stages, Workspace};
 use super::{Carried, Forces, Power, Simd};
 
 /// The bodies' constant properties: masses, and the inverse masses the step loop multiplies by.
@@ -63,6 +63,20 @@ impl<const D: usize> Bodies<D> {
     }
 }
 
+/// What the steps of a state have cost so far, counted by the steps themselves: the
+/// machine-independent part of a method's price.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Work {
+    /// Evaluations of the forces (XPBD's of the forces besides its springs, one a substep).
+    pub force_evaluations: u64,
+    /// Assemblies of the implicit methods' matrix (each one factorised).
+    pub assemblies: u64,
+    /// Linear solves.
+    pub solves: u64,
+    /// XPBD's passes over its constraints.
+    pub sweeps: u64,
+}
+
 /// What one integrator carries from step to step.
 #[derive(Clone, Debug)]
 pub struct State<const D: usize> {
@@ -78,6 +92,12 @@ pub struct State<const D: usize> {
     /// Kahan's compensation terms of Verlet's two sums (u and r), when it runs compensated
     /// (see [`Verlet::compensated`](super::integrator::Verlet)); empty otherwise.
     pub(super) carry: Vec<(Vector<D>, Vector<D>)>,
+    /// The implicit methods' linear system and Newton iterates; `None` for the other methods.
+    pub(super) implicit: Option<Box<Workspace<D>>>,
+    /// XPBD's positions at the start of a substep; empty for the other methods.
+    pub(super) previous_position: Vec<Vector<D>>,
+    /// What the steps so far cost.
+    pub(super) work: Work,
     /// F(r_n, v_n): evaluated once per step, at the end of the previous one.
     pub(super) force: Vec<Vector<D>>,
     /// F_{n−1}, for Verlet's two-point velocity prediction; empty otherwise.
@@ -106,6 +126,9 @@ impl<const D: usize> State<D> {
             half_step_velocity: Vec::new(),
             stages: Stages::default(),
             carry: Vec::new(),
+            implicit: None,
+            previous_position: Vec::new(),
+            work: Work::default(),
             force,
             previous_force: Vec::new(),
             step: 0,
@@ -132,6 +155,11 @@ impl<const D: usize> State<D> {
     /// n, the steps taken.
     pub fn step(&self) -> u64 {
         self.step
+    }
+
+    /// What the steps so far cost.
+    pub fn work(&self) -> Work {
+        self.work
     }
 
     /// Work done so far by the dissipative forces.
@@ -188,8 +216,12 @@ impl<const D: usize> State<D> {
             carry,
             force,
             previous_force,
-            // RK4's stages, written afresh before they are read in every step.
+            // RK4's stages, the implicit methods' iterates and XPBD's substep starts, written
+            // afresh before they are read in every step.
             stages: _,
+            implicit: _,
+            previous_position: _,
+            work: _,
             // Counters and bookkeeping, which no step without bookkeeping reads; the step count
             // is read as the time t = n·dt, but only by forces of time, which no repeating run
             // has (stability trials analyse the scene without them).

@@ -23,6 +23,12 @@ pub fn oscillator_limit(integrator: Integrator, omega: f64, zeta: f64) -> Option
         Integrator::RungeKutta4 if zeta == 0.0 => 2.0 * 2f64.sqrt(),
         Integrator::Yoshida4 if zeta == 0.0 => yoshida_undamped_limit(),
         Integrator::RungeKutta4 | Integrator::Yoshida4 => return None,
+        // Backward Euler's |λ| = 1/√(1 + (ω·h)²) and the midpoint's |λ| = 1 (undamped; below 1
+        // with damping) hold at every h; so does XPBD's 1/√(1 + (ω·h/n)²) a substep on a
+        // spring to a fixed point.
+        Integrator::ImplicitEuler | Integrator::ImplicitMidpoint | Integrator::Xpbd { .. } => {
+            f64::INFINITY
+        }
     };
     Some(limit / omega)
 }

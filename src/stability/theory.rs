@@ -10,9 +10,9 @@ use std::sync::OnceLock;
 
 use nalgebra::{DMatrix, DVector};
 
-use super::Equilibrium;
 use super::bisection::bisect;
 use super::spectrum::{eigenvalues, spectral_radius};
+use super::{Equilibrium, UNCONDITIONAL_TRIALS};
 use crate::core::{Carried, Integrator, Simd, Vector, Verlet};
 use crate::scene::Scene;
 
@@ -26,6 +26,13 @@ pub const MAX_DEGREES_OF_FREEDOM: usize = 200;
 /// differences. Undamped symplectic maps have |λ| = 1 exactly below their limit.
 const ROUNDOFF_RADIUS: f64 = 1e-9;
 
+/// [`UNCONDITIONAL_TRIALS`] in words: "1, 10, 100 and 1000".
+pub fn trial_factors() -> String {
+    let factors: Vec<String> = UNCONDITIONAL_TRIALS.map(|f| f.to_string()).into();
+    let (last, rest) = factors.split_last().expect("trials");
+    format!("{} and {last}", rest.join(", "))
+}
+
 /// What linear theory says about one integrator on one scene.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Theory {
@@ -33,6 +40,9 @@ pub enum Theory {
     Stable { max_dt: f64 },
     /// The linearised step grows at every dt > 0: some mode is undamped (explicit Euler).
     Never,
+    /// The spectral radius is at most 1 at each of [`UNCONDITIONAL_TRIALS`] × the lesson's dt:
+    /// an implicit method (or XPBD) on springs, meant to be stable whatever the dt.
+    Unconditional,
     /// No static equilibrium to linearise about: free fall, a free body, a scene that never rests.
     NoEquilibrium,
     /// Gravitation between bodies: an orbit never rests, and its hard part, the close encounter,
@@ -52,6 +62,7 @@ impl Theory {
             Self::Stable { max_dt } => Some(max_dt),
             Self::Never => Some(0.0),
             Self::NoEquilibrium
+            | Self::Unconditional
             | Self::Gravitation
             | Self::TooLarge { .. }
             | Self::Unconverged { .. } => None,
@@ -63,6 +74,11 @@ impl Theory {
         match self {
             Self::Stable { .. } => "spectral radius of the linearised step ≤ 1".into(),
             Self::Never => "never stable: the linearised step grows at every dt".into(),
+            Self::Unconditional => format!(
+                "stable at every dt tried: the spectral radius of the linearised step is ≤ 1 at \
+                 {} × the lesson's dt",
+                trial_factors()
+            ),
             Self::NoEquilibrium => "no static equilibrium to linearise about".into(),
             Self::Gravitation => "gravitation between bodies: no static equilibrium, and a close \
                                   encounter is nonlinear; linear theory does not apply"
@@ -172,6 +188,9 @@ impl<const D: usize> Equilibrium<D> {
         if integrator == Integrator::Euler {
             return self.euler_theory(scene, start);
         }
+        if integrator.is_unconditionally_stable() {
+            return self.unconditional_theory(scene, integrator, start);
+        }
         // The first dt whose eigenvalues do not converge ends the search: every further
         // question is answered at once, and the answer is that dt.
         let unconverged = OnceLock::new();
@@ -195,6 +214,34 @@ impl<const D: usize> Equilibrium<D> {
             Some(max_dt) => Theory::Stable { max_dt },
             None => Theory::NoEquilibrium, // stable at every dt: nothing restores, nothing limits
         }
+    }
+
+    /// A method meant to be stable at every dt, asked at [`UNCONDITIONAL_TRIALS`] × `start` (its
+    /// Newton iterations end at a tolerance, which makes the finite differences of its map, and
+    /// so its radius, uncertain to about 10⁻⁸ at the largest dts a bisection would reach); where
+    /// the radius passes 1, the search for the limit below.
+    fn unconditional_theory(&self, scene: &Scene<D>, integrator: Integrator, start: f64) -> Theory {
+        for factor in UNCONDITIONAL_TRIALS {
+            let dt = start * factor;
+            match self.spectral_radius(scene, integrator, dt) {
+                None => return Theory::Unconverged { dt },
+                Some(radius) if radius > 1.0 + ROUNDOFF_RADIUS => {
+                    let stable = |dt: f64, _: &dyn Fn() -> bool| {
+                        Some(
+                            self.spectral_radius(scene, integrator, dt)
+                                .is_some_and(|radius| radius <= 1.0 + ROUNDOFF_RADIUS),
+                        )
+                    };
+                    return match bisect(stable, dt, 1e-9) {
+                        Some(0.0) => Theory::Never,
+                        Some(max_dt) => Theory::Stable { max_dt },
+                        None => Theory::Unconditional,
+                    };
+                }
+                Some(_) => {}
+            }
+        }
+        Theory::Unconditional
     }
 
     /// Explicit Euler's map is exactly I + dt·A (A the linearised equation of motion), so its

@@ -67,7 +67,7 @@ impl App {
         } else {
             options.panes
         };
-        let shown: Vec<bool> = Integrator::EVERY
+        let shown: Vec<bool> = Integrator::EXPLICIT
             .iter()
             .map(|m| named.contains(m))
             .collect();

@@ -268,7 +268,7 @@ pub enum HelpRow {
 /// notes.
 pub fn help(width: u16) -> Vec<HelpRow> {
     let inner = usize::from(width.min(HELP_WIDTH).saturating_sub(2));
-    let methods: Vec<&str> = Integrator::EVERY.iter().map(|m| m.label()).collect();
+    let methods: Vec<&str> = Integrator::EXPLICIT.iter().map(|m| m.label()).collect();
     let digits: Vec<String> = (1..=methods.len()).map(|d| d.to_string()).collect();
     let panes = (
         digits.join(" "),

@@ -14,7 +14,7 @@ use crate::common;
 
 fn app_with(lesson: ruch::lesson::Lesson, panes: usize) -> App {
     let options = Options {
-        panes: Integrator::EVERY[..panes].to_vec(),
+        panes: Integrator::EXPLICIT[..panes].to_vec(),
         ..Options::default()
     };
     let (lessons, current) = lessons_with(Some(lesson));
@@ -124,7 +124,7 @@ fn readouts_and_the_header_are_never_cut() {
     for (id, seconds) in states {
         let mut app = app_with(ruch::lesson::Lesson::find(id).unwrap(), 1);
         advance(&mut app, seconds);
-        for panes in 1..=Integrator::EVERY.len() {
+        for panes in 1..=Integrator::EXPLICIT.len() {
             if panes > 1 {
                 let key = char::from_digit(panes as u32, 10).unwrap();
                 app.update(&Event::Key(KeyEvent::new(

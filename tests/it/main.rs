@@ -25,6 +25,7 @@ mod report;
 mod resonance;
 mod shown;
 mod simd;
+mod stiff;
 mod terminal;
 mod time;
 mod ui;

@@ -11,7 +11,7 @@ fn sweep(id: &str, duration: Option<f64>) -> LessonReport {
     report::sweep(
         &builtin(id).unwrap(),
         SceneOverride::default(),
-        &Integrator::EVERY,
+        &Integrator::EXPLICIT,
         duration,
         Timing { min_seconds: 0.0 },
         &mut |_| true,
@@ -316,7 +316,7 @@ fn the_tiny_dt_sweep_shows_what_compensation_buys() {
 #[test]
 fn the_long_run_measures_what_theory_says() {
     let lesson = builtin("oscillator").unwrap();
-    let methods = Integrator::EVERY;
+    let methods = Integrator::EXPLICIT;
     let long = report::long_run(&lesson, &methods, 1e4).unwrap();
     let (omega, dt) = (long.omega, long.dt);
     let y = omega * dt;
@@ -412,7 +412,7 @@ fn errors(report: &LessonReport) -> Vec<String> {
 fn the_rows_are_the_same_bits_on_one_thread_or_many_as_before_the_sweep_went_parallel() {
     let lesson = builtin("spring-chain").unwrap();
     // Verlet with the two-point prediction, the default when the rows were pinned.
-    let methods = Integrator::EVERY.map(|m| m.predicting(VelocityPrediction::TwoPoint));
+    let methods = Integrator::EXPLICIT.map(|m| m.predicting(VelocityPrediction::TwoPoint));
     let on = |threads: usize| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)

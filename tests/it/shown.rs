@@ -161,7 +161,7 @@ fn claims_with_a_wrong_type_are_told_in_the_lessons_words() {
             "versus.toml",
             claim("quantity = \"distance\"\nversus = \"all\"\nbelow = 1"),
             ":15:10: expectation: versus \"all\" must be one method: euler, euler-cromer, verlet, \
-             rk4, yoshida4",
+             rk4, yoshida4, implicit-euler, implicit-midpoint, xpbd",
         ),
         (
             "table.toml",

@@ -107,7 +107,13 @@ phase = 0.4
 "#,
     );
     let driven = inexact_oscillator_with(0.0, DRIVE);
-    for integrator in Integrator::EVERY {
+    // Backward Euler's one linearised step sees the anchor's move through the spring's
+    // derivative, a drive at t_n; XPBD's constraint sees the anchor at its substep's end, a drive
+    // at its start: for those two the scenes differ by O(dt), as first-order methods may.
+    let same_times = Integrator::EVERY
+        .into_iter()
+        .filter(|m| !matches!(m, Integrator::ImplicitEuler | Integrator::Xpbd { .. }));
+    for integrator in same_times {
         let (a, b) = (
             run_1d(&shaken, &[integrator], 0.01, 1000),
             run_1d(&driven, &[integrator], 0.01, 1000),
@@ -134,8 +140,9 @@ phase = 0.4
 }
 
 /// The planet's energy is ½v² − 1/r = −½ at the start, and the symplectic methods keep it there
-/// within a band; r × v, 0.8, is kept to roundoff by Euler-Cromer, Verlet and Yoshida 4 (every
-/// kick is along r), not by Euler or RK4.
+/// within a band; r × v, 0.8, is kept to roundoff by Euler-Cromer, Verlet, Yoshida 4 and XPBD
+/// (every kick is along r) and by the implicit midpoint rule (it keeps every quadratic invariant),
+/// not by Euler, RK4 or backward Euler.
 #[test]
 fn gravitation_keeps_energy_in_a_band_and_the_symplectic_methods_keep_angular_momentum() {
     let lesson = ruch::lesson::builtin("kepler").unwrap();
@@ -150,8 +157,17 @@ fn gravitation_keeps_energy_in_a_band_and_the_symplectic_methods_keep_angular_mo
     run.advance(2_000);
     for (lane, integrator) in Integrator::EVERY.into_iter().enumerate() {
         let drift = (momentum(&run, lane) - 0.8).abs() / 0.8;
-        let conserved = !matches!(integrator, Integrator::Euler | Integrator::RungeKutta4);
-        assert_eq!(drift < 1e-12, conserved, "{integrator:?}: {drift:e}");
+        let conserved = !matches!(
+            integrator,
+            Integrator::Euler | Integrator::RungeKutta4 | Integrator::ImplicitEuler
+        );
+        // XPBD's velocity is a difference of positions over h = dt/20: 10⁻¹³ of roundoff a substep.
+        let roundoff = if let Integrator::Xpbd { .. } = integrator {
+            1e-10
+        } else {
+            1e-12
+        };
+        assert_eq!(drift < roundoff, conserved, "{integrator:?}: {drift:e}");
     }
 }
 

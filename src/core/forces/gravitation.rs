@@ -1,5 +1,9 @@
 //! Newton's gravitation between listed bodies, with an optional softening length.
 
+use nalgebra::SMatrix;
+
+use super::Part;
+
 use crate::core::Vector;
 
 /// F_a = G·m_a·m_b·d/(|d|² + ε²)^{3/2} on a, with d = r_b − r_a, and −F_a on b, for every pair
@@ -48,6 +52,32 @@ impl Gravitation {
             let pull = d * (self.constant * self.mass[i] * self.mass[j] / (r2 * r2.sqrt()));
             force[a] += pull;
             force[b] -= pull;
+        }
+    }
+
+    /// Each pair's ∂F_a/∂d, whole or its pulling `part` (see [`super::linearise`]): with
+    /// g = G·m_a·m_b/s³, s² = |d|² + ε², the derivative is g·[I − 3·d·dᵀ/s²]; sideways it pulls
+    /// back with g, along d with g·(1 − 3|d|²/s²), negative outside ε/√2.
+    pub(super) fn linearise<const D: usize>(
+        &self,
+        position: &[Vector<D>],
+        part: Part,
+        mut visit: impl FnMut(usize, usize, SMatrix<f64, D, D>),
+    ) {
+        let eps2 = self.softening * self.softening;
+        for (i, j) in self.pairs() {
+            let (a, b) = (self.bodies[i], self.bodies[j]);
+            let d = position[b] - position[a];
+            let r2 = d.norm_squared() + eps2;
+            let g = self.constant * self.mass[i] * self.mass[j] / (r2 * r2.sqrt());
+            let along = if d.norm_squared() > 0.0 {
+                d * d.transpose() / d.norm_squared()
+            } else {
+                SMatrix::zeros()
+            };
+            let kept = part.keep(1.0 - 3.0 * d.norm_squared() / r2);
+            let identity = SMatrix::<f64, D, D>::identity();
+            visit(a, b, ((identity - along) + along * kept) * g);
         }
     }
 

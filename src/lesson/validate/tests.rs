@@ -105,7 +105,7 @@ fn expectations_are_validated_where_they_stand() {
         error(&claim(
             "integrator = \"rk5\"\nquantity = \"energy_error\"\nbelow = 0.1\n"
         )),
-        "t.toml:18:14: expectation: integrator \"rk5\" must be euler, euler-cromer, verlet, rk4, yoshida4 or all"
+        "t.toml:18:14: expectation: integrator \"rk5\" must be euler, euler-cromer, verlet, rk4, yoshida4, implicit-euler, implicit-midpoint, xpbd or all"
     );
     assert!(
         error(&claim(

@@ -35,7 +35,7 @@ impl Lanes {
     pub fn new(lesson: &Lesson, changes: SceneOverride, dt: f64, steps_per_run: u64) -> Self {
         // One lane a method, in pane order; the references' panes open hidden, but run all the same,
         // so that showing one shows it at the same step as the others.
-        let sim = simulate(lesson, changes, &Integrator::EVERY, dt);
+        let sim = simulate(lesson, changes, &Integrator::EXPLICIT, dt);
         let histories = (0..sim.lane_count())
             .map(|lane| LaneHistory::new(sim.as_ref(), lane, steps_per_run))
             .collect();
