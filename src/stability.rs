@@ -283,12 +283,14 @@ mod tests {
         // Pinned from `ruch stability damped-oscillator --format json` before trials stopped
         // early (and before the methods ran in parallel); two-point Verlet's again, with the
         // repeat check switched off, when the search first asked just below theory's limit
-        // (0.9512483122952277 before, from twenty questions).
+        // (0.9512483122952277 before, from twenty questions); Euler's again when its theory came
+        // from the equation of motion, 0.05 where the step's Jacobian gave 0.05000000000000003
+        // (0.05004572868347171 before).
         let measured: Vec<_> = found.iter().map(|l| l.max_stable_dt).collect();
         assert_eq!(
             measured,
             [
-                Some(0.05004572868347171),
+                Some(0.05004572868347168),
                 Some(0.9512492194771768),
                 Some(0.9512487438525671)
             ]

@@ -52,6 +52,6 @@ for path in sys.argv[1:]:
     if r is None:
         print(f"{name}: no springs, no equilibrium")
         continue
-    print(f"{name}: free {r['free']}, euler {r['euler']:.6g} s, euler-cromer {r['euler-cromer']:.9g} s, "
+    print(f"{name}: free {r['free']}, euler {r['euler']:.7g} s, euler-cromer {r['euler-cromer']:.9g} s, "
           f"verlet (one-point) {r['verlet']:.9g} s, two-point {r['verlet-two-point']:.9g} s, "
           f"omega_max {r['omega_max']:.6g}, least damped zeta {r['least damped'][0]:.3g} at {r['least damped'][1]:.4g} rad/s")

@@ -147,10 +147,14 @@ impl<const D: usize> Equilibrium<D> {
         k
     }
 
-    /// −∂F/∂v at the equilibrium, by central differences (exact: the forces are linear in v).
+    /// −∂F/∂v at the equilibrium, by central differences, exact at any step since the forces are
+    /// linear in v: the step is a speed of one scene size a second, so that the dampers' forces
+    /// stand out of the forces at rest (tensions, weights) they are summed with. At 10⁻⁶ of it
+    /// their roundoff was 10⁻⁸ of C, and Euler's limit on jelly-cube, set by a barely damped
+    /// swing, was 7·10⁻⁶ low.
     fn damping(&self, scene: &Scene<D>) -> DMatrix<f64> {
         let n = self.coordinates.len();
-        let h = 1e-6 * scene.size().max(1.0);
+        let h = scene.size().max(1.0);
         let mut c = DMatrix::zeros(n, n);
         for (j, &(b, k)) in self.coordinates.iter().enumerate() {
             let mut velocity = vec![Vector::<D>::zeros(); scene.len()];
@@ -161,6 +165,37 @@ impl<const D: usize> Equilibrium<D> {
             c.set_column(j, &((minus - plus) / (2.0 * h)));
         }
         c
+    }
+
+    /// The linearised equation of motion about the equilibrium as a first-order system ẋ = A·x
+    /// over the positions and velocities of the degrees of freedom, stacked as the step of
+    /// [`Integrator::Euler`] carries them: ṙ = v, v̇ = −M⁻¹K·r − M⁻¹C·v, with K the
+    /// [`stiffness`](Self::stiffness), C the [`damping`](Self::damping) and M the masses, no dt in
+    /// any of them. The velocities are divided by s = √(max Kᵢᵢ/mᵢ), a similarity that leaves the
+    /// eigenvalues as they are and makes every block about s in size: unbalanced, the block I
+    /// beside M⁻¹K of size ω_max² would take roundoff of ε·ω_max² in the QR iteration.
+    pub(super) fn linearised_motion(&self, scene: &Scene<D>) -> DMatrix<f64> {
+        let n = self.degrees_of_freedom();
+        let per_mass = |matrix: DMatrix<f64>| {
+            DMatrix::from_fn(n, n, |i, j| {
+                matrix[(i, j)] * scene.bodies.inverse_mass()[self.coordinates[i].0]
+            })
+        };
+        let stiffness = per_mass(self.stiffness(scene));
+        let damping = per_mass(self.damping(scene));
+        let scale = stiffness.diagonal().amax().sqrt();
+        let scale = if scale > 0.0 && scale.is_finite() {
+            scale
+        } else {
+            1.0
+        };
+        let mut motion = DMatrix::zeros(2 * n, 2 * n);
+        motion.view_mut((0, n), (n, n)).fill_diagonal(scale);
+        motion
+            .view_mut((n, 0), (n, n))
+            .copy_from(&(stiffness / -scale));
+        motion.view_mut((n, n), (n, n)).copy_from(&-damping);
+        motion
     }
 
     /// An orthonormal basis (columns, over the degrees of freedom) of the directions in which the

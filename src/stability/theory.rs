@@ -1,10 +1,11 @@
 //! Linear theory from the step itself: the Jacobian of an integrator's own one-step map about
 //! the equilibrium (by finite differences of [`Integrator::step`]), and the largest dt at which
-//! that map's spectral radius is at most 1.
+//! that map's spectral radius is at most 1; for explicit Euler, whose map is I + dt·A, from the
+//! eigenvalues of the linearised equation of motion A itself.
 //!
 //! Nothing here knows a closed form: the oscillator's ω·dt = 2, Euler's 2ζ/ω and the chain's
 //! 2/ω_max come out of the eigenvalues (the tests check them against [`super::closed_forms`] to
-//! 10⁻⁶).
+//! 10⁻⁶, Euler's to 10⁻⁹).
 
 use std::sync::OnceLock;
 
@@ -197,17 +198,21 @@ impl<const D: usize> Equilibrium<D> {
         }
     }
 
-    /// Explicit Euler's map is exactly I + dt·A (A the linearised equation of motion), so its
-    /// eigenvalues are 1 + dt·μ for the eigenvalues μ of A = (J − I)/dt, J its own Jacobian.
-    /// |1 + dt·μ| ≤ 1 gives dt ≤ −2·Re μ/|μ|²; an undamped mode (Re μ = 0, up to roundoff) grows at
-    /// every dt, however small — which a tolerance on the radius itself could not tell apart
-    /// from roundoff, since the growth 1 + (|μ|·dt)²/2 tends to 1.
+    /// Explicit Euler's map is exactly I + dt·A, A the linearised equation of motion (see
+    /// [`Equilibrium::linearised_motion`]), so its eigenvalues are 1 + dt·μ for the eigenvalues μ
+    /// of A. |1 + dt·μ| ≤ 1 gives dt ≤ −2·Re μ/|μ|²; an undamped mode (Re μ = 0, up to roundoff)
+    /// grows at every dt, however small — which a tolerance on the radius itself could not tell
+    /// apart from roundoff, since the growth 1 + (|μ|·dt)²/2 tends to 1. A comes from the
+    /// stiffness and damping, which hold no dt, not from the step's own Jacobian J as (J − I)/dt:
+    /// that division multiplied J's roundoff by 1/dt, and jelly-cube's limit, 3.001426·10⁻⁷ s
+    /// with J taken at its dt, became 3.001541·10⁻⁷ s with J at 100 × it. Against an independent
+    /// computation (docs/checks/limits.py: analytic K and C, numpy) the limits agree to 2·10⁻⁷
+    /// on jelly-cube (3.001542·10⁻⁷ s), whose barely damped swing (ζ = 2.8·10⁻⁷) sets it, and
+    /// to 3·10⁻⁸ on spring-chain.
     fn euler_theory(&self, scene: &Scene<D>, start: f64) -> Theory {
-        let jacobian = self.step_jacobian(scene, Integrator::Euler, start);
-        let n = jacobian.nrows();
-        let motion = (jacobian - DMatrix::identity(n, n)) / start;
-        // The free directions' μ = 0 would split into ±√ε/dt, which may have Re μ ≥ 0.
-        let motion = self.without_free(scene, Integrator::Euler, motion);
+        // A free direction's double μ = 0 (a Jordan block) would split by roundoff into a pair
+        // ±√ε·s, which may have Re μ ≥ 0.
+        let motion = self.without_free(scene, Integrator::Euler, self.linearised_motion(scene));
         let Some(mu) = eigenvalues(motion) else {
             return Theory::Unconverged { dt: start };
         };
@@ -297,11 +302,54 @@ mod tests {
                     continue; // the fourth-order methods with damping: see the next test
                 };
                 let dt = found.dt().unwrap();
+                // Euler's from the equation of motion, the others' bisected to 10⁻⁹. Critically
+                // damped, Euler's μ is a double root, which the stiffness's roundoff (10⁻¹⁰ of
+                // it) splits by its square root: 1.00004·10⁻⁶ here.
+                let within = match integrator {
+                    Integrator::Euler if zeta == 1.0 => 1e-5,
+                    Integrator::Euler => 1e-9,
+                    _ => 1e-6,
+                };
                 assert!(
-                    (dt / closed - 1.0).abs() < 1e-6,
+                    (dt / closed - 1.0).abs() < within,
                     "ζ = {zeta}, {integrator:?}: {dt} vs {closed}"
                 );
             }
+        }
+    }
+
+    /// Euler's limit comes from the stiffness and damping, which hold no dt: searched from the
+    /// lesson's dt or from 100 × it, it is the same number. From the step's Jacobian as (J − I)/dt
+    /// it was not: jelly-cube's 3.001426·10⁻⁷ s became 3.001541·10⁻⁷ s.
+    #[test]
+    fn eulers_limit_does_not_depend_on_the_dt_it_is_searched_from() {
+        for id in ["jelly-cube", "spring-chain", "goo-bridge", "damped-oscillator"] {
+            let lesson = crate::lesson::builtin(id).unwrap();
+            crate::with_dimension!(lesson.dimensions, D => {
+                let scene = lesson.scene::<D>();
+                let equilibrium = Equilibrium::of(&scene).unwrap();
+                let at = |dt: f64| equilibrium.theory(&scene, Integrator::Euler, dt);
+                assert!(at(lesson.dt).dt().unwrap() > 0.0, "{id}: {:?}", at(lesson.dt));
+                assert_eq!(at(lesson.dt), at(100.0 * lesson.dt), "{id}");
+            });
+        }
+    }
+
+    /// Euler's limits where a barely damped mode sets them agree with an independent computation
+    /// to 10⁻⁶: `python3 docs/checks/limits.py` (analytic K and C, numpy's eigenvalues) gives
+    /// 3.001543·10⁻⁷ s on jelly-cube (its swing, ζ = 2.8·10⁻⁷) and 5.982364·10⁻⁸ s on
+    /// spring-chain (ζ = 9.9·10⁻⁷). The damping taken at 10⁻⁶ of the scene's speed was 7·10⁻⁶
+    /// low on jelly-cube, (J − I)/dt 4·10⁻⁵.
+    #[test]
+    fn eulers_barely_damped_limits_agree_with_an_independent_computation() {
+        for (id, independent) in [("jelly-cube", 3.001543e-7), ("spring-chain", 5.982364e-8)] {
+            let lesson = crate::lesson::builtin(id).unwrap();
+            crate::with_dimension!(lesson.dimensions, D => {
+                let scene = lesson.scene::<D>();
+                let equilibrium = Equilibrium::of(&scene).unwrap();
+                let dt = equilibrium.theory(&scene, Integrator::Euler, lesson.dt).dt().unwrap();
+                assert!((dt / independent - 1.0).abs() < 1e-6, "{id}: {dt} vs {independent}");
+            });
         }
     }
 
@@ -336,8 +384,9 @@ mod tests {
         ] {
             let dt = equilibrium.theory(&scene, integrator, 0.01).dt().unwrap();
             let closed = oscillator_limit(integrator, omega, zeta).unwrap();
+            let within = if integrator == Integrator::Euler { 1e-9 } else { 1e-6 };
             assert!(
-                (dt / closed - 1.0).abs() < 1e-6,
+                (dt / closed - 1.0).abs() < within,
                 "{integrator:?}: {dt} vs {closed}"
             );
         }
