@@ -137,9 +137,11 @@ impl<const D: usize> Run<D> {
     #[inline(always)]
     fn advance_on(&mut self, simd: Simd, steps: u64) {
         let (scene, dt, bookkeeping) = (&self.scene, self.dt, self.bookkeeping);
+        let held = scene.forces.tether.is_some();
         for lane in self.lanes.iter_mut().filter(|lane| lane.is_running()) {
             // A plain loop, so that the step is inlined into the instruction set's copy.
             for _ in 0..steps {
+                let before = held.then(|| unbooked(scene, &lane.state));
                 let tame = if bookkeeping {
                     lane.integrator.step::<D, true>(
                         simd,
@@ -157,6 +159,10 @@ impl<const D: usize> Run<D> {
                         dt,
                     )
                 };
+                if let Some(before) = before {
+                    let work = unbooked(scene, &lane.state) - before;
+                    lane.state.add_external_work(work);
+                }
                 if !tame {
                     lane.diverged_at = Some(lane.state.step());
                     break;
@@ -168,8 +174,9 @@ impl<const D: usize> Run<D> {
     /// Ties a body to a point in every lane, or lets go (`None`); the next step starts from the
     /// forces that now act. The energy jumps when the tether is tied, moved or let go (its spring
     /// appears, stretches or vanishes, and Verlet's reported velocity follows the new force):
-    /// that jump is the mouse's work, added to each lane's [`State::external_work`], so that the
-    /// energy balance measures the integrators alone.
+    /// that jump is the mouse's work, added to each lane's external work, and so is every change
+    /// of the energy while the tether holds (see [`Run::advance`]), so that the energy balance
+    /// measures the integrators on the scene alone.
     pub fn set_tether(&mut self, tether: Option<Tether<D>>) {
         let scene = &mut self.scene;
         let total =
@@ -229,6 +236,18 @@ impl<const D: usize> Run<D> {
     pub fn all_diverged(&self) -> bool {
         self.lanes.iter().all(|lane| !lane.is_running())
     }
+}
+
+/// What a lane's energy balance conserves before the mouse's work is taken off it: kinetic plus
+/// potential energy, plus the dissipated work, less the forces of time's. While the mouse holds a
+/// body every change of it is the mouse's: the tether is a stiff, strongly damped spring
+/// (ω·dt = 0.2, ζ = 0.7), and the methods' error on the motion it drives, which the balance
+/// would otherwise keep, was many times their own band on the scene after one jump of the cursor
+/// (on the oscillator, a jump of 5 columns and 4 rows while paused, then six steps: Verlet
+/// 0.022 and Yoshida 4 0.060 of E₀, against bands of 0.0025 and 8·10⁻⁶).
+fn unbooked<const D: usize>(scene: &Scene<D>, state: &State<D>) -> f64 {
+    let energy = EnergySample::of(&scene.bodies, &scene.forces, state, 0.0);
+    energy.conserved() + energy.external
 }
 
 #[cfg(test)]

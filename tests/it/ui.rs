@@ -741,10 +741,10 @@ fn a_jumpy_drag_between_steps_is_still_the_mouses_work() {
 }
 
 /// Once the mouse has let go, the symplectic pair's energy error is their own again, within the
-/// bands they keep without a mouse (Euler-Cromer ω·dt/2 = 5 %, Verlet (ω·dt)²/4 = 0.25 %, up to
-/// the tether's own part), though the mouse put a tenth of E₀ or more in or out.
+/// bands they keep without a mouse (Euler-Cromer ω·dt/2 = 5 %, Verlet (ω·dt)²/4 = 0.25 %, from
+/// where they stood at the grab), though the mouse put a tenth of E₀ or more in or out.
 fn back_in_their_bands(app: &App) {
-    for (lane, band) in [(1, 0.055), (2, 0.01)] {
+    for (lane, band) in [(1, 0.055), (2, 0.005)] {
         let energy = &app.histories()[lane].energy;
         let error = energy.error(energy.latest());
         assert!(
@@ -752,6 +752,97 @@ fn back_in_their_bands(app: &App) {
             "lane {lane}: the mouse did work"
         );
         assert!(error < band, "lane {lane}: ΔE/E₀ = {error} after the drag");
+    }
+}
+
+/// ΔE/E₀ of every lane of `app`.
+fn drifts(app: &App) -> Vec<f64> {
+    let histories = app.histories();
+    histories
+        .iter()
+        .map(|h| h.energy.drift(h.energy.latest()))
+        .collect()
+}
+
+/// The spread (largest less smallest) of every lane's ΔE/E₀ over `steps` steps from `app`'s state,
+/// and its ΔE/E₀ at each.
+fn spreads(app: &mut App, steps: u64) -> Vec<(f64, f64)> {
+    let mut range = vec![(f64::INFINITY, f64::NEG_INFINITY); app.histories().len()];
+    for _ in 0..steps {
+        app.step();
+        for ((low, high), drift) in range.iter_mut().zip(drifts(app)) {
+            (*low, *high) = (low.min(drift), high.max(drift));
+        }
+    }
+    range
+}
+
+/// The path of the audit (issue #21): paused, a press on Verlet's bob, the cursor 4 rows and 5
+/// columns away, space, and the release six steps later. The tether (ω·dt = 0.2, ζ = 0.7) then
+/// threw the bob with the energy of that stretch, about E₀, and each method's error on that stiff
+/// damped motion stayed in the balance: ΔE/E₀ went from −0.00014 to +0.022 for Verlet, from
+/// 4·10⁻⁷ to 0.060 for Yoshida 4, from 0.023 to −0.055 for Euler-Cromer (their bands 0.0025,
+/// 8·10⁻⁶ and 0.1). Every change of the energy while a body is held is the mouse's:
+/// ΔE/E₀ after the release is where it stood at the press, and then moves within the method's
+/// own band, the spread it has without a mouse, scaled to the energy the mouse left.
+#[test]
+fn a_drag_while_paused_leaves_each_method_its_own_band() {
+    let steps = 400; // 20 s at dt = 0.05 s: a few periods of the oscillator
+    let alone = spreads(&mut app("oscillator"), steps);
+    let mut app = app("oscillator");
+    advance(&mut app, 1.45);
+    press(&mut app, " ");
+    let (column, row) = drawn_body(&app, 2);
+    let at_grab = drifts(&app);
+    let e0: Vec<f64> = app
+        .histories()
+        .iter()
+        .map(|h| h.energy.initial().total())
+        .collect();
+    app.update(&mouse(MouseEventKind::Down(MouseButton::Left), column, row));
+    assert!(app.grab().is_some());
+    app.update(&mouse(
+        MouseEventKind::Drag(MouseButton::Left),
+        column + 5,
+        row + 4,
+    ));
+    press(&mut app, " ");
+    for _ in 0..6 {
+        app.tick(std::time::Duration::from_millis(50));
+    }
+    app.update(&mouse(
+        MouseEventKind::Up(MouseButton::Left),
+        column + 5,
+        row + 4,
+    ));
+    assert!(app.grab().is_none());
+    let at_release = drifts(&app);
+    let left: Vec<f64> = app
+        .histories()
+        .iter()
+        .map(|h| h.energy.latest().total())
+        .collect();
+    let after = spreads(&mut app, steps);
+    // Euler has no band: it grows.
+    for lane in 1..5 {
+        let external = app.histories()[lane].energy.latest().external;
+        assert!(
+            external.abs() > 0.1 * e0[lane],
+            "lane {lane}: the mouse did work"
+        );
+        assert!(
+            (at_release[lane] - at_grab[lane]).abs() < 1e-12,
+            "lane {lane}: ΔE/E₀ {} at the press, {} after the release",
+            at_grab[lane],
+            at_release[lane]
+        );
+        let band = (alone[lane].1 - alone[lane].0) * left[lane] / e0[lane];
+        let (low, high) = after[lane];
+        let moved = (high - at_release[lane]).max(at_release[lane] - low);
+        assert!(
+            moved <= band * 1.01 + 1e-12,
+            "lane {lane}: ΔE/E₀ moved by {moved} after the release, its band {band}"
+        );
     }
 }
 
