@@ -323,7 +323,12 @@ mod tests {
     /// it was not: jelly-cube's 3.001426·10⁻⁷ s became 3.001541·10⁻⁷ s.
     #[test]
     fn eulers_limit_does_not_depend_on_the_dt_it_is_searched_from() {
-        for id in ["jelly-cube", "spring-chain", "goo-bridge", "damped-oscillator"] {
+        for id in [
+            "jelly-cube",
+            "spring-chain",
+            "goo-bridge",
+            "damped-oscillator",
+        ] {
             let lesson = crate::lesson::builtin(id).unwrap();
             crate::with_dimension!(lesson.dimensions, D => {
                 let scene = lesson.scene::<D>();
@@ -384,7 +389,11 @@ mod tests {
         ] {
             let dt = equilibrium.theory(&scene, integrator, 0.01).dt().unwrap();
             let closed = oscillator_limit(integrator, omega, zeta).unwrap();
-            let within = if integrator == Integrator::Euler { 1e-9 } else { 1e-6 };
+            let within = if integrator == Integrator::Euler {
+                1e-9
+            } else {
+                1e-6
+            };
             assert!(
                 (dt / closed - 1.0).abs() < within,
                 "{integrator:?}: {dt} vs {closed}"

@@ -67,8 +67,12 @@ const LONG: u64 = 10;
 
 /// Linear theory's limit for `integrator` on `scene`, searched from the lesson's `dt` as
 /// [`limits`] does, and the measured limit agrees with it to 1 %: the trial [`limits`] runs
-/// stays bounded at 0.99× it over `trials` times the criterion's steps, and does not at 1.01× it.
-/// Two trials where a search would run some thirty, to the same end.
+/// stays bounded at 0.99× it over `trials` times the criterion's steps, and does not at 1.01× it
+/// — unless, for Euler, the linearised step grows there by so little that the deviation's
+/// energy could not pass the bound within a trial even from a nudge all in the growing mode
+/// (jelly-cube's swing at ζ = 2.8·10⁻⁷: `ruch stability`'s note says so, and its measured column
+/// is named for what it is, bounded N steps). Two trials where a search would run some thirty,
+/// to the same end.
 fn assert_breaks_at_theory<const D: usize>(
     what: &str,
     scene: &Scene<D>,
@@ -92,11 +96,36 @@ fn assert_breaks_at_theory<const D: usize>(
         trial.is_bounded(integrator, 0.99 * limit, long),
         "{what}, {integrator:?}: unbounded at 0.99 × {limit} over {trials} trials"
     );
-    assert!(
-        !trial.is_bounded(integrator, 1.01 * limit, criterion),
-        "{what}, {integrator:?}: bounded at 1.01 × {limit}"
-    );
+    if trial.is_bounded(integrator, 1.01 * limit, criterion) {
+        let growth = equilibrium
+            .spectral_radius(scene, integrator, 1.01 * limit)
+            .unwrap();
+        let energy = growth.powf(2.0 * criterion.steps as f64);
+        assert!(
+            integrator == EULER && growth > 1.0 && energy < criterion.bound,
+            "{what}, {integrator:?}: bounded at 1.01 × {limit}, growing by {growth} per step"
+        );
+    }
     limit
+}
+
+/// Every method on `scene` against linear theory (see [`assert_breaks_at_theory`]); Euler where a
+/// mode is undamped is never stable, and no measured run can agree with that.
+fn assert_every_method_breaks_at_theory<const D: usize>(
+    what: &str,
+    scene: &Scene<D>,
+    dt: f64,
+    criterion: Criterion,
+    trials: u64,
+) {
+    let equilibrium = Equilibrium::of(scene).unwrap_or_else(|| panic!("{what}: no equilibrium"));
+    for integrator in Integrator::EVERY {
+        if equilibrium.theory(scene, integrator, dt) == Theory::Never {
+            assert_eq!(integrator, EULER, "{what}: only Euler is never stable");
+            continue;
+        }
+        assert_breaks_at_theory(what, scene, dt, integrator, criterion, trials);
+    }
 }
 
 /// [`assert_breaks_at_theory`] on a 1-D lesson under its own criterion.
@@ -182,9 +211,9 @@ fn critically_and_over_damped_limits_are_measured_too(trials: u64) {
     }
 }
 
-/// A built-in lesson: the measured limits of the symplectic pair agree with linear theory to
-/// 1 % (see [`assert_breaks_at_theory`]); free fall and an orbit have no equilibrium to be stable
-/// about. A drive is left out, as `stability` leaves it out.
+/// A built-in lesson: the measured limits of every method agree with linear theory to 1 % (see
+/// [`assert_every_method_breaks_at_theory`]); free fall and an orbit have no equilibrium to be
+/// stable about. A drive is left out, as `stability` leaves it out.
 fn breaks_where_its_linearised_step_says(id: &str, trials: u64) {
     let lesson = ruch::lesson::builtin(id).unwrap();
     let criterion = Criterion::for_lesson(&lesson);
@@ -204,10 +233,70 @@ fn breaks_where_its_linearised_step_says(id: &str, trials: u64) {
             }
             return;
         }
-        for integrator in [CROMER, VERLET] {
-            assert_breaks_at_theory(id, &scene, lesson.dt, integrator, criterion, trials);
-        }
+        assert_every_method_breaks_at_theory(id, &scene, lesson.dt, criterion, trials);
     });
+}
+
+/// A 2-D net of beads of unequal masses, three wide and two deep under a middle bead, hanging from
+/// two corners: springs along its rows and columns and across its squares, at their rest lengths
+/// before gravity, lightly damped (every mode stretches a spring, so Euler has a limit).
+fn net() -> Lesson {
+    let mut text = String::from(
+        "[lesson]\nid = \"net\"\ntitle = \"t\"\nsummary = \"s\"\n[sim]\ndimensions = 2\n\
+         dt = 0.005\ngravity = [0.0, -9.81]\n",
+    );
+    let mut at = vec![];
+    for row in 0..3 {
+        for column in 0..3 {
+            let name = format!("n{row}{column}");
+            let kind = match (row, column) {
+                (0, 0) | (0, 2) => "fixed = true".to_owned(),
+                _ => format!("mass = {:?}", 0.05 + 0.01 * (row * 3 + column) as f64),
+            };
+            let position = [column as f64, -(row as f64)];
+            text += &format!("[[body]]\nname = \"{name}\"\n{kind}\nposition = {position:?}\n");
+            at.push((name, position));
+        }
+    }
+    let index = |row: usize, column: usize| row * 3 + column;
+    for row in 0..3 {
+        for column in 0..3 {
+            let neighbours = [(0, 1), (1, 0), (1, 1), (1, -1)];
+            for (dr, dc) in neighbours {
+                let (r, c) = (row + dr, column as i64 + dc);
+                if r > 2 || !(0..3).contains(&c) {
+                    continue;
+                }
+                let (a, b) = (&at[index(row, column)], &at[index(r, c as usize)]);
+                let length = ((a.1[0] - b.1[0]).powi(2) + (a.1[1] - b.1[1]).powi(2)).sqrt();
+                text += &format!(
+                    "[[spring]]\nbetween = [\"{}\", \"{}\"]\nstiffness = 80.0\n\
+                     rest_length = {length:?}\ndamping = 0.02\n",
+                    a.0, b.0
+                );
+            }
+        }
+    }
+    lesson(&text)
+}
+
+/// The scenes of issue #21 beside the built-in lessons: an undamped oscillator, a 1-D chain of
+/// unequal masses and stiffnesses, a 2-D hanging net (Euler's limit 0.237 ms, Euler-Cromer's
+/// 28.5 ms); every method against linear theory.
+fn written_scenes_break_where_their_linearised_step_says(trials: u64) {
+    let mass = [0.3, 0.1, 0.25, 0.15, 0.2, 0.05, 0.4];
+    let stiffness = [50.0, 30.0, 80.0, 40.0, 60.0, 20.0, 70.0, 45.0];
+    for (what, lesson) in [
+        ("undamped oscillator", oscillator(1.0, 4.0, 0.0, 1.0, 0.0)),
+        ("unequal chain", unequal_chain_text(&mass, &stiffness, 1.0)),
+        ("net", net()),
+    ] {
+        let criterion = Criterion::for_lesson(&lesson);
+        ruch::with_dimension!(lesson.dimensions, D => {
+            let scene = lesson.scene::<D>();
+            assert_every_method_breaks_at_theory(what, &scene, lesson.dt, criterion, trials);
+        });
+    }
 }
 
 /// Each test of a limit twice: in every `cargo test` with the run at 0.99× the limit one trial
@@ -248,6 +337,7 @@ limit_tests! {
     damped_limits => damped_limits_are_found_within_one_percent,
     fourth_order_limits => fourth_order_limits_are_found_within_one_percent,
     critically_and_over_damped_limits => critically_and_over_damped_limits_are_measured_too,
+    written_scenes_limits => written_scenes_break_where_their_linearised_step_says,
     ;
     free_fall_limits => "free-fall",
     oscillator_limits => "oscillator",
