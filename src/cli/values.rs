@@ -126,9 +126,9 @@ impl<P: TypedValueParser> TypedValueParser for Named<P> {
     }
 }
 
-/// The app's theme by name.
+/// The app's theme by name, an empty one a bad value (see [`Named`]).
 pub(super) fn theme() -> impl TypedValueParser<Value = crate::palette::Theme> {
-    PossibleValuesParser::new(["dark", "light"]).map(|name| name.parse().expect(LISTED))
+    Named(PossibleValuesParser::new(["dark", "light"]).map(|name| name.parse().expect(LISTED)))
 }
 
 pub(super) fn step_count(text: &str) -> Result<u64, String> {

@@ -277,6 +277,9 @@ fn bad_values_name_the_flag_and_exit_1() {
         ),
         (&["run", "oscillator", "--verlet-start="], "--verlet-start"),
         (&["stability", "oscillator", "--format="], "--format"),
+        // It said "a value is required … but none was supplied" (exit 2) for a value given empty.
+        (&["tui", "--theme=", "oscillator"], "--theme"),
+        (&["--theme=", "oscillator"], "--theme"),
     ] {
         let o = ruch(args);
         assert_eq!(o.status.code(), Some(1), "{args:?}");
