@@ -210,3 +210,28 @@ fn every_builtin_expectation_holds() {
         );
     }
 }
+
+/// braid's text gives Euler-Cromer's limit as the header shows it there (issue #21: it said
+/// "ω_max·dt ≈ 2" where the header shows 1.60): 23.6 ms, ω_max·dt = 1.60, the fastest mode's
+/// damping ratio 0.23.
+#[test]
+fn braids_text_gives_euler_cromers_limit_as_the_header_shows_it() {
+    let lesson = builtin("braid").unwrap();
+    ruch::with_dimension!(lesson.dimensions, D => {
+        let scene = lesson.scene::<D>();
+        let limit = ruch::stability::Analysis::of(&scene)
+            .theory(Integrator::EulerCromer, lesson.dt)
+            .dt()
+            .unwrap();
+        let omega_dt = scene.highest_frequency().unwrap() * limit;
+        // Euler-Cromer's limit is ω·dt = 2(√(1 + ζ²) − ζ) for the fastest mode's ζ.
+        let zeta = (4.0 - omega_dt * omega_dt) / (4.0 * omega_dt);
+        for said in [
+            format!("up to {:.1} ms", limit * 1e3),
+            format!("ω_max·dt = {omega_dt:.2} in the header"),
+            format!("ζ = {zeta:.2}"),
+        ] {
+            assert!(lesson.text.contains(&said), "{said:?} is not in braid's text");
+        }
+    });
+}
