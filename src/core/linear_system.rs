@@ -102,11 +102,6 @@ impl<const D: usize> LinearSystem<D> {
         }
     }
 
-    /// The number of unknowns: the movable bodies' coordinates.
-    pub fn len(&self) -> usize {
-        self.rhs.len()
-    }
-
     /// The place of `body`'s first coordinate in the system, `None` for a fixed body.
     pub fn coordinate(&self, body: usize) -> Option<usize> {
         self.place[body].map(|k| k * D)

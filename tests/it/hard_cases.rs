@@ -119,7 +119,7 @@ fn assert_every_method_breaks_at_theory<const D: usize>(
     trials: u64,
 ) {
     let equilibrium = Equilibrium::of(scene).unwrap_or_else(|| panic!("{what}: no equilibrium"));
-    for integrator in Integrator::EVERY {
+    for integrator in Integrator::EXPLICIT {
         if equilibrium.theory(scene, integrator, dt) == Theory::Never {
             assert_eq!(integrator, EULER, "{what}: only Euler is never stable");
             continue;

@@ -235,7 +235,7 @@ fn solve<const D: usize>(
             for p in 0..D {
                 let x = system.rhs[k + p];
                 dv[p] = if iterate { dv[p] + x } else { x };
-                if !(x.abs() <= largest) {
+                if x.abs() > largest || x.is_nan() {
                     largest = x.abs(); // a NaN too, which f64::max would drop
                 }
             }
