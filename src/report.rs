@@ -60,8 +60,9 @@ pub struct Row {
     pub integrator: Integrator,
     pub dt: f64,
     pub steps: u64,
-    /// Evaluations of the scene's forces the run took: steps × the method's evaluations per
-    /// step, the cost of a run on any machine.
+    /// Evaluations of the scene's forces the checked run took, counted (see
+    /// [`Integrator::work`]): the cost of a run on any machine. An overflowed run's stop where it
+    /// overflowed.
     pub force_evaluations: u64,
     /// The fastest of several timed runs, without energy bookkeeping.
     pub seconds: f64,

@@ -171,16 +171,22 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
                     ""
                 }
             )?;
+            let width = values::method_column(
+                results
+                    .iter()
+                    .map(|r| r.integrator)
+                    .chain(diverged.iter().map(|d| d.integrator)),
+            );
             writeln!(
                 out,
-                "{:<14}{:>24}  checksum Σ(x + y)",
+                "{:<width$}{:>24}  checksum Σ(x + y)",
                 "integrator", "ns per body-step"
             )?;
-            writeln!(out, "{:<14}{:>12}{:>12}", "", "fastest", "median")?;
+            writeln!(out, "{:<width$}{:>12}{:>12}", "", "fastest", "median")?;
             for r in &results {
                 writeln!(
                     out,
-                    "{:<14}{:>12.3}{:>12.3}  {}",
+                    "{:<width$}{:>12.3}{:>12.3}  {}",
                     r.integrator.name(),
                     r.ns_per_body_step,
                     r.median_ns_per_body_step,
@@ -190,7 +196,7 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
             for d in &diverged {
                 writeln!(
                     out,
-                    "{:<14}{:>24}  (step {} of {}: not timed)",
+                    "{:<width$}{:>24}  (step {} of {}: not timed)",
                     d.integrator.name(),
                     "diverged",
                     d.step,

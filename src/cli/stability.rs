@@ -89,11 +89,7 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
             }
             writeln!(out)?;
             let bounded = format!("bounded {} steps", criterion.steps);
-            // As wide as the longest name shown, and at least "integrator" and a space.
-            let name_width = found
-                .iter()
-                .map(|l| l.integrator.name().chars().count() + 1)
-                .fold(14, usize::max);
+            let name_width = values::method_column(found.iter().map(|l| l.integrator));
             writeln!(
                 out,
                 "{:<name_width$}{:>18}{bounded:>28}{:>12}",

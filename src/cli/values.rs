@@ -20,6 +20,16 @@ pub(super) static THE_THREE: LazyLock<String> = LazyLock::new(|| listed(&Integra
 pub(super) static EXPLICIT_METHODS: LazyLock<String> =
     LazyLock::new(|| listed(&Integrator::EXPLICIT));
 
+/// The width of a table's column of method names: the longest of `methods`' names and a space,
+/// and at least 14 ("integrator" and room), so that the explicit methods' tables keep their
+/// layout.
+pub(super) fn method_column(methods: impl IntoIterator<Item = Integrator>) -> usize {
+    methods
+        .into_iter()
+        .map(|m| m.name().chars().count() + 1)
+        .fold(14, usize::max)
+}
+
 fn listed(methods: &[Integrator]) -> String {
     let names: Vec<&str> = methods.iter().map(|m| m.name()).collect();
     names.join(",")

@@ -23,7 +23,7 @@ use verlet::velocity as verlet_velocity;
 pub use verlet::{VelocityPrediction, Verlet, VerletStart};
 pub use xpbd::DEFAULT_SUBSTEPS;
 
-use super::{Bodies, Forces, Power, Simd, State, Vector};
+use super::{Bodies, Forces, Power, Simd, State, Vector, Work};
 
 /// A method for m·r̈ = F(r, ṙ): an integrator with its options, one value per pane, lane and
 /// report row, with one contract name. Write a = F/m for the acceleration at step n; each
@@ -138,17 +138,30 @@ impl Integrator {
             .sum()
     }
 
-    /// Force evaluations per step: the machine-independent cost of a step. The implicit midpoint
-    /// rule's iterations vary; this is its usual count (two Newton iterations, the second finding
-    /// the first converged, and the step's end), which budgets count with; the runs count what
-    /// each step did (see [`State::work`]). XPBD's are its substeps' forces besides the springs
-    /// and the step's end.
+    /// Force evaluations per step: the machine-independent cost of a step, which the budgets
+    /// count with. The implicit midpoint rule's iterations vary: 3 allows two Newton iterations
+    /// and the step's end (a linear scene takes one iteration, a stiff swinging one more); the
+    /// report counts what each step did (see [`Integrator::work`]). XPBD's are its substeps'
+    /// forces besides the springs and the step's end.
     pub fn force_evaluations(self) -> u32 {
         match self {
             Self::Euler | Self::EulerCromer | Self::Verlet(_) | Self::ImplicitEuler => 1,
             Self::RungeKutta4 => 4,
             Self::Yoshida4 | Self::ImplicitMidpoint => 3,
             Self::Xpbd { substeps } => substeps.saturating_add(1),
+        }
+    }
+
+    /// What the steps of `state` have cost: counted by the steps where the cost varies (the
+    /// implicit methods, XPBD), the steps times [`Integrator::force_evaluations`] elsewhere, so
+    /// that the step loop of the explicit methods counts nothing.
+    pub fn work<const D: usize>(self, state: &State<D>) -> Work {
+        match self {
+            Self::ImplicitEuler | Self::ImplicitMidpoint | Self::Xpbd { .. } => state.work,
+            fixed => Work {
+                force_evaluations: state.step * u64::from(fixed.force_evaluations()),
+                ..Work::default()
+            },
         }
     }
 
@@ -320,11 +333,6 @@ impl Integrator {
         // t_n, as step·dt (the run's clock, `Run::time`), so that it never accumulates roundoff.
         let t = state.step as f64 * dt;
         // Checked in the same loops, as an AND that vectorises, instead of in a pass of its own.
-        state.work.force_evaluations += match self {
-            // Counted where they vary.
-            Self::ImplicitEuler | Self::ImplicitMidpoint | Self::Xpbd { .. } => 0,
-            fixed => u64::from(fixed.force_evaluations()),
-        };
         let mut finite = match self {
             Self::ImplicitEuler | Self::ImplicitMidpoint => {
                 let rule = match self {
@@ -335,10 +343,7 @@ impl Integrator {
                     implicit::step::<D, DISSIPATION>(simd, bodies, forces, state, (t, dt), rule);
                 return finish::<D, DISSIPATION>(state, tame, work);
             }
-            Self::Xpbd { substeps } => {
-                state.work.force_evaluations += 1; // the step's end, below
-                xpbd::step(simd, bodies, forces, state, (t, dt), substeps)
-            }
+            Self::Xpbd { substeps } => xpbd::step(simd, bodies, forces, state, (t, dt), substeps),
             Self::RungeKutta4 => {
                 let (tame, work) =
                     runge_kutta::step::<D, DISSIPATION>(simd, bodies, forces, state, t, dt);

@@ -96,7 +96,8 @@ pub struct State<const D: usize> {
     pub(super) implicit: Option<Box<Workspace<D>>>,
     /// XPBD's positions at the start of a substep; empty for the other methods.
     pub(super) previous_position: Vec<Vector<D>>,
-    /// What the steps so far cost.
+    /// What the steps so far cost, counted by the methods whose cost varies (see
+    /// [`Integrator::work`](super::Integrator::work)).
     pub(super) work: Work,
     /// F(r_n, v_n): evaluated once per step, at the end of the previous one.
     pub(super) force: Vec<Vector<D>>,
@@ -155,11 +156,6 @@ impl<const D: usize> State<D> {
     /// n, the steps taken.
     pub fn step(&self) -> u64 {
         self.step
-    }
-
-    /// What the steps so far cost.
-    pub fn work(&self) -> Work {
-        self.work
     }
 
     /// Work done so far by the dissipative forces.

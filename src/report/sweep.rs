@@ -345,6 +345,8 @@ struct Checked<const D: usize> {
     end: Option<Vec<Vector<D>>>,
     /// max |E − E₀| / |E₀| over the steps run.
     energy_error: f64,
+    /// The force evaluations of the steps run.
+    force_evaluations: u64,
 }
 
 impl<const D: usize> Checked<D> {
@@ -363,7 +365,7 @@ impl<const D: usize> Checked<D> {
             integrator,
             dt,
             steps,
-            force_evaluations: steps * u64::from(integrator.force_evaluations()),
+            force_evaluations: self.force_evaluations,
             seconds: 0.0,
             median_seconds: 0.0,
             timed_runs: 0,
@@ -407,6 +409,7 @@ fn check<const D: usize>(
     Ok(Checked {
         end: lane.is_running().then(|| lane.state.position().to_vec()),
         energy_error: trace.worst_error(),
+        force_evaluations: integrator.work(&lane.state).force_evaluations,
     })
 }
 

@@ -74,3 +74,16 @@ pub const A_FEW_SECONDS: [(&str, f64); 11] = [
     ("kepler", 5.0),
     ("resonance", 10.0),
 ];
+
+/// The observed order of the position error at t = 5 on the oscillator of [`oscillator`] (m = 1,
+/// k = 4, from x = 1, v = 0.5) against the exact solution, for `rows` dts halving from `coarsest`.
+pub fn order_from(integrator: Integrator, damping: f64, coarsest: f64, rows: i32) -> f64 {
+    let lesson = oscillator(1.0, 4.0, damping, 1.0, 0.5);
+    let points: Vec<(f64, f64)> = (0..rows)
+        .map(|k| {
+            let dt = coarsest / f64::powi(2.0, k);
+            (dt, exact_error_after(&lesson, integrator, dt, 5.0))
+        })
+        .collect();
+    ruch::report::observed_order(&points).unwrap()
+}

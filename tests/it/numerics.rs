@@ -1,8 +1,7 @@
 //! Exact numerical facts about the three integrators, true on any machine.
 
-use crate::common::{exact_error_after, lesson, oscillator, run_1d};
+use crate::common::{lesson, order_from, oscillator, run_1d};
 use ruch::core::{EnergySample, Integrator, Vector, VelocityPrediction, Verlet, VerletStart};
-use ruch::report::observed_order;
 use ruch::run::Run;
 
 const EULER: Integrator = Integrator::Euler;
@@ -89,18 +88,6 @@ fn first_order_methods_miss_free_fall_by_half_g_dt_t() {
 /// Position error at t = 5 against the exact solution, for dt halving six times from 0.004 s.
 fn order(integrator: Integrator, damping: f64) -> f64 {
     order_from(integrator, damping, 0.004, 6)
-}
-
-/// Position error at t = 5 against the exact solution, for `rows` dts halving from `coarsest`.
-fn order_from(integrator: Integrator, damping: f64, coarsest: f64, rows: i32) -> f64 {
-    let lesson = oscillator(1.0, 4.0, damping, 1.0, 0.5);
-    let points: Vec<(f64, f64)> = (0..rows)
-        .map(|k| {
-            let dt = coarsest / f64::powi(2.0, k);
-            (dt, exact_error_after(&lesson, integrator, dt, 5.0))
-        })
-        .collect();
-    observed_order(&points).unwrap()
 }
 
 #[test]

@@ -1,9 +1,8 @@
 //! The methods for stiff scenes: backward Euler's damping factor, the midpoint rule's kept
 //! energy and closed ledger, the orders, and stability at any dt where explicit methods break.
 
-use crate::common::{exact_error_after, lesson, oscillator, oscillator_text, run_1d};
+use crate::common::{exact_error_after, lesson, order_from, oscillator, oscillator_text, run_1d};
 use ruch::core::{Integrator, Work};
-use ruch::report::observed_order;
 
 const IMPLICIT_EULER: Integrator = Integrator::ImplicitEuler;
 const MIDPOINT: Integrator = Integrator::ImplicitMidpoint;
@@ -66,25 +65,13 @@ fn the_midpoint_ledger_closes_to_roundoff() {
     assert!(run.energy(&run.lanes[0]).dissipated > 0.99 * start);
 }
 
-/// Position error at t = 5 against the exact solution, for dts halving from `coarsest`.
-fn order(integrator: Integrator, damping: f64, coarsest: f64) -> f64 {
-    let lesson = oscillator(1.0, 4.0, damping, 1.0, 0.5);
-    let points: Vec<(f64, f64)> = (0..5)
-        .map(|k| {
-            let dt = coarsest / f64::powi(2.0, k);
-            (dt, exact_error_after(&lesson, integrator, dt, 5.0))
-        })
-        .collect();
-    observed_order(&points).unwrap()
-}
-
 /// Backward Euler is first order and the midpoint rule second, with damping too; XPBD at a fixed
 /// number of substeps is first order in dt (its substep tends to semi-implicit Euler's).
 #[test]
 fn the_orders_of_the_stiff_methods() {
     for (integrator, expected) in [(IMPLICIT_EULER, 1.0), (MIDPOINT, 2.0), (XPBD, 1.0)] {
         for damping in [0.0, 0.8] {
-            let p = order(integrator, damping, 0.02);
+            let p = order_from(integrator, damping, 0.02, 5);
             assert!(
                 (p - expected).abs() <= 0.05,
                 "{integrator:?}, damping {damping}: order {p}"
@@ -151,13 +138,12 @@ fn a_stiff_chain_at_a_sixtieth_of_a_second() {
 #[test]
 fn the_work_of_a_step_is_counted() {
     let lesson = undamped();
-    let run = run_1d(
-        &lesson,
-        &[IMPLICIT_EULER, MIDPOINT, XPBD, Integrator::RungeKutta4],
-        0.01,
-        10,
-    );
-    let work: Vec<Work> = run.lanes.iter().map(|l| l.state.work()).collect();
+    let run = run_1d(&lesson, &[IMPLICIT_EULER, MIDPOINT, XPBD], 0.01, 10);
+    let work: Vec<Work> = run
+        .lanes
+        .iter()
+        .map(|l| l.integrator.work(&l.state))
+        .collect();
     assert_eq!(
         work[0],
         Work {
@@ -172,5 +158,4 @@ fn the_work_of_a_step_is_counted() {
     assert_eq!(work[1].force_evaluations, 20);
     assert_eq!(work[2].sweeps, 200);
     assert_eq!(work[2].force_evaluations, 210);
-    assert_eq!(work[3].force_evaluations, 40);
 }

@@ -19,7 +19,7 @@
 use super::{Slices, evaluate, is_tame, power_of};
 use crate::core::forces::Part;
 use crate::core::linear_system::LinearSystem;
-use crate::core::{Bodies, Forces, Power, Simd, State, Vector};
+use crate::core::{Bodies, Forces, Power, Simd, State, Vector, Work};
 
 /// How far the Newton iteration of the midpoint rule goes: until an update changes no velocity by
 /// more than this fraction of the step's velocity scale, the largest of |v_n|, |Δv| and |r_n|/dt
@@ -118,24 +118,19 @@ pub(super) fn step<const D: usize, const DISSIPATION: bool>(
     for (x, v) in velocity.iter_mut().zip(v.iter()) {
         *x = v * (a * dt);
     }
-    let mut tame = false;
-    for part in PARTS {
-        force.copy_from_slice(f);
-        system.assemble(
-            bodies,
-            forces,
-            r,
-            coefficients,
-            part,
-            Some((velocity, force)),
-        );
-        work.assemblies += 1;
-        if solve(system, bodies, force, change, dt, false).is_some() {
-            work.solves += 1;
-            tame = true;
-            break;
-        }
-    }
+    let start = Some((&velocity[..], &f[..]));
+    let mut tame = update(
+        system,
+        (bodies, forces),
+        r,
+        coefficients,
+        start,
+        force,
+        change,
+        dt,
+        work,
+    )
+    .is_some();
 
     let mut midpoint = Power::default();
     if rule == Rule::Midpoint && tame {
@@ -161,16 +156,18 @@ pub(super) fn step<const D: usize, const DISSIPATION: bool>(
             );
             midpoint = power_of::<D, DISSIPATION>(forces, t + at * dt, dissipated, velocity, force);
             work.force_evaluations += 1;
-            let mut update = None;
-            for part in PARTS {
-                system.assemble(bodies, forces, position, coefficients, part, None);
-                work.assemblies += 1;
-                update = solve(system, bodies, force, change, dt, true);
-                if update.is_some() {
-                    work.solves += 1;
-                    break;
-                }
-            }
+            let scene = (bodies, forces);
+            let update = update(
+                system,
+                scene,
+                position,
+                coefficients,
+                None,
+                force,
+                change,
+                dt,
+                work,
+            );
             let scale = change.iter().map(|v| v.amax()).fold(speed, f64::max);
             match update {
                 Some(update) if update <= NEWTON_TOLERANCE * scale => break,
@@ -200,6 +197,39 @@ pub(super) fn step<const D: usize, const DISSIPATION: bool>(
         state.power = power;
     }
     (tame, booked)
+}
+
+/// One Newton update: A assembled at `position` and solved, from the whole derivative where A is
+/// positive definite, else from its pulling part ([`PARTS`]). `start` = (x, F_n) for the first
+/// iteration, linearised about the step's start: its forces are F_n − K·x, with the K of the same
+/// part; without it, the forces `force` were evaluated at `position`. Returns the largest
+/// coordinate of the update, `None` if neither A could be factorised.
+#[allow(clippy::too_many_arguments)] // the arrays of one iteration, borrowed apart
+fn update<const D: usize>(
+    system: &mut LinearSystem<D>,
+    (bodies, forces): (&Bodies<D>, &Forces<D>),
+    position: &[Vector<D>],
+    coefficients: (f64, f64),
+    start: Option<(&[Vector<D>], &[Vector<D>])>,
+    force: &mut [Vector<D>],
+    change: &mut [Vector<D>],
+    dt: f64,
+    work: &mut Work,
+) -> Option<f64> {
+    for part in PARTS {
+        let linearised = start.map(|(x, at_start)| {
+            force.copy_from_slice(at_start);
+            (x, &mut *force)
+        });
+        system.assemble(bodies, forces, position, coefficients, part, linearised);
+        work.assemblies += 1;
+        let update = solve(system, bodies, force, change, dt, start.is_none());
+        if update.is_some() {
+            work.solves += 1;
+            return update;
+        }
+    }
+    None
 }
 
 /// Solves for Δv (`iterate` false: A·Δv = dt·F with F the linearised forces) or for the update of

@@ -56,7 +56,7 @@ pub(super) fn step<const D: usize>(
             }
         }
     }
-    work.force_evaluations += u64::from(substeps);
+    work.force_evaluations += u64::from(substeps) + 1; // and the step's end, by the caller
     work.sweeps += u64::from(substeps);
     tame
 }
