@@ -16,6 +16,8 @@ use std::path::Path;
 
 use serde::Deserialize;
 
+use crate::core::Integrator;
+
 pub use builtin::{BUILTIN, builtin};
 pub use expectation::{Bound, Expectation, Quantity};
 pub use printable::{escape_controls, escape_path};
@@ -47,6 +49,9 @@ pub struct Lesson {
     pub gravity: [f64; 3],
     pub drag: f64,
     pub view: View,
+    /// `[sim] panes`: the methods whose panes the app opens the lesson with, in pane order;
+    /// empty for the three.
+    pub panes: Vec<Integrator>,
     pub exact: Option<ExactFit>,
     pub bodies: Vec<BodyDef>,
     pub springs: Vec<SpringDef>,

@@ -9,6 +9,7 @@ use super::values;
 use crate::core::Integrator;
 use crate::lesson::Lesson;
 use crate::palette::Theme;
+use crate::tui::app::MethodSet;
 use crate::tui::{self, App, Options};
 
 #[derive(Debug, Default, Args)]
@@ -36,12 +37,11 @@ pub struct SnapshotArgs {
     /// Terminal size, columns × rows.
     #[arg(long, value_name = "WxH", default_value = "120x40", value_parser = values::terminal_size)]
     pub size: (u16, u16),
-    /// Panes to show, comma-separated.
+    /// Panes to show, comma-separated (default: the lesson's `[sim] panes`, or the three).
     #[arg(
         long,
         visible_alias = "integrators",
         value_delimiter = ',',
-        default_value = values::THE_THREE.as_str(),
         value_parser = values::method()
     )]
     pub integrator: Vec<Integrator>,
@@ -67,9 +67,15 @@ pub(super) fn within_work(
     steps: u64,
     asked: &str,
     what: &str,
+    panes: &[Integrator],
 ) -> Result<(), Error> {
-    // The app runs every method, a lane each, whichever panes are shown.
-    let evaluations = Integrator::force_evaluations_of(Integrator::EXPLICIT);
+    // The app runs every method of the set that holds the panes, a lane each.
+    let set = MethodSet::holding(if panes.is_empty() {
+        &lesson.panes
+    } else {
+        panes
+    });
+    let evaluations = Integrator::force_evaluations_of(set.methods().iter().copied());
     let bodies = lesson.bodies.len() as u64;
     let work = u128::from(steps) * u128::from(evaluations * bodies);
     if work <= u128::from(MAX_APP_WORK) {
@@ -144,7 +150,7 @@ pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), 
         Some(steps) => format!("--steps {steps}"),
         None => format!("--time {}", crate::units::short(args.time.unwrap_or(0.0))),
     };
-    within_work(&lesson, steps, &asked, "a snapshot")?;
+    within_work(&lesson, steps, &asked, "a snapshot", &args.integrator)?;
     let (lessons, current) = tui::lessons_with(Some(lesson));
     let mut app = App::new(
         lessons,

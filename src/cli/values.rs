@@ -12,9 +12,6 @@ use crate::core::{Integrator, VerletStart};
 use crate::lesson::{MAX_BODIES, SMALLEST_POSITIVE};
 use crate::scene::MAX_STEPS;
 
-/// The three by name, comma-separated as `--integrator` takes a list: a default.
-pub(super) static THE_THREE: LazyLock<String> = LazyLock::new(|| listed(&Integrator::THREE));
-
 /// The explicit methods by name, comma-separated: the report's default (the stiff methods are
 /// swept when asked for).
 pub(super) static EXPLICIT_METHODS: LazyLock<String> =

@@ -44,6 +44,7 @@ pub(super) struct Sim {
     pub drag: Option<Spanned<f64>>,
     pub view: Option<Spanned<super::View>>,
     pub exact: Option<Spanned<super::ExactKind>>,
+    pub panes: Option<Spanned<Vec<Spanned<String>>>>,
 }
 
 #[derive(Debug, Deserialize)]

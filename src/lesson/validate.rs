@@ -13,6 +13,7 @@ use super::{
     BodyDef, Bound, ExactFit, ExactKind, Expectation, Lesson, LessonError, MAX_BODIES, Quantity,
     SpringDef, View, escape_controls,
 };
+use crate::core::Integrator;
 use crate::units;
 
 mod energy;
@@ -38,6 +39,7 @@ struct Sim {
     gravity: [f64; 3],
     drag: f64,
     view: View,
+    panes: Vec<Integrator>,
 }
 
 /// Validates lesson text table by table, in the order its errors are reported.
@@ -98,6 +100,7 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
         gravity: sim.gravity,
         drag: sim.drag,
         view: sim.view,
+        panes: sim.panes,
         exact,
         bodies,
         springs,
@@ -206,6 +209,10 @@ fn sim(src: &Source, sim: &schema::Sim) -> Result<Sim, LessonError> {
         None if dimensions == 1 => View::Xt,
         None => View::Xy,
     };
+    let panes = match &sim.panes {
+        Some(names) => panes(src, names)?,
+        None => Vec::new(),
+    };
     Ok(Sim {
         dimensions,
         dt,
@@ -213,7 +220,36 @@ fn sim(src: &Source, sim: &schema::Sim) -> Result<Sim, LessonError> {
         gravity,
         drag,
         view,
+        panes,
     })
+}
+
+/// `[sim] panes`: one or more methods, each named once.
+fn panes(
+    src: &Source,
+    names: &Spanned<Vec<Spanned<String>>>,
+) -> Result<Vec<Integrator>, LessonError> {
+    if names.get_ref().is_empty() {
+        return Err(src.at(names, "panes must name at least one method"));
+    }
+    let mut panes = Vec::new();
+    for name in names.get_ref() {
+        let Some(method) = Integrator::from_name(name.get_ref()) else {
+            let known = Integrator::EVERY.map(Integrator::name).join(", ");
+            return Err(src.at(
+                name,
+                format!(
+                    "panes: {:?} is not a method; one of {known}",
+                    name.get_ref()
+                ),
+            ));
+        };
+        if panes.contains(&method) {
+            return Err(src.at(name, format!("panes: {:?} is named twice", name.get_ref())));
+        }
+        panes.push(method);
+    }
+    Ok(panes)
 }
 
 /// The bodies the lesson will have, `[[body]]` and those its `[[chain]]`s generate, refused

@@ -27,8 +27,8 @@ use clock::Clock;
 pub use lanes::Grab;
 use lanes::Lanes;
 use lessons::Lessons;
-pub use panes::Markers;
 use panes::Panes;
+pub use panes::{Markers, MethodSet};
 pub use windows::Overlay;
 use windows::Windows;
 
@@ -36,7 +36,8 @@ use windows::Windows;
 #[derive(Clone, Debug, Default)]
 pub struct Options {
     pub ascii: bool,
-    /// The methods that show a pane; none named means the three the lessons are written for.
+    /// The methods that show a pane in the lesson the app opens with; none named means the
+    /// lesson's own panes (`[sim] panes`, or the three).
     pub panes: Vec<Integrator>,
     /// The background the colours are chosen for.
     pub theme: Theme,
@@ -61,27 +62,24 @@ impl App {
         let lessons = Lessons::new(lessons, current);
         let lesson = lessons.lesson();
         let clock = Clock::new(lesson);
-        let lanes = lessons.lanes(clock.dt(), clock.steps_per_run());
-        let named = if options.panes.is_empty() {
-            Integrator::THREE.to_vec()
-        } else {
-            options.panes
-        };
-        let shown: Vec<bool> = Integrator::EXPLICIT
-            .iter()
-            .map(|m| named.contains(m))
-            .collect();
         let markers = if options.ascii {
             Markers::Ascii
         } else {
             Markers::Braille
         };
+        let named = if options.panes.is_empty() {
+            &lesson.panes
+        } else {
+            &options.panes
+        };
+        let panes = Panes::new(named, markers);
+        let lanes = lessons.lanes(clock.dt(), clock.steps_per_run(), panes.set().methods());
         let mut app = Self {
             camera: Camera::new(lesson.view, lesson.dimensions, Extent::default()),
             lessons,
             lanes,
             clock,
-            panes: Panes::new(shown, markers),
+            panes,
             windows: Windows::new(),
             size,
             theme: options.theme,
@@ -157,6 +155,11 @@ impl App {
 
     pub fn paused(&self) -> bool {
         self.clock.paused()
+    }
+
+    /// The set of methods that runs, a lane each.
+    pub fn method_set(&self) -> MethodSet {
+        self.panes.set()
     }
 
     /// Per lane, whether its pane is shown.

@@ -11,8 +11,10 @@ pub enum Action {
     Quit,
     /// Close the open overlay, or quit if there is none.
     Escape,
-    /// Show or hide the pane of one lane (keys 1, 2, 3, … in the order of the methods).
+    /// Show or hide the pane of one lane (keys 1, 2, 3, … in the order of the set's methods).
     TogglePane(usize),
+    /// The next set of methods: explicit, stiff, every method (restarts the run).
+    NextMethodSet,
     NextLesson,
     PreviousLesson,
     OpenPicker,
@@ -106,6 +108,7 @@ use KeyCode::{BackTab, Char, Down, Enter, Esc, Left, PageDown, PageUp, Right, Ta
 /// the list of methods, see [`help`]). The mouse row maps no key: [`action_for`] maps its events.
 #[rustfmt::skip]
 const PANES: &[Binding] = &[
+    bind("s", "methods: explicit (5), stiff (3), every (8); restarts the run", &[(Char('s'), Action::NextMethodSet)]),
     bind("space", "pause / run", &[(Char(' '), Action::TogglePause)]),
     bind(".", "one step (pauses)", &[(Char('.'), Action::StepOnce)]),
     bind("+ -", "double / halve dt (restarts the run)", &[
@@ -264,14 +267,13 @@ pub enum HelpRow {
 }
 
 /// The help window's rows on a terminal `width` columns wide, wrapped to the window: the pane
-/// keys named after every method, every other binding of the panes, the Ctrl keys, then the
-/// notes.
-pub fn help(width: u16) -> Vec<HelpRow> {
+/// keys named after the `methods` that run, every other binding of the panes, the Ctrl keys,
+/// then the notes.
+pub fn help(width: u16, methods: &[Integrator]) -> Vec<HelpRow> {
     let inner = usize::from(width.min(HELP_WIDTH).saturating_sub(2));
-    let methods: Vec<&str> = Integrator::EXPLICIT.iter().map(|m| m.label()).collect();
-    let digits: Vec<String> = (1..=methods.len()).map(|d| d.to_string()).collect();
+    let methods: Vec<&str> = methods.iter().map(|m| m.label()).collect();
     let panes = (
-        digits.join(" "),
+        format!("1-{}", methods.len()),
         format!("show / hide the {} pane", methods.join(", ")),
     );
     let bindings = PANES

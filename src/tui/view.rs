@@ -82,9 +82,10 @@ impl Widget for &App {
     }
 }
 
-/// The header: what runs on the left, how it runs on the right. When the row is short the
-/// title gives way first, then the help hint, the speed, the run state and the badge: t, dt and
-/// ω·dt always stay, with fewer digits if they must (then ω·dt, then dt, give way whole).
+/// The header: what runs on the left, how it runs on the right. When the row is short how many
+/// panes show gives way first, then the title, the help hint, the speed, the run state and the
+/// badge: t, dt and ω·dt always stay, with fewer digits if they must (then ω·dt, then dt,
+/// give way whole).
 fn header(app: &App, area: Rect, buf: &mut Buffer) {
     let width = usize::from(area.width);
     let speed = match app.speed_doublings() {
@@ -122,32 +123,41 @@ fn header(app: &App, area: Rect, buf: &mut Buffer) {
     ));
     let help = Span::from("│ ? help ").fg(ink(app.theme(), Role::Muted));
     let badge = Span::from(" ruch ").bold().reversed();
+    let panes = app.method_set().shown(app.shown_lanes().len());
+    let methods = Span::from(format!("│ {panes} "));
     // What may go, in the order it goes.
-    let mut optional = [Some(badge), Some(state), Some(speed), Some(help)];
+    let mut optional = [
+        Some(badge),
+        Some(state),
+        Some(speed),
+        Some(help),
+        Some(methods),
+    ];
     let kept = |optional: &[Option<Span<'static>>]| -> usize {
         optional.iter().flatten().map(Span::width).sum::<usize>()
             + usize::from(optional[1].is_some()) // the "│" before the state
             + clock.width()
             + damping.as_ref().map_or(0, Span::width)
     };
+    let title = format!(" {} ", app.lesson().title);
+    // The count of panes goes before the title would be cut.
+    if kept(&optional) + Span::raw(&title).width() > width {
+        optional[4] = None;
+    }
     let mut drop = optional.len();
     while kept(&optional) > width && drop > 0 {
         drop -= 1;
         optional[drop] = None;
     }
-    let [badge, state, speed, help] = optional;
-    let room = width.saturating_sub(kept(&[
-        badge.clone(),
-        state.clone(),
-        speed.clone(),
-        help.clone(),
-    ]));
-    let title = truncated(&format!(" {} ", app.lesson().title), room);
+    let room = width.saturating_sub(kept(&optional));
+    let [badge, state, speed, help, methods] = optional;
+    let title = truncated(&title, room);
     let left: Vec<Span> = [badge, Some(Span::from(title).bold()), Some(clock), damping]
         .into_iter()
         .flatten()
         .collect();
     let right: Vec<Span> = [
+        methods,
         speed,
         Some(Span::from("│")).filter(|_| state.is_some()),
         state,
@@ -197,6 +207,7 @@ fn footer(app: &App) -> Line<'_> {
         "+/- dt",
         "]/[ speed",
         &panes,
+        "s methods",
         "e log energy",
         "z fit",
         "f focus",

@@ -243,3 +243,28 @@ fn check_watch_checks_again_on_a_save_and_ends_on_sigint_with_the_last_status() 
         "ruch: 1 of 1 lesson files are invalid or make claims that do not hold\n"
     );
 }
+
+/// A save keeps the set of methods `s` chose and the panes shown, unless the file's `panes`
+/// changed: then the app takes the file's.
+#[test]
+fn a_save_keeps_the_set_of_methods_unless_the_files_panes_changed() {
+    use ruch::core::Integrator;
+    let mut app = app((120, 40));
+    press(&mut app, "s");
+    assert_eq!(app.shown_methods(), Integrator::STIFF);
+    app.apply(read(&text("A stiffer spring", 16.0, 0.05)));
+    assert_eq!(app.shown_methods(), Integrator::STIFF, "kept");
+    let panes = text("A stiffer spring", 16.0, 0.05)
+        .replace("[sim]\n", "[sim]\npanes = [\"verlet\", \"rk4\"]\n");
+    app.apply(read(&panes));
+    assert_eq!(
+        app.shown_methods(),
+        [Integrator::VERLET, Integrator::RungeKutta4]
+    );
+    assert_eq!(app.sim().lane_count(), 5, "the explicit set runs");
+    let frame = render_text(&app, 120, 40);
+    assert!(
+        frame.contains("the run restarted; the panes are the file's new ones"),
+        "{frame}"
+    );
+}

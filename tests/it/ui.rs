@@ -934,47 +934,56 @@ fn the_help_fits_80x24_and_scrolls() {
 }
 
 /// Scrolled from top to bottom at 80×24 and at the narrowest terminal, the help shows every row
-/// of the key table whole, Ctrl-Z among them, and every note to its last word.
+/// of the key table whole, Ctrl-Z among them, and every note to its last word; the pane keys
+/// name the methods of each set.
 #[test]
 fn the_help_shows_every_key_and_note_whole() {
     use ruch::tui::input::{HelpRow, help};
     for size in [(80, 24), (40, 12)] {
-        let mut app = app_for("oscillator", Options::default(), size);
-        press(&mut app, "?");
-        let mut seen = String::new();
-        for _ in 0..help(size.0).len() {
-            seen.push_str(&frame(&app));
-            app.update(&key(KeyCode::Down));
-        }
-        for row in help(size.0) {
-            let (HelpRow::Keys(_, text) | HelpRow::Note(text)) = row;
-            assert!(
-                seen.contains(&text),
-                "{size:?}: {text:?} is not shown whole"
-            );
-        }
-        for words in ["C-z", "suspend"] {
-            assert!(seen.contains(words), "{size:?}: {words}");
-        }
-        // Wrapping loses no word of a note and adds none: the rows say what the notes say.
-        let words = |texts: &[String]| {
-            texts
+        for set in 0..3 {
+            let mut app = app_for("oscillator", Options::default(), size);
+            for _ in 0..set {
+                press(&mut app, "s");
+            }
+            let methods = app.method_set().methods();
+            press(&mut app, "?");
+            let mut seen = String::new();
+            for _ in 0..help(size.0, methods).len() {
+                seen.push_str(&frame(&app));
+                app.update(&key(KeyCode::Down));
+            }
+            let keys = format!("1-{}", methods.len());
+            assert!(seen.contains(&keys), "{size:?}: {keys}");
+            for row in help(size.0, methods) {
+                let (HelpRow::Keys(_, text) | HelpRow::Note(text)) = row;
+                assert!(
+                    seen.contains(&text),
+                    "{size:?}: {text:?} is not shown whole"
+                );
+            }
+            for words in ["C-z", "suspend"] {
+                assert!(seen.contains(words), "{size:?}: {words}");
+            }
+            // Wrapping loses no word of a note and adds none: the rows say what the notes say.
+            let words = |texts: &[String]| {
+                texts
+                    .iter()
+                    .flat_map(|t| t.split_whitespace().map(str::to_owned))
+                    .collect::<Vec<_>>()
+            };
+            let notes: Vec<String> = help(size.0, methods)
+                .into_iter()
+                .filter_map(|row| match row {
+                    HelpRow::Note(text) => Some(text),
+                    HelpRow::Keys(..) => None,
+                })
+                .collect();
+            let written: Vec<String> = ruch::tui::input::HELP_NOTES
                 .iter()
-                .flat_map(|t| t.split_whitespace().map(str::to_owned))
-                .collect::<Vec<_>>()
-        };
-        let notes: Vec<String> = help(size.0)
-            .into_iter()
-            .filter_map(|row| match row {
-                HelpRow::Note(text) => Some(text),
-                HelpRow::Keys(..) => None,
-            })
-            .collect();
-        let written: Vec<String> = ruch::tui::input::HELP_NOTES
-            .iter()
-            .map(|note| note.to_string())
-            .collect();
-        assert_eq!(words(&notes), words(&written), "{size:?}");
+                .map(|note| note.to_string())
+                .collect();
+            assert_eq!(words(&notes), words(&written), "{size:?}");
+        }
     }
 }
 
@@ -1013,4 +1022,97 @@ fn extreme_values_draw_a_frame_in_every_marker_mode() {
             "dt = {dt}, k = {stiffness}"
         );
     }
+}
+
+/// `s` goes through the sets of methods, each run from t = 0 with a lane a method: the five
+/// explicit (the three shown), the three stiff (all shown), every method (Verlet beside the stiff
+/// ones); the header says how many of the set show, and the number keys reach every pane of it.
+#[test]
+fn s_switches_the_set_of_methods_and_restarts_the_run() {
+    use ruch::core::Integrator;
+    use ruch::tui::app::MethodSet;
+    let mut app = app_for("oscillator", Options::default(), (200, 60));
+    advance(&mut app, 1.0);
+    let lanes = |app: &App| {
+        (0..app.sim().lane_count())
+            .map(|l| app.sim().method(l))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(lanes(&app), Integrator::EXPLICIT);
+    assert_eq!(app.shown_methods(), Integrator::THREE);
+    assert!(frame(&app).contains("│ 3 of 5 explicit │"));
+    press(&mut app, "s");
+    assert_eq!(app.method_set(), MethodSet::Stiff);
+    assert_eq!(app.time(), 0.0);
+    assert_eq!(lanes(&app), Integrator::STIFF);
+    assert_eq!(app.shown_methods(), Integrator::STIFF);
+    let text = frame(&app);
+    assert!(text.contains("│ 3 of 3 stiff │"), "{text}");
+    assert!(
+        text.contains("methods: stiff (keys 1-3); the run restarted"),
+        "{text}"
+    );
+    for method in Integrator::STIFF {
+        assert!(text.contains(&format!(" {} ", method.label())), "{method}");
+    }
+    press(&mut app, "s");
+    assert_eq!(lanes(&app), Integrator::EVERY);
+    assert_eq!(
+        app.shown_methods(),
+        [
+            Integrator::VERLET,
+            Integrator::ImplicitEuler,
+            Integrator::ImplicitMidpoint,
+            Integrator::XPBD
+        ]
+    );
+    assert!(frame(&app).contains("│ 4 of all 8 │"));
+    press(&mut app, "81");
+    assert_eq!(
+        app.shown_methods(),
+        [
+            Integrator::Euler,
+            Integrator::VERLET,
+            Integrator::ImplicitEuler,
+            Integrator::ImplicitMidpoint
+        ]
+    );
+    advance(&mut app, 1.0);
+    assert!((app.time() - 1.0).abs() < 1e-9);
+    press(&mut app, "s");
+    assert_eq!(app.method_set(), MethodSet::Explicit);
+    assert_eq!(app.shown_methods(), Integrator::THREE);
+}
+
+/// A lesson opens with the panes its `[sim] panes` names, in the set that holds them, whichever
+/// lesson ran before; the others open with the three.
+#[test]
+fn a_lesson_opens_with_the_panes_it_names() {
+    use ruch::core::Integrator;
+    use ruch::tui::app::MethodSet;
+    let text = common::oscillator_text(1.0, 1.0, 0.0, 1.0, 0.0)
+        .replace("[sim]\n", "[sim]\npanes = [\"xpbd\", \"verlet\"]\n");
+    let lesson = ruch::lesson::Lesson::parse(&text, "panes.toml").unwrap();
+    assert_eq!(lesson.panes, [Integrator::XPBD, Integrator::VERLET]);
+    let (lessons, current) = lessons_with(Some(lesson));
+    let mut app = App::new(lessons, current, Options::default(), (120, 40));
+    assert_eq!(app.method_set(), MethodSet::Every);
+    // Pane order is the set's, not the list's.
+    assert_eq!(app.shown_methods(), [Integrator::VERLET, Integrator::XPBD]);
+    app.update(&key(KeyCode::Tab));
+    assert_eq!(app.method_set(), MethodSet::Explicit);
+    assert_eq!(app.shown_methods(), Integrator::THREE);
+    app.update(&key(KeyCode::BackTab));
+    assert_eq!(app.shown_methods(), [Integrator::VERLET, Integrator::XPBD]);
+    // Panes asked for on the command line win over the lesson's.
+    let (lessons, current) = lessons_with(Some(
+        ruch::lesson::Lesson::parse(&text, "panes.toml").unwrap(),
+    ));
+    let options = Options {
+        panes: vec![Integrator::RungeKutta4],
+        ..Options::default()
+    };
+    let app = App::new(lessons, current, options, (120, 40));
+    assert_eq!(app.method_set(), MethodSet::Explicit);
+    assert_eq!(app.shown_methods(), [Integrator::RungeKutta4]);
 }

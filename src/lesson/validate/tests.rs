@@ -143,3 +143,24 @@ fn exact_solutions_must_fit() {
         "{e}"
     );
 }
+
+#[test]
+fn panes_name_methods_once() {
+    let with = |panes: &str| VALID.replace("dt = 0.1", &format!("dt = 0.1\npanes = {panes}"));
+    let l = lesson(&with(r#"["xpbd", "verlet"]"#), "t.toml").unwrap();
+    assert_eq!(l.panes, [Integrator::XPBD, Integrator::VERLET]);
+    assert!(lesson(VALID, "t.toml").unwrap().panes.is_empty());
+    assert_eq!(
+        error(&with("[]")),
+        "t.toml:9:9: panes must name at least one method"
+    );
+    let e = error(&with(r#"["verlet", "leapfrog"]"#));
+    assert!(
+        e.starts_with("t.toml:9:20: panes: \"leapfrog\" is not a method; one of euler, "),
+        "{e}"
+    );
+    assert_eq!(
+        error(&with(r#"["rk4", "rk4"]"#)),
+        "t.toml:9:17: panes: \"rk4\" is named twice"
+    );
+}

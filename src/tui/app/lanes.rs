@@ -30,12 +30,18 @@ pub struct Lanes {
 }
 
 impl Lanes {
-    /// The lesson's scene with `changes` at `dt` under every method, with empty histories that
-    /// span `steps_per_run`.
-    pub fn new(lesson: &Lesson, changes: SceneOverride, dt: f64, steps_per_run: u64) -> Self {
-        // One lane a method, in pane order; the references' panes open hidden, but run all the same,
-        // so that showing one shows it at the same step as the others.
-        let sim = simulate(lesson, changes, &Integrator::EXPLICIT, dt);
+    /// The lesson's scene with `changes` at `dt` under `methods`, with empty histories that span
+    /// `steps_per_run`.
+    pub fn new(
+        lesson: &Lesson,
+        changes: SceneOverride,
+        dt: f64,
+        steps_per_run: u64,
+        methods: &[Integrator],
+    ) -> Self {
+        // One lane a method of the set, in pane order; hidden panes run all the same, so that
+        // showing one shows it at the same step as the others.
+        let sim = simulate(lesson, changes, methods, dt);
         let histories = (0..sim.lane_count())
             .map(|lane| LaneHistory::new(sim.as_ref(), lane, steps_per_run))
             .collect();

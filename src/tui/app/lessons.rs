@@ -84,9 +84,9 @@ impl Lessons {
         self.lesson().is_damped() || self.critical_damping().is_some_and(|c| c > 0.0)
     }
 
-    /// The lanes of a fresh run of the current lesson with the app's changes.
-    pub fn lanes(&self, dt: f64, steps_per_run: u64) -> Lanes {
-        Lanes::new(self.lesson(), self.changes, dt, steps_per_run)
+    /// The lanes of a fresh run of the current lesson with the app's changes, under `methods`.
+    pub fn lanes(&self, dt: f64, steps_per_run: u64, methods: &[Integrator]) -> Lanes {
+        Lanes::new(self.lesson(), self.changes, dt, steps_per_run, methods)
     }
 
     /// Makes lesson `index` current, as written.

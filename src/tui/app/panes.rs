@@ -1,4 +1,80 @@
-//! The panes: which lanes show one, which is drawn large, and how they draw.
+//! The panes: the set of methods that runs, which of its lanes show a pane, which is drawn
+//! large, and how they draw.
+
+use crate::core::Integrator;
+
+/// The methods that run together, a lane each: more than the number keys could name at once
+/// would be too many panes to read, so the keys 1, 2, … toggle the panes of one set, and `s`
+/// switches the set (restarting the run, since a lane starts at t = 0).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MethodSet {
+    /// The five explicit methods: the three, then the two fourth-order references.
+    Explicit,
+    /// Backward Euler, the implicit midpoint rule and XPBD.
+    Stiff,
+    /// All eight, explicit then stiff.
+    Every,
+}
+
+impl MethodSet {
+    /// The order `s` goes through them.
+    const CYCLE: [Self; 3] = [Self::Explicit, Self::Stiff, Self::Every];
+
+    /// The set's methods, in pane order.
+    pub fn methods(self) -> &'static [Integrator] {
+        match self {
+            Self::Explicit => &Integrator::EXPLICIT,
+            Self::Stiff => &Integrator::STIFF,
+            Self::Every => &Integrator::EVERY,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Explicit => "explicit",
+            Self::Stiff => "stiff",
+            Self::Every => "every",
+        }
+    }
+
+    /// How many of the set's panes show, for the header: "3 of 5 explicit", "4 of all 8".
+    pub fn shown(self, shown: usize) -> String {
+        let n = self.methods().len();
+        match self {
+            Self::Every => format!("{shown} of all {n}"),
+            _ => format!("{shown} of {n} {}", self.name()),
+        }
+    }
+
+    /// The first set of [`CYCLE`](Self::CYCLE) that holds every method of `panes`.
+    pub fn holding(panes: &[Integrator]) -> Self {
+        Self::CYCLE
+            .into_iter()
+            .find(|set| panes.iter().all(|m| set.methods().contains(m)))
+            .unwrap_or(Self::Every)
+    }
+
+    fn next(self) -> Self {
+        let at = Self::CYCLE.iter().position(|&s| s == self).unwrap_or(0);
+        Self::CYCLE[(at + 1) % Self::CYCLE.len()]
+    }
+
+    /// The panes a set shows when `s` switches to it: the three of the explicit set, every
+    /// stiff method, and with every method Verlet beside the stiff ones (the explicit method
+    /// they are measured against).
+    fn opening(self) -> &'static [Integrator] {
+        match self {
+            Self::Explicit => &Integrator::THREE,
+            Self::Stiff => &Integrator::STIFF,
+            Self::Every => &[
+                Integrator::VERLET,
+                Integrator::ImplicitEuler,
+                Integrator::ImplicitMidpoint,
+                Integrator::XPBD,
+            ],
+        }
+    }
+}
 
 /// How the canvases draw points.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -26,9 +102,10 @@ impl Markers {
     }
 }
 
-/// Which panes show, which is large, and what they draw and how.
+/// Which methods run, which panes show, which is large, and what they draw and how.
 pub struct Panes {
-    /// Per lane, whether its pane is shown.
+    set: MethodSet,
+    /// Per lane (per method of the set), whether its pane is shown.
     shown: Vec<bool>,
     /// The lane whose pane is drawn large, if one is.
     focus: Option<usize>,
@@ -40,16 +117,54 @@ pub struct Panes {
 }
 
 impl Panes {
-    /// The panes `shown` per lane, none large, with trails and the exact solution.
-    pub fn new(shown: Vec<bool>, markers: Markers) -> Self {
-        Self {
-            shown,
+    /// The panes of the methods `shown` (none: the three), in the first set that holds them,
+    /// none large, with trails and the exact solution.
+    pub fn new(shown: &[Integrator], markers: Markers) -> Self {
+        let mut panes = Self {
+            set: MethodSet::Explicit,
+            shown: Vec::new(),
             focus: None,
             markers,
             trails: true,
             exact: true,
             log_energy: false,
-        }
+        };
+        panes.show(shown);
+        panes
+    }
+
+    /// The panes of the methods `shown` (none: the three), in the first set that holds them;
+    /// whether the set changed (the run then has other lanes).
+    pub fn show(&mut self, shown: &[Integrator]) -> bool {
+        let shown = if shown.is_empty() {
+            &Integrator::THREE[..]
+        } else {
+            shown
+        };
+        let set = MethodSet::holding(shown);
+        let changed = set != self.set;
+        self.set = set;
+        self.shown = set.methods().iter().map(|m| shown.contains(m)).collect();
+        self.focus = None;
+        changed
+    }
+
+    /// The next set, with the panes it opens with.
+    pub fn next_set(&mut self) -> MethodSet {
+        let set = self.set.next();
+        self.set = set;
+        self.shown = set
+            .methods()
+            .iter()
+            .map(|m| set.opening().contains(m))
+            .collect();
+        self.focus = None;
+        set
+    }
+
+    /// The set of methods that runs.
+    pub fn set(&self) -> MethodSet {
+        self.set
     }
 
     /// Per lane, whether its pane is shown.

@@ -48,6 +48,15 @@ impl App {
                     self.windows.say("at least one pane stays on");
                 }
             }
+            Action::NextMethodSet => {
+                let set = self.panes.next_set();
+                self.restart();
+                let n = set.methods().len();
+                self.windows.say(format!(
+                    "methods: {} (keys 1-{n}); the run restarted",
+                    set.name()
+                ));
+            }
             Action::NextLesson => self.switch_lesson(self.lessons.after(1)),
             Action::PreviousLesson => self.switch_lesson(self.lessons.after(-1)),
             Action::OpenReport => {
@@ -93,7 +102,10 @@ impl App {
                     self.windows.say("one pane: nothing to focus");
                 }
             }
-            Action::ScrollWindow(lines) => self.windows.scroll_window(lines, self.size),
+            Action::ScrollWindow(lines) => {
+                let methods = self.panes.set().methods();
+                self.windows.scroll_window(lines, self.size, methods);
+            }
             Action::ToggleCriticalDamping => self.toggle_critical_damping(),
             Action::ScrollText(lines) => {
                 let last = self.text_scroll_limit();
@@ -116,8 +128,8 @@ impl App {
     }
 
     /// A lesson file read again. A new lesson replaces the old and, if it is the one running,
-    /// its run restarts with the keys' state kept where it still applies: the panes and how they
-    /// draw, the speed, a pause (unless the run had reached its end), dt as doubled or halved
+    /// its run restarts with the keys' state kept where it still applies: the set of methods and
+    /// the panes (unless the file's `panes` changed), how they draw, the speed, a pause (unless the run had reached its end), dt as doubled or halved
     /// (unless the file's dt changed), the 3-D rotation; the view's fit, critical damping and a
     /// held body go (docs/guide.md). A failed read is drawn over the panes, and the last good
     /// lesson runs on.
@@ -126,6 +138,7 @@ impl App {
             Ok(lesson) => lesson.origin.clone(),
             Err(error) => error.origin.clone(),
         };
+        let panes = self.lesson().panes.clone();
         match self.lessons.reload(read) {
             None | Some(Reload::Failed | Reload::Unchanged { recovered: false }) => {}
             Some(Reload::Unchanged { recovered: true }) => self.windows.say(format!(
@@ -137,6 +150,10 @@ impl App {
             Some(Reload::Replaced { current: true }) => {
                 let over = self.clock.is_over();
                 let dt_reset = self.clock.reload(self.lessons.lesson());
+                let panes_reset = self.lesson().panes != panes;
+                if panes_reset {
+                    self.panes.show(&self.lessons.lesson().panes.clone());
+                }
                 self.restart();
                 self.enter_lesson();
                 if over {
@@ -150,8 +167,13 @@ impl App {
                 } else {
                     String::new()
                 };
+                let panes = if panes_reset {
+                    "; the panes are the file's new ones"
+                } else {
+                    ""
+                };
                 self.windows
-                    .say(format!("{origin} reloaded: the run restarted{dt}"));
+                    .say(format!("{origin} reloaded: the run restarted{dt}{panes}"));
             }
         }
     }
@@ -224,18 +246,22 @@ impl App {
         }
     }
 
-    /// Starts the current lesson again at the current dt.
+    /// Starts the current lesson again at the current dt, under the current set of methods.
     fn restart(&mut self) {
         self.clock.restart();
-        self.lanes = self
-            .lessons
-            .lanes(self.clock.dt(), self.clock.steps_per_run());
+        self.lanes = self.lessons.lanes(
+            self.clock.dt(),
+            self.clock.steps_per_run(),
+            self.panes.set().methods(),
+        );
     }
 
+    /// Another lesson, opened with the panes it is written for.
     fn switch_lesson(&mut self, index: usize) {
         self.lessons.select(index);
         self.clock.enter(self.lessons.lesson());
         self.windows.rewind_text();
+        self.panes.show(&self.lessons.lesson().panes.clone());
         self.restart();
         self.enter_lesson();
         self.clock.resume();

@@ -1,6 +1,7 @@
 //! The text around the panes: the lesson-text panel beside them, the window open over them, and
 //! the footer's message.
 
+use crate::core::Integrator;
 use crate::tui::input::{Mode, help};
 
 /// A window over the panes.
@@ -128,12 +129,18 @@ impl Windows {
         Some(selected)
     }
 
-    /// Scrolls the open window of text by `lines` on a terminal of `(width, height)`.
-    pub fn scroll_window(&mut self, lines: i64, (width, height): (u16, u16)) {
+    /// Scrolls the open window of text by `lines` on a terminal of `(width, height)`, the help
+    /// naming the panes of `methods`.
+    pub fn scroll_window(
+        &mut self,
+        lines: i64,
+        (width, height): (u16, u16),
+        methods: &[Integrator],
+    ) {
         let last = match self.overlay {
             Some(Overlay::Help { .. }) => {
                 // The help window is as tall as its lines and borders allow.
-                let rows = help(width).len() as i64;
+                let rows = help(width, methods).len() as i64;
                 rows - (rows + 2).min(height as i64) + 2
             }
             Some(Overlay::Text) => u16::MAX as i64,

@@ -32,7 +32,7 @@ pub fn help(app: &App, scroll: u16, area: Rect, buf: &mut Buffer) {
         ink(app.theme(), Role::Accent),
         ink(app.theme(), Role::Muted),
     );
-    let lines: Vec<Line> = input::help(area.width)
+    let lines: Vec<Line> = input::help(area.width, app.method_set().methods())
         .into_iter()
         .map(|row| match row {
             HelpRow::Keys(keys, what) => Line::from(vec![
