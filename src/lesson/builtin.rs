@@ -27,6 +27,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("jelly-cube", include_str!("../../lessons/jelly-cube.toml")),
     ("kepler", include_str!("../../lessons/kepler.toml")),
     ("resonance", include_str!("../../lessons/resonance.toml")),
+    ("stiff-rope", include_str!("../../lessons/stiff-rope.toml")),
 ];
 
 /// The built-in lesson with this id.

@@ -114,13 +114,15 @@ fn text_width(width: u16) -> u16 {
     (width / 4).clamp(32, 50)
 }
 
-/// `count` panes in rows of as many as keep [`PANE_MIN_WIDTH`] columns each (at least one), the
-/// rows of equal height: side by side when they fit, stacked on the narrowest terminals, a grid
-/// between (five panes at 80 columns: three above two).
+/// `count` panes in as few rows as keep [`PANE_MIN_WIDTH`] columns each, as evenly filled as
+/// they can be (four panes at 80 columns: two above two, not three above one; five: three above
+/// two), the rows of equal height: side by side when they fit, stacked on the narrowest
+/// terminals, a grid between.
 fn grid(area: Rect, count: usize) -> Vec<Rect> {
     let count = count.max(1);
-    let across = usize::from(area.width / PANE_MIN_WIDTH).clamp(1, count);
-    let rows = count.div_ceil(across);
+    let fit = usize::from(area.width / PANE_MIN_WIDTH).clamp(1, count);
+    let rows = count.div_ceil(fit);
+    let across = count.div_ceil(rows);
     split(area, rows, Direction::Vertical)
         .iter()
         .enumerate()

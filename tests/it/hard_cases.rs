@@ -350,6 +350,7 @@ limit_tests! {
     jelly_cube_limits => "jelly-cube",
     kepler_limits => "kepler",
     resonance_limits => "resonance",
+    stiff_rope_limits => "stiff-rope",
 }
 
 /// Undamped, a symplectic method's energy δ below its limit swings up to about 1/δ times its start

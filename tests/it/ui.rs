@@ -79,14 +79,29 @@ fn builtin_lessons_at_80x24_and_200x60() {
             advance(&mut app, seconds);
             let text = frame(&app);
             let panes = app.shown_lanes().len();
+            // Four panes at 80×24 sit two above two, without room for a plot (`e` says so); an
+            // overflowed pane says so in the plot's place.
+            let overflowed = app
+                .shown_lanes()
+                .into_iter()
+                .filter(|&lane| app.sim().diverged_at(lane).is_some())
+                .count();
+            let plotted = if size == (80, 24) && panes > 3 {
+                0
+            } else {
+                panes - overflowed
+            };
             assert_eq!(
                 text.matches("E [J]").count(),
-                panes,
+                plotted,
                 "{id} at {size:?}: {text}"
             );
-            assert!(text.matches("t [s]").count() >= panes, "{id} at {size:?}");
+            assert!(text.matches("t [s]").count() >= plotted, "{id} at {size:?}");
             assert!(
-                text.contains("* tot") || text.contains("* total") || text.contains("* k p"),
+                plotted == 0
+                    || text.contains("* tot")
+                    || text.contains("* total")
+                    || text.contains("* k p"),
                 "{id} at {size:?}: a legend"
             );
             let header = text.lines().next().unwrap();
