@@ -64,6 +64,13 @@ pub struct Row {
     /// [`Integrator::work`]): the cost of a run on any machine. An overflowed run's stop where it
     /// overflowed.
     pub force_evaluations: u64,
+    /// The implicit methods' assemblies (and factorisations) of their matrix, counted the same
+    /// way; 0 for the other methods.
+    pub assemblies: u64,
+    /// The implicit methods' linear solves; 0 for the other methods.
+    pub solves: u64,
+    /// XPBD's passes over its constraints (one a substep); 0 for the other methods.
+    pub sweeps: u64,
     /// The fastest of several timed runs, without energy bookkeeping.
     pub seconds: f64,
     /// The median of the same runs.
@@ -401,6 +408,9 @@ mod tests {
             dt,
             steps: 1,
             force_evaluations: (0.1 / dt) as u64 * u64::from(integrator.force_evaluations()),
+            assemblies: 0,
+            solves: 0,
+            sweeps: 0,
             seconds,
             median_seconds: seconds,
             timed_runs: 3,

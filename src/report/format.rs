@@ -9,7 +9,7 @@ use crate::core::Integrator;
 use crate::units::{duration, number};
 
 /// The exact CSV header of the report's rows.
-pub const CSV_HEADER: &str = "lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,overflowed,median_seconds,timed_runs,force_evaluations";
+pub const CSV_HEADER: &str = "lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,overflowed,median_seconds,timed_runs,force_evaluations,assemblies,solves,sweeps";
 
 fn optional(x: Option<f64>) -> String {
     x.map_or_else(|| "—".into(), number)
@@ -41,18 +41,33 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
             crate::report::MIN_TIMED_RUNS,
             number(report.timing.min_seconds),
         )?;
+        // The stiff methods' other work, in a column of its own where a row has some.
+        let solving = report
+            .rows
+            .iter()
+            .any(|r| r.assemblies + r.solves + r.sweeps > 0);
+        let (head, rule) = if solving {
+            (" assemblies / solves / sweeps |", " ---: |")
+        } else {
+            ("", "")
+        };
         writeln!(
             out,
-            "| integrator | dt (s) | steps | force evaluations | time (min) | median | runs | ns/step | position error | energy error | |"
+            "| integrator | dt (s) | steps | force evaluations |{head} time (min) | median | runs | ns/step | position error | energy error | |"
         )?;
         writeln!(
             out,
-            "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |"
+            "| --- | ---: | ---: | ---: |{rule} ---: | ---: | ---: | ---: | ---: | ---: | --- |"
         )?;
         for row in &report.rows {
+            let work = if solving {
+                format!(" {} / {} / {} |", row.assemblies, row.solves, row.sweeps)
+            } else {
+                String::new()
+            };
             writeln!(
                 out,
-                "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {} | {} | {} | {} |{work} {} | {} | {} | {} | {} | {} | {} |",
                 row.integrator.name(),
                 number(row.dt),
                 row.steps,
@@ -138,7 +153,7 @@ pub fn csv(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
     {
         writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             row.lesson,
             row.integrator.name(),
             row.dt,
@@ -150,7 +165,10 @@ pub fn csv(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()> {
             row.overflowed,
             row.median_seconds,
             row.timed_runs,
-            row.force_evaluations
+            row.force_evaluations,
+            row.assemblies,
+            row.solves,
+            row.sweeps
         )?;
     }
     Ok(())

@@ -17,7 +17,7 @@ use super::{
     CHARTED_SIZES, LessonReport, REFERENCE_REFINEMENT, Reference, Row, VERDICT_TARGETS, orders,
     verdicts, within_budget,
 };
-use crate::core::{EnergySample, EnergyTrace, Integrator, Vector, largest_distance};
+use crate::core::{EnergySample, EnergyTrace, Integrator, Vector, Work, largest_distance};
 use crate::lesson::{Lesson, SceneOverride};
 use crate::run::Run;
 use crate::scene::Scene;
@@ -345,8 +345,8 @@ struct Checked<const D: usize> {
     end: Option<Vec<Vector<D>>>,
     /// max |E − E₀| / |E₀| over the steps run.
     energy_error: f64,
-    /// The force evaluations of the steps run.
-    force_evaluations: u64,
+    /// The work of the steps run.
+    work: Work,
 }
 
 impl<const D: usize> Checked<D> {
@@ -365,7 +365,10 @@ impl<const D: usize> Checked<D> {
             integrator,
             dt,
             steps,
-            force_evaluations: self.force_evaluations,
+            force_evaluations: self.work.force_evaluations,
+            assemblies: self.work.assemblies,
+            solves: self.work.solves,
+            sweeps: self.work.sweeps,
             seconds: 0.0,
             median_seconds: 0.0,
             timed_runs: 0,
@@ -409,7 +412,7 @@ fn check<const D: usize>(
     Ok(Checked {
         end: lane.is_running().then(|| lane.state.position().to_vec()),
         energy_error: trace.worst_error(),
-        force_evaluations: integrator.work(&lane.state).force_evaluations,
+        work: integrator.work(&lane.state),
     })
 }
 

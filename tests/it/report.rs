@@ -235,7 +235,7 @@ fn csv_and_json_carry_the_rows_exactly() {
     assert_eq!(
         lines.next(),
         Some(
-            "lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,overflowed,median_seconds,timed_runs,force_evaluations"
+            "lesson,integrator,dt,steps,seconds,ns_per_step,position_error,energy_error,overflowed,median_seconds,timed_runs,force_evaluations,assemblies,solves,sweeps"
         )
     );
     assert_eq!(lines.count(), reports[0].rows.len());
@@ -536,4 +536,46 @@ fn on_a_nonlinear_scene_the_symplectic_bands_hold_and_rk4_drifts() {
     assert!(error("verlet", 1e3) < 1.01 * error("verlet", 1e2));
     assert!(error("rk4", 1e3) > 9.0 * error("rk4", 1e2));
     assert!(long.samples.iter().all(|s| s.phase_error.is_none()));
+}
+
+/// The stiff methods' rows count their work as the checked run took it: backward Euler one
+/// assembly and one solve a step, the midpoint rule one of each a Newton iteration (at least one
+/// a step, a force evaluation each), XPBD a sweep a substep; the explicit methods none. The
+/// Markdown table has the column only when some row has such work.
+#[test]
+fn the_stiff_rows_count_their_assemblies_solves_and_sweeps() {
+    let lesson = builtin("oscillator").unwrap();
+    let mut methods = vec![Integrator::VERLET];
+    methods.extend(Integrator::STIFF);
+    let report = report::sweep(
+        &lesson,
+        SceneOverride::default(),
+        &methods,
+        Some(0.1),
+        Timing { min_seconds: 0.0 },
+        &mut |_| true,
+    )
+    .unwrap();
+    for row in &report.rows {
+        let work = (row.assemblies, row.solves, row.sweeps);
+        match row.integrator {
+            Integrator::ImplicitEuler => assert_eq!(work, (row.steps, row.steps, 0)),
+            Integrator::ImplicitMidpoint => {
+                assert_eq!(row.assemblies, row.solves);
+                assert!(row.solves >= row.steps, "{row:?}");
+                assert_eq!(row.force_evaluations, row.solves, "{row:?}");
+            }
+            Integrator::Xpbd { substeps } => {
+                assert_eq!(work, (0, 0, row.steps * u64::from(substeps)))
+            }
+            _ => assert_eq!(work, (0, 0, 0), "{row:?}"),
+        }
+    }
+    let markdown = |reports: &[LessonReport]| {
+        let mut out = Vec::new();
+        format::markdown(reports, &mut out).unwrap();
+        String::from_utf8(out).unwrap()
+    };
+    assert!(markdown(std::slice::from_ref(&report)).contains("| assemblies / solves / sweeps |"));
+    assert!(!markdown(&[sweep("free-fall", None)]).contains("assemblies"));
 }
