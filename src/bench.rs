@@ -1,5 +1,6 @@
-//! The benchmark scene: a long chain of equal masses between two fixed ends, run through the same
-//! core as everything else, on one thread or cut into segments over several.
+//! The benchmark scenes: a long chain of equal masses between two fixed ends, soft or as stiff as
+//! a game's rope, run through the same core as everything else, on one thread or cut into
+//! segments over several.
 
 use std::ops::Range;
 use std::time::Instant;
@@ -7,50 +8,113 @@ use std::time::Instant;
 use crate::core::{Bodies, ForceTerm, Forces, Integrator, Simd, Spring, SpringLaw, Vector};
 use crate::run::Run;
 use crate::scene::Scene;
+use crate::stability::oscillator_limit;
 
 /// N bodies at (i, 0), mass 1, bodies 0 and N−1 fixed, neighbours joined by springs k = 100,
 /// rest length 1 and damping `damping` along the spring, under gravity (0, −9.81).
 pub fn chain(bodies: usize, damping: f64) -> Scene<2> {
-    chain_part(bodies, 0..bodies, damping)
+    Rope::Chain.part(bodies, 0..bodies, damping)
 }
 
-/// Bodies `part` of the chain of `bodies` bodies, with the springs between them: the whole chain
-/// for `0..bodies`.
-fn chain_part(bodies: usize, part: Range<usize>, damping: f64) -> Scene<2> {
-    let fixed = |i: usize| i == 0 || i + 1 == bodies;
-    let springs = (1..part.len())
-        .map(|i| Spring {
-            a: i - 1,
-            b: i,
-            law: SpringLaw {
-                stiffness: 100.0,
-                rest_length: 1.0,
-                damping,
-            },
-        })
-        .collect();
-    Scene {
-        names: vec![String::new(); part.len()],
-        bodies: Bodies::new(part.clone().map(|i| (!fixed(i)).then_some(1.0))),
-        position: part
-            .clone()
-            .map(|i| Vector::<2>::new(i as f64, 0.0))
-            .collect(),
-        velocity: vec![Vector::zeros(); part.len()],
-        forces: Forces::new([
-            ForceTerm::Gravity(Vector::<2>::new(0.0, -9.81)),
-            ForceTerm::Springs(springs),
-        ]),
-        exact: None,
+/// The time step of the benchmark chain.
+pub const DT: f64 = 0.001;
+
+/// A game's frame, the step of the stiff rope's implicit methods.
+pub const FRAME: f64 = 1.0 / 60.0;
+
+/// A fraction of an explicit method's limit it is run at on the stiff rope: the margin a game
+/// would keep, and room for the sag's tension, which the limit on the straight chain leaves out.
+const MARGIN: f64 = 0.9;
+
+/// Which chain the benchmark runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rope {
+    /// Mass 1, k = 100, rest length 1, every method at [`DT`].
+    Chain,
+    /// The beads of the `stiff-rope` lesson: 10 g on springs of 10⁴ N/m and 10 cm. The stiff
+    /// methods step a [`FRAME`]; each explicit method the frame cut into as few steps as keep it
+    /// within [`MARGIN`] of its limit, so that the two are compared at the dt each needs.
+    Stiff,
+}
+
+impl Rope {
+    /// (mass, stiffness, rest length and spacing).
+    fn beads(self) -> (f64, f64, f64) {
+        match self {
+            Self::Chain => (1.0, 100.0, 1.0),
+            Self::Stiff => (0.01, 1e4, 0.1),
+        }
+    }
+
+    /// The dt `integrator` runs at on a rope of `bodies` bodies with `damping`, and how many of its
+    /// steps make a frame; `None` for a method stable at no dt (Euler, undamped swings).
+    pub fn step(self, integrator: Integrator, bodies: usize, damping: f64) -> Option<(f64, u64)> {
+        if self == Self::Chain {
+            return Some((DT, 1));
+        }
+        if integrator.is_unconditionally_stable() {
+            return Some((FRAME, 1));
+        }
+        let (mass, stiffness, _) = self.beads();
+        // The fastest mode of a straight chain of n equal beads between fixed ends, and its
+        // damping ratio from the dampers along the springs.
+        let n = bodies.saturating_sub(2).max(1) as f64;
+        let omega =
+            2.0 * (stiffness / mass).sqrt() * (n * std::f64::consts::PI / (2.0 * (n + 1.0))).sin();
+        let zeta = damping * omega / (2.0 * stiffness);
+        // Euler's limit is its slowest mode's, undamped: none. RK4's and Yoshida's are known
+        // undamped; damping this light moves them by less than the margin.
+        let limit = match integrator {
+            Integrator::Euler => 0.0,
+            Integrator::RungeKutta4 | Integrator::Yoshida4 => {
+                oscillator_limit(integrator, omega, 0.0)?
+            }
+            _ => oscillator_limit(integrator, omega, zeta)?,
+        };
+        if limit <= 0.0 {
+            return None;
+        }
+        let steps = (FRAME / (MARGIN * limit)).ceil().max(1.0);
+        Some((FRAME / steps, steps as u64))
+    }
+
+    /// Bodies `part` of the rope of `bodies` bodies, with the springs between them: the whole
+    /// rope for `0..bodies`.
+    fn part(self, bodies: usize, part: Range<usize>, damping: f64) -> Scene<2> {
+        let (mass, stiffness, rest_length) = self.beads();
+        let fixed = |i: usize| i == 0 || i + 1 == bodies;
+        let springs = (1..part.len())
+            .map(|i| Spring {
+                a: i - 1,
+                b: i,
+                law: SpringLaw {
+                    stiffness,
+                    rest_length,
+                    damping,
+                },
+            })
+            .collect();
+        Scene {
+            names: vec![String::new(); part.len()],
+            bodies: Bodies::new(part.clone().map(|i| (!fixed(i)).then_some(mass))),
+            position: part
+                .clone()
+                .map(|i| Vector::<2>::new(i as f64 * rest_length, 0.0))
+                .collect(),
+            velocity: vec![Vector::zeros(); part.len()],
+            forces: Forces::new([
+                ForceTerm::Gravity(Vector::<2>::new(0.0, -9.81)),
+                ForceTerm::Springs(springs),
+            ]),
+            exact: None,
+        }
     }
 }
-
-/// The time step of the benchmark.
-pub const DT: f64 = 0.001;
 
 /// How the benchmark runs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
+    pub rope: Rope,
     pub bodies: usize,
     pub steps: u64,
     pub damping: f64,
@@ -87,6 +151,8 @@ pub enum Measurement {
     /// The chain diverged at this step (heavy damping makes the explicit methods unstable);
     /// nothing after it ran, so nothing is timed.
     Diverged { step: u64 },
+    /// The method is stable at no dt on this rope, so it is not run.
+    NeverStable,
 }
 
 /// Runs the chain `settings.runs` times for `settings.steps` steps under one integrator and times
@@ -96,10 +162,16 @@ pub fn measure(
     integrator: Integrator,
     progress: &mut impl FnMut(u64),
 ) -> Measurement {
+    let Some((dt, _)) = settings
+        .rope
+        .step(integrator, settings.bodies, settings.damping)
+    else {
+        return Measurement::NeverStable;
+    };
     let mut times = Vec::new();
     let mut checksum = 0.0;
     for _ in 0..settings.runs.max(1) {
-        let mut segments = Segments::new(settings, integrator);
+        let mut segments = Segments::new(settings, integrator, dt);
         let start = Instant::now();
         let mut done = 0;
         while done < settings.steps {
@@ -163,14 +235,14 @@ struct Segment {
 }
 
 impl Segments {
-    fn new(settings: &Settings, integrator: Integrator) -> Self {
+    fn new(settings: &Settings, integrator: Integrator, dt: f64) -> Self {
         let (n, threads) = (settings.bodies, settings.segments());
         let parts = (0..threads)
             .map(|t| {
                 let owned = n * t / threads..n * (t + 1) / threads;
                 let range = owned.start.saturating_sub(GHOSTS)..(owned.end + GHOSTS).min(n);
-                let scene = chain_part(n, range.clone(), settings.damping);
-                let run = Run::new(scene, &[integrator], DT).on(settings.simd);
+                let scene = settings.rope.part(n, range.clone(), settings.damping);
+                let run = Run::new(scene, &[integrator], dt).on(settings.simd);
                 Segment {
                     run: if settings.bookkeeping {
                         run

@@ -9,12 +9,16 @@ use serde::Serialize;
 use super::Error;
 use super::error::divergence;
 use super::values::{self, MethodChoice, TableFormat};
-use crate::bench::{Measurement, Settings, measure};
+use crate::bench::{Measurement, Rope, Settings, measure};
 use crate::core::{Integrator, Simd, VerletStart};
-use crate::units::round_trip;
+use crate::units::{round_trip, short};
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {
+    /// The chain: soft (every method at dt = 1 ms), or the stiff rope of the `stiff-rope` lesson
+    /// (the stiff methods at 1/60 s, each explicit one at the dt it needs to be stable).
+    #[arg(long, value_enum, value_parser = values::choice::<SceneArg>(), default_value_t = SceneArg::Chain)]
+    pub scene: SceneArg,
     /// Bodies in the chain (at least 3: two fixed ends and something between).
     #[arg(long, value_name = "N", default_value_t = 1000, value_parser = values::body_count)]
     pub bodies: usize,
@@ -44,6 +48,13 @@ pub struct BenchArgs {
     pub format: TableFormat,
 }
 
+/// Which chain `bench` runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SceneArg {
+    Chain,
+    StiffRope,
+}
+
 /// Which vector instructions `bench` runs on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum SimdArg {
@@ -53,6 +64,7 @@ pub enum SimdArg {
 
 #[derive(Serialize)]
 struct Report {
+    scene: &'static str,
     bodies: usize,
     steps: u64,
     runs: u32,
@@ -61,14 +73,21 @@ struct Report {
     bookkeeping: bool,
     results: Vec<Timing>,
     diverged: Vec<Divergence>,
+    /// Methods stable at no dt on the scene, not run.
+    never_stable: Vec<Integrator>,
 }
 
 #[derive(Serialize)]
 struct Timing {
     integrator: Integrator,
+    dt: f64,
+    /// Steps of this method in a frame of 1/60 s (stiff rope) or 1 (chain).
+    steps_per_frame: u64,
     /// The fastest run.
     ns_per_body_step: f64,
     median_ns_per_body_step: f64,
+    /// The fastest run's time per body over a frame's steps.
+    ns_per_body_frame: f64,
     checksum: f64,
 }
 
@@ -80,7 +99,12 @@ struct Divergence {
 }
 
 pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error> {
+    let rope = match args.scene {
+        SceneArg::Chain => Rope::Chain,
+        SceneArg::StiffRope => Rope::Stiff,
+    };
     let settings = Settings {
+        rope,
         bodies: args.bodies,
         steps: args.steps,
         damping: args.damping,
@@ -106,8 +130,12 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
     }
     let mut results = Vec::new();
     let mut diverged = Vec::new();
+    let mut never = Vec::new();
     for integrator in integrators {
         bar.set_prefix(integrator.name());
+        let (dt, steps_per_frame) = rope
+            .step(integrator, args.bodies, args.damping)
+            .unwrap_or((0.0, 0));
         match measure(&settings, integrator, &mut |steps| bar.inc(steps)) {
             Measurement::Timed {
                 fastest,
@@ -115,15 +143,22 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
                 checksum,
             } => results.push(Timing {
                 integrator,
+                dt,
+                steps_per_frame,
                 ns_per_body_step: fastest,
                 median_ns_per_body_step: median,
+                ns_per_body_frame: fastest * steps_per_frame as f64,
                 checksum,
             }),
             Measurement::Diverged { step } => diverged.push(Divergence {
                 integrator,
                 step,
-                t: step as f64 * crate::bench::DT,
+                t: step as f64 * dt,
             }),
+            Measurement::NeverStable => {
+                bar.inc(u64::from(args.runs) * args.steps);
+                never.push(integrator);
+            }
         }
     }
     bar.finish_and_clear();
@@ -134,6 +169,11 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
     match args.format {
         TableFormat::Json => {
             let report = Report {
+                scene: match rope {
+                    Rope::Chain => "chain",
+                    Rope::Stiff => "stiff-rope",
+                },
+                never_stable: never.clone(),
                 bodies: args.bodies,
                 steps: args.steps,
                 runs: args.runs,
@@ -150,14 +190,25 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
             )?;
         }
         TableFormat::Text => {
-            writeln!(
-                out,
-                "chain of {} bodies, {} steps of dt = {} s, damping {}",
-                args.bodies,
-                args.steps,
-                crate::bench::DT,
-                round_trip(args.damping)
-            )?;
+            match rope {
+                Rope::Chain => writeln!(
+                    out,
+                    "chain of {} bodies, {} steps of dt = {} s, damping {}",
+                    args.bodies,
+                    args.steps,
+                    crate::bench::DT,
+                    round_trip(args.damping)
+                )?,
+                Rope::Stiff => writeln!(
+                    out,
+                    "stiff rope of {} bodies (10 g on 10⁴ N/m, 10 cm), {} steps of each method, \
+                     damping {}\nthe stiff methods at dt = 1/60 s, each explicit one at 1/60 s cut \
+                     into the fewest steps within 0.9 of its limit",
+                    args.bodies,
+                    args.steps,
+                    round_trip(args.damping)
+                )?,
+            }
             let threads = settings.segments();
             writeln!(
                 out,
@@ -175,32 +226,69 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
                 results
                     .iter()
                     .map(|r| r.integrator)
-                    .chain(diverged.iter().map(|d| d.integrator)),
+                    .chain(diverged.iter().map(|d| d.integrator))
+                    .chain(never.iter().copied()),
             );
+            // On the stiff rope, each method's dt and what a frame of it costs.
+            let frames = rope == Rope::Stiff;
+            let (frame_head, frame_rule) = if frames {
+                (
+                    format!("{:>12}{:>8}", "dt (s)", "steps"),
+                    format!("{:>12}{:>8}", "", "a frame"),
+                )
+            } else {
+                (String::new(), String::new())
+            };
+            let per_frame = if frames { "  ns per body-frame" } else { "" };
             writeln!(
                 out,
-                "{:<width$}{:>24}  checksum Σ(x + y)",
+                "{:<width$}{frame_head}{:>24}{per_frame}  checksum Σ(x + y)",
                 "integrator", "ns per body-step"
             )?;
-            writeln!(out, "{:<width$}{:>12}{:>12}", "", "fastest", "median")?;
+            writeln!(
+                out,
+                "{:<width$}{frame_rule}{:>12}{:>12}",
+                "", "fastest", "median"
+            )?;
             for r in &results {
+                let (step, frame) = if frames {
+                    (
+                        format!("{:>12}{:>8}", short(r.dt), r.steps_per_frame),
+                        format!("{:>19.1}", r.ns_per_body_frame),
+                    )
+                } else {
+                    (String::new(), String::new())
+                };
                 writeln!(
                     out,
-                    "{:<width$}{:>12.3}{:>12.3}  {}",
+                    "{:<width$}{step}{:>12.3}{:>12.3}{frame}  {}",
                     r.integrator.name(),
                     r.ns_per_body_step,
                     r.median_ns_per_body_step,
                     round_trip(r.checksum)
                 )?;
             }
+            let blank = if frames {
+                " ".repeat(20)
+            } else {
+                String::new()
+            };
             for d in &diverged {
                 writeln!(
                     out,
-                    "{:<width$}{:>24}  (step {} of {}: not timed)",
+                    "{:<width$}{blank}{:>24}  (step {} of {}: not timed)",
                     d.integrator.name(),
                     "diverged",
                     d.step,
                     args.steps
+                )?;
+            }
+            for m in &never {
+                writeln!(
+                    out,
+                    "{:<width$}{blank}{:>24}  (stable at no dt: its swings are undamped; not run)",
+                    m.name(),
+                    "never stable",
                 )?;
             }
         }

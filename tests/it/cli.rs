@@ -449,6 +449,59 @@ fn bench_reports_time_and_checksum_per_integrator() {
     assert!(stdout(&text).lines().any(|l| l.starts_with("verlet")));
 }
 
+/// On the stiff rope each stiff method steps a frame of 1/60 s and each explicit one the frame cut
+/// into the fewest steps within 0.9 of its limit at the rope's ω_max; Euler, stable at no dt
+/// there, is named and not run; a frame's cost is its steps' cost.
+#[test]
+fn bench_times_the_stiff_rope_at_the_dt_each_method_needs() {
+    let o = ruch(&[
+        "bench",
+        "--scene",
+        "stiff-rope",
+        "--bodies",
+        "40",
+        "--steps",
+        "30",
+        "--runs",
+        "1",
+        "--integrator",
+        "euler,euler-cromer,rk4,implicit-euler,xpbd",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(doc["scene"], "stiff-rope");
+    assert_eq!(doc["never_stable"], serde_json::json!(["euler"]));
+    // ω_max of 38 beads of 10 g on 10⁴ N/m between fixed ends; ζ there from c = 0.5 N·s/m.
+    let n = 38.0;
+    let omega: f64 = 2.0 * 1e6f64.sqrt() * (n * std::f64::consts::PI / (2.0 * (n + 1.0))).sin();
+    let zeta = 0.5 * omega / 2e4;
+    let cromer_limit = 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega;
+    let frame = 1.0 / 60.0;
+    for row in doc["results"].as_array().unwrap() {
+        let (dt, steps) = (
+            row["dt"].as_f64().unwrap(),
+            row["steps_per_frame"].as_u64().unwrap(),
+        );
+        assert!((dt * steps as f64 - frame).abs() < 1e-15, "{row}");
+        let ns = row["ns_per_body_step"].as_f64().unwrap();
+        assert_eq!(
+            row["ns_per_body_frame"].as_f64().unwrap(),
+            ns * steps as f64
+        );
+        match row["integrator"].as_str().unwrap() {
+            "implicit-euler" | "xpbd" => assert_eq!(steps, 1),
+            "euler-cromer" => {
+                assert_eq!(steps, (frame / (0.9 * cromer_limit)).ceil() as u64);
+                assert!(dt <= 0.9 * cromer_limit);
+            }
+            "rk4" => assert_eq!(steps, (frame * omega / (0.9 * 8f64.sqrt())).ceil() as u64),
+            other => panic!("{other}"),
+        }
+    }
+}
+
 #[test]
 fn bench_and_report_reject_bad_values() {
     for (args, flag) in [

@@ -92,6 +92,7 @@ fn bench(settings: Settings, integrator: Integrator) -> f64 {
     match measure(&settings, integrator, &mut |_| {}) {
         Measurement::Timed { checksum, .. } => checksum,
         Measurement::Diverged { step } => panic!("diverged at step {step}"),
+        Measurement::NeverStable => panic!("{integrator} is stable at some dt on the chain"),
     }
 }
 
@@ -104,6 +105,7 @@ fn the_bench_checksums_are_those_of_the_scalar_loop() {
     let paths = [Simd::best(), Simd::Baseline].map(|simd| [(simd, false), (simd, true)]);
     for (simd, bookkeeping) in paths.into_iter().flatten() {
         let settings = Settings {
+            rope: ruch::bench::Rope::Chain,
             bodies: 1000,
             steps: 10_000,
             damping: 0.5,
@@ -134,6 +136,7 @@ fn the_bench_checksums_are_those_of_the_scalar_loop() {
 fn threads_and_instruction_sets_give_the_checksum_of_one_thread() {
     // 300 steps: two refreshes of the copies at the cuts, and a part epoch.
     let one = Settings {
+        rope: ruch::bench::Rope::Chain,
         bodies: 5000,
         steps: 300,
         damping: 0.5,
@@ -147,6 +150,7 @@ fn threads_and_instruction_sets_give_the_checksum_of_one_thread() {
         for threads in 2..=4 {
             for simd in [Simd::Baseline, Simd::best()] {
                 let settings = Settings {
+                    rope: ruch::bench::Rope::Chain,
                     threads,
                     simd,
                     ..one
