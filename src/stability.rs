@@ -255,12 +255,39 @@ impl Limit {
 
     /// Why the measured limit differs from theory by more than 1 %, where it does.
     pub fn disagreement(&self, criterion: Criterion) -> Option<String> {
-        let (measured, theory) = (self.max_stable_dt?, self.theory_dt()?);
+        let measured = self.max_stable_dt?;
+        let grows = self.growth_at_measured.is_some_and(|growth| growth > 1.0);
+        // Under a load, XPBD comes to rest where one projection a substep leaves its springs:
+        // stretched more than the forces ask, by O(h²). A trial from the scene's equilibrium
+        // swings about that rest and reads the offset as a deviation (without a load the two
+        // rests are one, and the limits agree).
+        if matches!(self.integrator, Integrator::Xpbd { .. }) && !grows {
+            let radius = self
+                .growth_at_measured
+                .map_or_else(String::new, |g| format!(" (spectral radius {g:.9})"));
+            return Some(format!(
+                "at {measured:.6} s the linearised step does not grow{radius}: XPBD rests where \
+                 its projections leave the springs, not at the scene's equilibrium, and the trial \
+                 reads that offset as a deviation; this is not XPBD's limit"
+            ));
+        }
+        let Some(theory) = self.theory_dt() else {
+            return (self.theory == Theory::Unconditional).then(|| {
+                format!(
+                    "theory finds no dt unstable, but the run from the equilibrium grows at \
+                     {measured:.6} s: it leaves the linear range about the equilibrium"
+                )
+            });
+        };
         if theory > 0.0 && (measured / theory - 1.0).abs() <= 0.01 {
             return None;
         }
         let steps = criterion.steps as f64;
         Some(match self.growth_at_measured {
+            Some(growth) if growth <= 1.0 => format!(
+                "at {measured:.6} s the linearised step does not grow (spectral radius \
+                 {growth:.9}): the run leaves the linear range about the equilibrium"
+            ),
             // Energy ∝ amplitude²; a mode the nudge barely excites must grow by far more than the
             // bound before the deviation's energy shows it.
             Some(growth) if growth.powf(2.0 * steps) < criterion.bound * criterion.bound => {

@@ -159,3 +159,37 @@ fn the_work_of_a_step_is_counted() {
     assert_eq!(work[2].sweeps, 200);
     assert_eq!(work[2].force_evaluations, 210);
 }
+
+/// Under gravity XPBD rests where its projections leave the springs, stretched more than the
+/// weight asks, so a trial from the scene's equilibrium stops where the linearised step does not
+/// grow, and `ruch stability` says why that is no limit; without the load the two rests are one
+/// and every dt tried is bounded.
+#[test]
+fn xpbd_measured_from_the_scenes_equilibrium_says_it_is_no_limit() {
+    use ruch::stability::{Criterion, limits};
+    let text = |gravity: f64| {
+        format!(
+            "[lesson]\nid = \"hang\"\ntitle = \"t\"\nsummary = \"s\"\n[sim]\ndimensions = 2\n\
+             dt = 0.016666666666666666\ngravity = [0.0, {gravity:?}]\n\
+             [[body]]\nname = \"hook\"\nfixed = true\nposition = [0.0, 0.0]\n\
+             [[body]]\nname = \"tip\"\nmass = 0.01\nposition = [0.0, -0.3]\n\
+             [[chain]]\nfrom = \"hook\"\nto = \"tip\"\ncount = 2\nmass = 0.01\nstiffness = 10000.0\n"
+        )
+    };
+    let loaded = lesson(&text(-9.81));
+    let [limit] = limits(&loaded, &[XPBD], Criterion::for_lesson(&loaded))[..] else {
+        panic!("one limit")
+    };
+    assert!(limit.max_stable_dt.is_some());
+    assert!(
+        limit.growth_at_measured.is_some_and(|g| g <= 1.0),
+        "{limit:?}"
+    );
+    let why = limit.disagreement(Criterion::for_lesson(&loaded)).unwrap();
+    assert!(why.ends_with("this is not XPBD's limit"), "{why}");
+    let free = lesson(&text(0.0));
+    let [limit] = limits(&free, &[XPBD], Criterion::for_lesson(&free))[..] else {
+        panic!("one limit")
+    };
+    assert_eq!(limit.max_stable_dt, None, "{limit:?}");
+}
