@@ -128,8 +128,9 @@ pub struct Order {
     pub order: Option<f64>,
     /// The order between each pair of consecutive rows, coarsest pair first.
     pub pairwise: Vec<f64>,
-    /// The largest stable dt of linear theory (see [`stability`](crate::stability); 0: never stable),
-    /// as `ruch stability` prints it; `None` without an equilibrium.
+    /// The largest stable dt of linear theory (see [`stability`](crate::stability); 0: never stable,
+    /// ∞: stable at every dt, null in JSON), as `ruch stability` prints it; `None` without an
+    /// equilibrium.
     pub max_stable_dt: Option<f64>,
     /// Every stable row's error is at roundoff level (Verlet on free fall): no order to fit.
     #[serde(skip)]

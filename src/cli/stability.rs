@@ -96,12 +96,9 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
                 "integrator", "largest stable dt", "ratio"
             )?;
             for l in &found {
-                let theory = match l.theory {
-                    Theory::Unconditional => "every dt".to_owned(),
-                    _ => crate::report::format::stable_dt_words(l.theory_dt(), |dt| {
-                        format!("{} s", significant(dt, 6))
-                    }),
-                };
+                let theory = crate::report::format::stable_dt_words(l.theory.limit(), |dt| {
+                    format!("{} s", significant(dt, 6))
+                });
                 let measured = match (l.max_stable_dt, l.theory) {
                     (_, Theory::NoEquilibrium | Theory::Gravitation) => "—".to_owned(),
                     (None, _) => "every dt tried".to_owned(),

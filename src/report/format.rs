@@ -16,10 +16,11 @@ fn optional(x: Option<f64>) -> String {
 }
 
 /// A largest stable dt of linear theory in the words of `ruch stability`: "never stable" for 0,
-/// "—" without an equilibrium, else `seconds` of it.
+/// "every dt" for ∞, "—" without an equilibrium, else `seconds` of it.
 pub fn stable_dt_words(dt: Option<f64>, seconds: impl Fn(f64) -> String) -> String {
     match dt {
         Some(0.0) => "never stable".into(),
+        Some(f64::INFINITY) => "every dt".into(),
         dt => dt.map_or_else(|| "—".into(), seconds),
     }
 }
@@ -468,6 +469,7 @@ mod tests {
         let seconds = |dt: f64| format!("{} s", number(dt));
         assert_eq!(stable_dt_words(Some(0.0), seconds), "never stable");
         assert_eq!(stable_dt_words(None, seconds), "—");
+        assert_eq!(stable_dt_words(Some(f64::INFINITY), seconds), "every dt");
         assert_eq!(stable_dt_words(Some(0.02), seconds), "0.02 s");
     }
 }

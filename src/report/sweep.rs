@@ -172,7 +172,7 @@ fn check_lesson<'s, const D: usize>(
                         .par_iter()
                         .map(|&integrator| {
                             tracker.check().ok()?;
-                            analysis.theory(integrator, lesson.dt).dt()
+                            analysis.theory(integrator, lesson.dt).limit()
                         })
                         .collect::<Vec<_>>()
                 },

@@ -58,6 +58,14 @@ pub enum Theory {
 
 impl Theory {
     /// The largest stable dt as a number: 0 for [`Theory::Never`], `None` where there is no theory.
+    /// [`dt`](Self::dt), with ∞ for a method stable at every dt: the limit as the tables print it.
+    pub fn limit(self) -> Option<f64> {
+        match self {
+            Self::Unconditional => Some(f64::INFINITY),
+            theory => theory.dt(),
+        }
+    }
+
     pub fn dt(self) -> Option<f64> {
         match self {
             Self::Stable { max_dt } => Some(max_dt),

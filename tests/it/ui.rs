@@ -1097,6 +1097,14 @@ fn s_switches_the_set_of_methods_and_restarts_the_run() {
     press(&mut app, "s");
     assert_eq!(app.method_set(), MethodSet::Explicit);
     assert_eq!(app.shown_methods(), Integrator::THREE);
+    // At the lesson's end the run pauses; a new set runs from the start, a pause stays a pause.
+    let duration = app.lesson().duration;
+    advance(&mut app, duration);
+    assert!(app.paused());
+    press(&mut app, "s");
+    assert!(!app.paused());
+    press(&mut app, " s");
+    assert!(app.paused());
 }
 
 /// A lesson opens with the panes its `[sim] panes` names, in the set that holds them, whichever

@@ -50,7 +50,12 @@ impl App {
             }
             Action::NextMethodSet => {
                 let set = self.panes.next_set();
+                // A run paused at the lesson's end goes on from the start; a pause stays.
+                let over = self.clock.is_over();
                 self.restart();
+                if over {
+                    self.clock.resume();
+                }
                 let n = set.methods().len();
                 self.windows.say(format!(
                     "methods: {} (keys 1-{n}); the run restarted",
