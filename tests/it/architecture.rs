@@ -38,7 +38,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
         "extent",
         &["core", "lesson", "run", "scene", "simulation", "units"],
     ),
-    ("bench", &["core", "run", "scene", "units"]),
+    ("bench", &["core", "run", "scene", "stability", "units"]),
     (
         "report",
         &[
