@@ -28,6 +28,8 @@ pub struct BenchArgs {
     /// Which integrators to run, comma-separated; `all` runs the three one after another.
     #[arg(long, value_delimiter = ',', default_value = Integrator::THREE_NAME, value_parser = values::method_choice())]
     pub integrator: Vec<MethodChoice>,
+    #[command(flatten)]
+    pub substeps: values::Substeps,
     /// Damping of each spring, along the spring.
     #[arg(long, value_name = "C", default_value_t = 0.5, allow_negative_numbers = true, value_parser = values::non_negative)]
     pub damping: f64,
@@ -116,7 +118,8 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
         },
         bookkeeping: args.bookkeeping,
     };
-    let integrators = MethodChoice::integrators(&args.integrator, VerletStart::Taylor);
+    let integrators =
+        MethodChoice::integrators(&args.integrator, VerletStart::Taylor, args.substeps);
     // A progress bar only for a person watching; pipes and CI get silence.
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::new(integrators.len() as u64 * u64::from(args.runs) * args.steps)
@@ -208,6 +211,14 @@ pub(super) fn bench(args: &BenchArgs, out: &mut impl Write) -> Result<(), Error>
                     args.steps,
                     round_trip(args.damping)
                 )?,
+            }
+            if let Some(line) = values::substeps_line(
+                results
+                    .iter()
+                    .map(|r| r.integrator)
+                    .chain(diverged.iter().map(|d| d.integrator)),
+            ) {
+                writeln!(out, "{line}")?;
             }
             let threads = settings.segments();
             writeln!(

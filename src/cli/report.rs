@@ -35,6 +35,8 @@ pub struct ReportArgs {
         value_parser = values::method_choice()
     )]
     pub integrator: Vec<MethodChoice>,
+    #[command(flatten)]
+    pub substeps: values::Substeps,
     /// Instead of the sweep: each method at the lesson's dt from 10² up to `--periods` periods of
     /// its fastest mode (default lessons: oscillator, elastic-pendulum), the energy and phase
     /// error against t and the numerical frequency.
@@ -96,7 +98,7 @@ pub(super) fn report<W: Write>(args: &ReportArgs, out: &mut W) -> Result<(), Err
         .as_ref()
         .map(|path| Plot::open(path))
         .transpose()?;
-    let methods = MethodChoice::integrators(&args.integrator, VerletStart::Taylor);
+    let methods = MethodChoice::integrators(&args.integrator, VerletStart::Taylor, args.substeps);
     if args.resonance {
         let measured = lessons
             .iter()

@@ -22,6 +22,8 @@ pub struct RunArgs {
     /// Which integrators to run, comma-separated; `all` runs the three in lockstep.
     #[arg(long, value_delimiter = ',', default_value = Integrator::THREE_NAME, value_parser = values::method_choice())]
     pub integrator: Vec<MethodChoice>,
+    #[command(flatten)]
+    pub substeps: values::Substeps,
     /// Time step in seconds (default: the lesson's).
     #[arg(long, value_name = "S", value_parser = values::positive_seconds)]
     pub dt: Option<f64>,
@@ -81,10 +83,11 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         }
     };
     let start = args.verlet_start;
-    let integrators: Vec<Integrator> = MethodChoice::integrators(&args.integrator, start)
-        .into_iter()
-        .map(|i| if args.compensated { i.compensated() } else { i })
-        .collect();
+    let integrators: Vec<Integrator> =
+        MethodChoice::integrators(&args.integrator, start, args.substeps)
+            .into_iter()
+            .map(|i| if args.compensated { i.compensated() } else { i })
+            .collect();
     let header = Header {
         lesson: &lesson.id,
         dimensions: lesson.dimensions,

@@ -18,6 +18,8 @@ pub struct StabilityArgs {
     /// Which integrators, comma-separated; `all` measures the three.
     #[arg(long, value_delimiter = ',', default_value = Integrator::THREE_NAME, value_parser = values::method_choice())]
     pub integrator: Vec<MethodChoice>,
+    #[command(flatten)]
+    pub substeps: values::Substeps,
     /// Output format.
     #[arg(long, value_enum, value_parser = values::choice::<TableFormat>(), default_value_t = TableFormat::Text)]
     pub format: TableFormat,
@@ -47,7 +49,7 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
     let criterion = Criterion::for_lesson(&lesson);
     let found = limits(
         &lesson,
-        &MethodChoice::integrators(&args.integrator, VerletStart::Taylor),
+        &MethodChoice::integrators(&args.integrator, VerletStart::Taylor, args.substeps),
         criterion,
     );
     match args.format {
@@ -86,6 +88,9 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
             writeln!(out, "criterion: {}", criterion.describe())?;
             if let Some(left_out) = crate::stability::forces_of_time_left_out(&lesson) {
                 writeln!(out, "{left_out}")?;
+            }
+            if let Some(line) = values::substeps_line(found.iter().map(|l| l.integrator)) {
+                writeln!(out, "{line}")?;
             }
             writeln!(out)?;
             let bounded = format!("bounded {} steps", criterion.steps);

@@ -3,11 +3,12 @@
 
 use std::sync::LazyLock;
 
-use clap::ValueEnum;
 use clap::builder::{
     EnumValueParser, PossibleValue, PossibleValuesParser, StringValueParser, TypedValueParser,
 };
+use clap::{Args, ValueEnum};
 
+use crate::core::integrator::DEFAULT_SUBSTEPS;
 use crate::core::{Integrator, VerletStart};
 use crate::lesson::{MAX_BODIES, SMALLEST_POSITIVE};
 use crate::scene::MAX_STEPS;
@@ -39,14 +40,38 @@ pub enum MethodChoice {
     All,
 }
 
+/// `--substeps`: XPBD's substeps a step, for the commands that take a list of methods.
+#[derive(Clone, Copy, Debug, Args)]
+pub struct Substeps {
+    /// XPBD's substeps a step (each one projection of every spring).
+    #[arg(long = "substeps", value_name = "N", default_value_t = DEFAULT_SUBSTEPS, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub count: u32,
+}
+
+/// "xpbd: 20 substeps a step", for a table of `methods` that has XPBD.
+pub(super) fn substeps_line(methods: impl IntoIterator<Item = Integrator>) -> Option<String> {
+    methods.into_iter().find_map(|method| match method {
+        Integrator::Xpbd { substeps } => {
+            Some(format!("{}: {substeps} substeps a step", method.name()))
+        }
+        _ => None,
+    })
+}
+
 impl MethodChoice {
     /// The methods a comma-separated list names, each once, in the order first named; Verlet
-    /// started by `start`.
-    pub fn integrators(choices: &[Self], start: VerletStart) -> Vec<Integrator> {
+    /// started by `start`, XPBD taking `substeps`.
+    pub fn integrators(
+        choices: &[Self],
+        start: VerletStart,
+        substeps: Substeps,
+    ) -> Vec<Integrator> {
         let mut methods: Vec<Integrator> = Vec::new();
         for choice in choices {
             let named = match *choice {
-                Self::One(integrator) => vec![integrator.starting(start)],
+                Self::One(integrator) => {
+                    vec![integrator.starting(start).with_substeps(substeps.count)]
+                }
                 Self::All => Integrator::all(start).to_vec(),
             };
             for method in named {

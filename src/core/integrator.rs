@@ -203,6 +203,15 @@ impl Integrator {
         }
     }
 
+    /// The same method with XPBD taking `substeps` substeps a step; the other methods have none
+    /// and stay as they are.
+    pub fn with_substeps(self, substeps: u32) -> Self {
+        match self {
+            Self::Xpbd { .. } => Self::Xpbd { substeps },
+            other => other,
+        }
+    }
+
     /// The same method with Verlet's sums compensated (see [`Verlet::compensated`]); the other
     /// methods have nothing to compensate and stay as they are.
     pub fn compensated(self) -> Self {
@@ -519,9 +528,13 @@ pub(super) fn is_tame(x: f64) -> bool {
 /// squares, would overflow, and the run has diverged in all but name.
 pub const DIVERGED_BEYOND: f64 = 1e150;
 
+/// The label, with XPBD's substeps: "XPBD (20 substeps)".
 impl fmt::Display for Integrator {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.label())
+        match self {
+            Self::Xpbd { substeps } => write!(f, "{} ({substeps} substeps)", self.label()),
+            _ => f.write_str(self.label()),
+        }
     }
 }
 

@@ -42,6 +42,14 @@ pub fn markdown(reports: &[LessonReport], out: &mut impl Write) -> io::Result<()
             crate::report::MIN_TIMED_RUNS,
             number(report.timing.min_seconds),
         )?;
+        if let Some(xpbd) = report
+            .rows
+            .iter()
+            .map(|r| r.integrator)
+            .find(|m| matches!(m, Integrator::Xpbd { .. }))
+        {
+            writeln!(out, "{xpbd}: `xpbd` in the tables.\n")?;
+        }
         // The stiff methods' other work, in a column of its own where a row has some.
         let solving = report
             .rows

@@ -502,6 +502,58 @@ fn bench_times_the_stiff_rope_at_the_dt_each_method_needs() {
     }
 }
 
+/// `--substeps` sets XPBD's substeps a step (and no other method's), and the tables say it.
+#[test]
+fn substeps_set_xpbds_substeps() {
+    let run = |substeps: &str| {
+        stdout(&ruch(&[
+            "run",
+            "oscillator",
+            "--integrator",
+            "xpbd,verlet",
+            "--steps",
+            "3",
+            "--substeps",
+            substeps,
+        ]))
+    };
+    let (few, many) = (run("2"), run("20"));
+    let rows = |out: &str, method: &str| {
+        out.lines()
+            .filter(|l| l.starts_with(&format!("{method},")))
+            .map(str::to_owned)
+            .collect::<Vec<_>>()
+    };
+    assert_ne!(rows(&few, "xpbd"), rows(&many, "xpbd"));
+    assert_eq!(rows(&few, "verlet"), rows(&many, "verlet"));
+    assert_eq!(
+        many,
+        stdout(&ruch(&[
+            "run",
+            "oscillator",
+            "--integrator",
+            "xpbd,verlet",
+            "--steps",
+            "3"
+        ]))
+    );
+    let o = ruch(&[
+        "stability",
+        "oscillator",
+        "--integrator",
+        "xpbd",
+        "--substeps",
+        "5",
+    ]);
+    assert!(
+        stdout(&o).lines().any(|l| l == "xpbd: 5 substeps a step"),
+        "{}",
+        stdout(&o)
+    );
+    let o = ruch(&["stability", "oscillator", "--integrator", "verlet"]);
+    assert!(!stdout(&o).contains("substeps"));
+}
+
 #[test]
 fn bench_and_report_reject_bad_values() {
     for (args, flag) in [
@@ -511,6 +563,11 @@ fn bench_and_report_reject_bad_values() {
         (&["bench", "--damping", "nan"], "--damping"),
         (&["report", "--duration", "0"], "--duration"),
         (&["report", "oscillator", "--plot", "out.png"], "--plot"),
+        (
+            &["stability", "oscillator", "--substeps", "0"],
+            "--substeps",
+        ),
+        (&["run", "oscillator", "--substeps", "10001"], "--substeps"),
     ] {
         let o = ruch(args);
         assert_eq!(o.status.code(), Some(1), "{args:?}");
