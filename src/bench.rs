@@ -41,6 +41,7 @@ fn chain_part(bodies: usize, part: Range<usize>, damping: f64) -> Scene<2> {
             ForceTerm::Gravity(Vector::<2>::new(0.0, -9.81)),
             ForceTerm::Springs(springs),
         ]),
+        contacts: None,
         exact: None,
     }
 }

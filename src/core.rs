@@ -3,6 +3,7 @@
 //! No I/O and no UI live here, and nothing in the step loop allocates. Everything is generic over
 //! the dimension `D` (1, 2 or 3), fixed once where a lesson becomes a [`Scene`](crate::scene::Scene).
 
+pub mod contact;
 pub mod energy;
 pub mod exact;
 pub mod forces;
@@ -14,6 +15,7 @@ pub mod random;
 pub mod simd;
 pub mod state;
 
+pub use contact::{ContactModel, Contacts, Pair, Wall};
 pub use energy::{EnergySample, EnergyTrace};
 pub use exact::{Exact, Forcing, Oscillator, steady_gain};
 pub use forces::{

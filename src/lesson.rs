@@ -16,6 +16,8 @@ use std::path::Path;
 
 use serde::Deserialize;
 
+use crate::core::ContactModel;
+
 pub use builtin::{BUILTIN, builtin};
 pub use expectation::{Bound, Expectation, Quantity};
 pub use printable::{escape_controls, escape_path};
@@ -56,8 +58,32 @@ pub struct Lesson {
     pub shakes: Vec<PeriodicDef>,
     /// `[[gravitation]]`: groups of bodies that attract each other.
     pub gravitation: Vec<GravitationDef>,
+    /// `[[wall]]`, the bodies' radii and `[[collide]]`; `None` where the lesson declares no
+    /// collisions.
+    pub contacts: Option<ContactsDef>,
     /// The claims the lesson's text makes, checked by `ruch check` (see [`crate::expect`]).
     pub expectations: Vec<Expectation>,
+}
+
+/// The collisions a lesson declares: walls (every movable body meets them, as a point unless it
+/// has a radius), the bodies' radii and the pairs that collide as spheres.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactsDef {
+    /// `[sim] contact`.
+    pub model: ContactModel,
+    pub walls: Vec<WallDef>,
+    /// Each body's radius, 0 for a point.
+    pub radius: Vec<f64>,
+    /// Each pair of bodies `[[collide]]` lists together, with its restitution.
+    pub pairs: Vec<(usize, usize, f64)>,
+}
+
+/// A `[[wall]]`: a point of its boundary, its outward unit normal, its restitution e ∈ [0, 1].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallDef {
+    pub point: [f64; 3],
+    pub normal: [f64; 3],
+    pub restitution: f64,
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -142,22 +142,17 @@ impl<const D: usize> Run<D> {
             // A plain loop, so that the step is inlined into the instruction set's copy.
             for _ in 0..steps {
                 let before = held.then(|| unbooked(scene, &lane.state));
-                let tame = if bookkeeping {
-                    lane.integrator.step::<D, true>(
-                        simd,
-                        &scene.bodies,
-                        &scene.forces,
-                        &mut lane.state,
-                        dt,
-                    )
-                } else {
-                    lane.integrator.step::<D, false>(
-                        simd,
-                        &scene.bodies,
-                        &scene.forces,
-                        &mut lane.state,
-                        dt,
-                    )
+                let (bodies, forces, state) = (&scene.bodies, &scene.forces, &mut lane.state);
+                let method = lane.integrator;
+                let tame = match (&scene.contacts, bookkeeping) {
+                    (None, true) => method.step::<D, true>(simd, bodies, forces, state, dt),
+                    (None, false) => method.step::<D, false>(simd, bodies, forces, state, dt),
+                    (Some(contacts), true) => {
+                        contacts.step::<true>(method, simd, bodies, forces, state, dt)
+                    }
+                    (Some(contacts), false) => {
+                        contacts.step::<false>(method, simd, bodies, forces, state, dt)
+                    }
                 };
                 if let Some(before) = before {
                     let work = unbooked(scene, &lane.state) - before;

@@ -3,7 +3,7 @@
 
 use std::fmt;
 
-use crate::core::{Bodies, Exact, Forces, Vector};
+use crate::core::{Bodies, Contacts, Exact, Forces, Vector};
 
 /// The problem: what is integrated, independent of the method and of dt.
 #[derive(Clone, Debug, PartialEq)]
@@ -13,6 +13,9 @@ pub struct Scene<const D: usize> {
     pub position: Vec<Vector<D>>,
     pub velocity: Vec<Vector<D>>,
     pub forces: Forces<D>,
+    /// Walls, spheres and the model that handles their contacts; `None` for a scene that
+    /// declares no collisions, which pays nothing for them.
+    pub contacts: Option<Contacts<D>>,
     pub exact: Option<Exact<D>>,
 }
 

@@ -16,6 +16,8 @@ pub struct EnergySample {
     pub external: f64,
     /// Work done on the system so far by the forces of time (drives, shaken anchors).
     pub driven: f64,
+    /// Kinetic energy taken out so far by impacts (see [`contact`](super::contact)).
+    pub impacts: f64,
 }
 
 impl EnergySample {
@@ -40,6 +42,7 @@ impl EnergySample {
             dissipated: state.dissipated,
             external: state.external_work,
             driven: state.driven,
+            impacts: state.impacts,
         }
     }
 
@@ -48,10 +51,11 @@ impl EnergySample {
         self.kinetic + self.potential
     }
 
-    /// Total plus the dissipated work, less the work done from outside and by the forces of time:
-    /// the quantity the physics conserves, damped, driven or dragged by the mouse or not.
+    /// Total plus the dissipated work and the impacts' losses, less the work done from outside
+    /// and by the forces of time: the quantity the physics conserves, damped, driven, bouncing or
+    /// dragged by the mouse or not.
     pub fn conserved(&self) -> f64 {
-        self.total() + self.dissipated - self.external - self.driven
+        self.total() + self.dissipated + self.impacts - self.external - self.driven
     }
 }
 
@@ -196,6 +200,7 @@ mod tests {
             dissipated: 0.0,
             external: 0.0,
             driven: 0.0,
+            impacts: 0.0,
         }
     }
 

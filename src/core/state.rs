@@ -116,6 +116,14 @@ pub struct State<const D: usize> {
     /// Work done on the system so far from outside: the energy the mouse's tether gained or lost
     /// when it was tied, moved or let go (see `Run::set_tether`).
     pub(super) external_work: f64,
+    /// Kinetic energy the impacts took out so far (see [`contact`](super::contact)).
+    pub(super) impacts: f64,
+    /// Steps in which the event model met more impacts than
+    /// [`IMPACTS_PER_STEP`](super::contact::IMPACTS_PER_STEP).
+    pub(super) budget_spent: u64,
+    /// The event model's copy of r_n and v_n, kept while a step is taken to start it again
+    /// from; empty without contacts.
+    pub(super) step_start: (Vec<Vector<D>>, Vec<Vector<D>>),
 }
 
 impl<const D: usize> State<D> {
@@ -137,6 +145,9 @@ impl<const D: usize> State<D> {
             driven: 0.0,
             power: Power::default(),
             external_work: 0.0,
+            impacts: 0.0,
+            budget_spent: 0,
+            step_start: (Vec::new(), Vec::new()),
         }
     }
 }
@@ -166,6 +177,16 @@ impl<const D: usize> State<D> {
     /// Work done so far on the system by the forces of time.
     pub fn driven(&self) -> f64 {
         self.driven
+    }
+
+    /// Kinetic energy taken out so far by impacts, ½·μ·(1 − e²)·v_n² each.
+    pub fn impact_losses(&self) -> f64 {
+        self.impacts
+    }
+
+    /// Steps in which the event model met more impacts than it handles in one step.
+    pub fn impact_budget_spent(&self) -> u64 {
+        self.budget_spent
     }
 
     /// Books `work` done on the system from outside.
@@ -226,6 +247,10 @@ impl<const D: usize> State<D> {
             driven: _,
             power: _,
             external_work: _,
+            impacts: _,
+            budget_spent: _,
+            // The event model's scratch, written afresh at the start of every step.
+            step_start: _,
         } = self;
         let same = |x: &Vector<D>, y: &Vector<D>| {
             x.iter()

@@ -3,8 +3,8 @@
 
 use super::{ExactFit, Lesson};
 use crate::core::{
-    Bodies, Drive, Exact, ForceTerm, Forces, Forcing, Gravitation, Oscillator, Shake, Spring,
-    SpringLaw, Vector,
+    Bodies, ContactModel, Contacts, Drive, Exact, ForceTerm, Forces, Forcing, Gravitation,
+    Oscillator, Pair, Shake, Spring, SpringLaw, Vector, Wall,
 };
 use crate::scene::Scene;
 
@@ -14,6 +14,8 @@ use crate::scene::Scene;
 pub struct SceneOverride {
     /// A damper value for one spring: (spring index, damping in N·s/m).
     pub spring_damping: Option<(usize, f64)>,
+    /// The contact model instead of the lesson's (`--contact`, the app's key).
+    pub contact: Option<ContactModel>,
 }
 
 /// Why a lesson has no critical damping to switch to.
@@ -54,6 +56,7 @@ impl Lesson {
         }
         Ok(SceneOverride {
             spring_damping: Some((spring, critical - self.drag)),
+            contact: None,
         })
     }
 
@@ -159,12 +162,31 @@ impl Lesson {
                 }
             }
         });
+        let contacts = self.contacts.as_ref().map(|c| Contacts {
+            model: changes.contact.unwrap_or(c.model),
+            walls: c
+                .walls
+                .iter()
+                .map(|w| Wall {
+                    point: vector(&w.point),
+                    normal: vector(&w.normal),
+                    restitution: w.restitution,
+                })
+                .collect(),
+            radius: c.radius.clone(),
+            pairs: c
+                .pairs
+                .iter()
+                .map(|&(a, b, restitution)| Pair { a, b, restitution })
+                .collect(),
+        });
         Scene {
             names: self.bodies.iter().map(|b| b.name.clone()).collect(),
             bodies,
             position,
             velocity,
             forces,
+            contacts,
             exact,
         }
     }

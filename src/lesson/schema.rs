@@ -22,6 +22,10 @@ pub(super) struct LessonFile {
     #[serde(default)]
     pub gravitation: Vec<Spanned<Gravitation>>,
     #[serde(default)]
+    pub wall: Vec<Spanned<Wall>>,
+    #[serde(default)]
+    pub collide: Vec<Spanned<Collide>>,
+    #[serde(default)]
     pub expect: Vec<Spanned<Expect>>,
 }
 
@@ -44,6 +48,7 @@ pub(super) struct Sim {
     pub drag: Option<Spanned<f64>>,
     pub view: Option<Spanned<super::View>>,
     pub exact: Option<Spanned<super::ExactKind>>,
+    pub contact: Option<Spanned<crate::core::ContactModel>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -55,6 +60,7 @@ pub(super) struct Body {
     pub velocity: Option<Spanned<Vec<f64>>>,
     #[serde(default)]
     pub fixed: bool,
+    pub radius: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -75,6 +81,7 @@ pub(super) struct Chain {
     pub mass: Spanned<f64>,
     pub stiffness: Spanned<f64>,
     pub damping: Option<Spanned<f64>>,
+    pub radius: Option<Spanned<f64>>,
 }
 
 /// `[[drive]]` (a force A·cos(Ω·t + φ) on a movable body) and `[[shake]]` (a fixed body moved by
@@ -95,6 +102,23 @@ pub(super) struct Gravitation {
     pub bodies: Spanned<Vec<Spanned<String>>>,
     pub constant: Option<Spanned<f64>>,
     pub softening: Option<Spanned<f64>>,
+}
+
+/// `[[wall]]`: the boundary of a half-space, bodies kept on the side its normal points to.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct Wall {
+    pub point: Spanned<Vec<f64>>,
+    pub normal: Spanned<Vec<f64>>,
+    pub restitution: Option<Spanned<f64>>,
+}
+
+/// `[[collide]]`: bodies with a radius that collide with each other, pair by pair.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct Collide {
+    pub bodies: Spanned<Vec<Spanned<String>>>,
+    pub restitution: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]

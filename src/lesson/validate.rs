@@ -15,6 +15,7 @@ use super::{
 };
 use crate::units;
 
+mod contact;
 mod energy;
 mod exact;
 mod expect;
@@ -58,6 +59,8 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
     let drives = periodic(&src, &file.drive, Table::Drive, &index, &bodies, d)?;
     let shakes = periodic(&src, &file.shake, Table::Shake, &index, &bodies, d)?;
     let gravitation = gravitation(&src, &file, &index, &bodies)?;
+    let radii = contact::radii(&src, &file)?;
+    let contacts = contact::contacts(&src, &file, &radii, &index, &bodies, d)?;
     let exact = exact(
         &src,
         file.sim.get_ref().exact.as_ref(),
@@ -104,6 +107,7 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
         drives,
         shakes,
         gravitation,
+        contacts,
         expectations,
     })
 }

@@ -307,6 +307,7 @@ mod tests {
                 ForceTerm::Gravity(Vector::<1>::new(g)),
                 ForceTerm::Springs(springs),
             ]),
+            contacts: None,
             exact: None,
         }
     }
@@ -421,6 +422,7 @@ mod tests {
             position: vec![Vector::<2>::new(0.0, 0.0), Vector::<2>::new(1.0, 0.0)],
             velocity: vec![Vector::zeros(); 2],
             forces: Forces::new([ForceTerm::Springs(vec![Spring { a: 0, b: 1, law }])]),
+            contacts: None,
             exact: None,
         };
         let equilibrium = Equilibrium::of(&scene).unwrap();
