@@ -3,7 +3,7 @@
 use std::fmt;
 use std::ops::ControlFlow;
 
-use crate::core::motion::{Pericentres, angular_momentum};
+use crate::core::motion::{Bounces, Pericentres, angular_momentum};
 use crate::core::{EnergySample, EnergyTrace, Integrator, Vector};
 use crate::lesson::{Bound, Expectation, Lesson, Quantity};
 use crate::resonance::{PEAK_RUNS, Resonator, steady_amplitude};
@@ -292,6 +292,8 @@ fn run_measure<const D: usize>(
         }
         Quantity::AngularMomentumError => motion.angular_momentum_error()?,
         Quantity::Precession => motion.pericentres.precession()?,
+        Quantity::BounceHeight => motion.bounce_height(e.bounce)?,
+        Quantity::ImpactLosses => energy(end.impacts)?,
         Quantity::Period => motion.pericentres.period()?,
         Quantity::Overflowed
         | Quantity::TheoryDt
@@ -315,6 +317,8 @@ struct Motion<const D: usize> {
     /// The two bodies of the orbit, d = r_b − r_a.
     orbit: Option<(usize, usize)>,
     pericentres: Pericentres,
+    /// The first movable body's bounces on the first wall, for `bounce_height`.
+    bounces: Option<(usize, Bounces)>,
 }
 
 impl<const D: usize> Motion<D> {
@@ -338,6 +342,14 @@ impl<const D: usize> Motion<D> {
             largest_change: 0.0,
             orbit: gravitation.map(|g| (g.bodies[0], g.bodies[1])),
             pericentres: Pericentres::new(mu),
+            bounces: (e.quantity == Quantity::BounceHeight)
+                .then(|| {
+                    let wall = scene.contacts.as_ref()?.walls.first()?;
+                    let body = (0..scene.len()).find(|&b| !scene.bodies.is_fixed(b))?;
+                    let gravity = -scene.forces.gravity().dot(&wall.normal);
+                    Some((body, Bounces::new(gravity, e.bounce + 1)))
+                })
+                .flatten(),
         }
     }
 
@@ -355,8 +367,26 @@ impl<const D: usize> Motion<D> {
                     self.pericentres.push(t, r[b] - r[a], v[b] - v[a]);
                 }
             }
+            Quantity::BounceHeight => {
+                if let (Some((body, bounces)), Some(contacts)) =
+                    (&mut self.bounces, &run.scene.contacts)
+                {
+                    let (gap, vn) = contacts.wall_gap(*body, 0, &r[*body], &v[*body]);
+                    bounces.push(gap, vn);
+                }
+            }
             _ => {}
         }
+    }
+
+    fn bounce_height(&self, bounce: usize) -> Result<f64, String> {
+        let heights = self.bounces.as_ref().map_or(&[][..], |(_, b)| b.heights());
+        heights.get(bounce).copied().ok_or_else(|| {
+            format!(
+                "the body reached {} tops in the run, not the one after bounce {bounce}",
+                heights.len()
+            )
+        })
     }
 
     fn angular_momentum_error(&self) -> Result<f64, String> {

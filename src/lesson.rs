@@ -174,7 +174,8 @@ pub struct LessonError {
 
 impl Lesson {
     /// The force terms one force evaluation computes: a term a body (its weight and drag), a
-    /// spring, a drive, a shaken anchor and a pair of attracting bodies. What the budgets of
+    /// spring, a drive, a shaken anchor and a pair of attracting bodies, and the contacts a step
+    /// checks (a body against a wall, a colliding pair). What the budgets of
     /// `ruch check` and the stability trials count.
     pub fn force_terms(&self) -> usize {
         let pairs: usize = self
@@ -182,7 +183,16 @@ impl Lesson {
             .iter()
             .map(|g| g.bodies.len() * (g.bodies.len() - 1) / 2)
             .sum();
-        self.bodies.len() + self.springs.len() + self.drives.len() + self.shakes.len() + pairs
+        let contacts = self
+            .contacts
+            .as_ref()
+            .map_or(0, |c| c.walls.len() * self.bodies.len() + c.pairs.len());
+        self.bodies.len()
+            + self.springs.len()
+            + self.drives.len()
+            + self.shakes.len()
+            + pairs
+            + contacts
     }
 }
 

@@ -257,6 +257,16 @@ impl<const D: usize> Contacts<D> {
         tame
     }
 
+    /// Body `body`'s gap to wall `wall` at position `r`, and its normal velocity there (positive
+    /// away from the wall).
+    pub fn wall_gap(&self, body: usize, wall: usize, r: &Vector<D>, v: &Vector<D>) -> (f64, f64) {
+        let w = &self.walls[wall];
+        (
+            w.normal.dot(&(r - w.point)) - self.radius[body],
+            w.normal.dot(v),
+        )
+    }
+
     /// The gap of a contact at positions `r`.
     fn gap(&self, touch: Touch, r: &[Vector<D>]) -> f64 {
         match touch {

@@ -1,6 +1,6 @@
 //! What a run's motion measures beyond its energy: the angular momentum of the movable bodies,
-//! the pericentres of one body about another (an orbit's period and precession), and the swing
-//! of a coordinate (a driven oscillator's amplitude).
+//! the pericentres of one body about another (an orbit's period and precession), the swing
+//! of a coordinate (a driven oscillator's amplitude), and the heights of a body's bounces.
 
 use nalgebra::Vector3;
 
@@ -159,5 +159,47 @@ impl Swing {
     /// (max − min)/2, where anything was pushed.
     pub fn amplitude(&self) -> Option<f64> {
         (self.high >= self.low).then(|| (self.high - self.low) / 2.0)
+    }
+}
+
+/// The heights a body bounces to above a wall under uniform gravity: at each apex (the normal
+/// velocity turning from ≥ 0 to < 0 between two steps), the top of the free flight through the
+/// state before it, gap + v_n²/(2·g_n), g_n the gravity toward the wall: exact for a method that
+/// is exact in free flight (Verlet, RK4, Yoshida 4), and within O(g_n·dt²) of the highest step
+/// for the others. Height 0 is the drop, height n the top after the n-th impact.
+#[derive(Clone, Debug)]
+pub struct Bounces {
+    gravity: f64,
+    previous: Option<(f64, f64)>,
+    heights: Vec<f64>,
+    keep: usize,
+}
+
+impl Bounces {
+    /// A tracker of the first `keep` heights, under gravity `gravity` (> 0) toward the wall.
+    pub fn new(gravity: f64, keep: usize) -> Self {
+        Self {
+            gravity,
+            previous: None,
+            heights: Vec::new(),
+            keep,
+        }
+    }
+
+    /// The body's gap to the wall and its normal velocity (positive away from it) at one step.
+    pub fn push(&mut self, gap: f64, normal_velocity: f64) {
+        if let Some((gap, vn)) = self.previous
+            && vn >= 0.0
+            && normal_velocity < 0.0
+            && self.heights.len() < self.keep
+        {
+            self.heights.push(gap + vn * vn / (2.0 * self.gravity));
+        }
+        self.previous = Some((gap, normal_velocity));
+    }
+
+    /// The heights so far, the drop's first.
+    pub fn heights(&self) -> &[f64] {
+        &self.heights
     }
 }

@@ -18,6 +18,8 @@ pub struct Expectation {
     /// The steps run (from `at` seconds, `steps`, or the lesson's duration).
     pub steps: u64,
     pub quantity: Quantity,
+    /// Which bounce `bounce_height` measures (0: the drop).
+    pub bounce: usize,
     pub bound: Bound,
     /// 1-based line and column of its `quantity`.
     pub location: (usize, usize),
@@ -67,6 +69,13 @@ pub enum Quantity {
     /// then a golden-section search between the largest one's neighbours. Needs exactly one
     /// `[[drive]]` on a harmonic scene.
     ResonancePeak,
+    /// The height, in metres, the first movable body reaches above the first `[[wall]]` (the
+    /// gap from its surface to the wall) after its `bounce`-th impact, 0 the drop (see
+    /// [`Bounces`](crate::core::motion::Bounces)). Needs gravity toward that wall.
+    BounceHeight,
+    /// The kinetic energy the impacts took out by the end, in joules (see
+    /// [`contact`](crate::core::contact)).
+    ImpactLosses,
 }
 
 impl Quantity {
@@ -86,6 +95,8 @@ impl Quantity {
             Self::Period => "period",
             Self::Amplitude => "amplitude",
             Self::ResonancePeak => "resonance_peak",
+            Self::BounceHeight => "bounce_height",
+            Self::ImpactLosses => "impact_losses",
         }
     }
 }

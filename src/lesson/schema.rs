@@ -130,6 +130,7 @@ pub(super) struct Expect {
     pub at: Option<Spanned<f64>>,
     pub steps: Option<Spanned<i64>>,
     pub quantity: Spanned<super::Quantity>,
+    pub bounce: Option<Spanned<i64>>,
     pub value: Option<Spanned<ExpectValue>>,
     pub tolerance: Option<Spanned<f64>>,
     pub below: Option<Spanned<f64>>,

@@ -61,6 +61,15 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
     let gravitation = gravitation(&src, &file, &index, &bodies)?;
     let radii = contact::radii(&src, &file)?;
     let contacts = contact::contacts(&src, &file, &radii, &index, &bodies, d)?;
+    let bounces = contacts.as_ref().is_some_and(|c| {
+        c.walls
+            .first()
+            .is_some_and(|w| (0..3).map(|k| w.normal[k] * sim.gravity[k]).sum::<f64>() < 0.0)
+    });
+    let allows = expect::Contacts {
+        declared: contacts.is_some(),
+        bounces,
+    };
     let exact = exact(
         &src,
         file.sim.get_ref().exact.as_ref(),
@@ -85,6 +94,7 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
                 exact.is_some(),
                 !gravitation.is_empty(),
                 resonant,
+                allows,
             )
         })
         .collect::<Result<_, _>>()?;

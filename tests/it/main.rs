@@ -10,6 +10,7 @@ mod alloc;
 mod architecture;
 mod claims;
 mod cli;
+mod contact;
 mod digits;
 mod docs;
 mod fuzz;

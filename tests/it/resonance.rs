@@ -96,6 +96,7 @@ fn the_claim_and_the_sweep_measure_alike() {
         dt: lesson.dt,
         steps: resonator.steps,
         quantity: Quantity::Amplitude,
+        bounce: 0,
         bound: Bound::Between {
             above: None,
             below: None,

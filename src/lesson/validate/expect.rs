@@ -6,6 +6,18 @@ use super::schema;
 use super::{Bound, Expectation, LessonError, Quantity, Sim, Source};
 use crate::core::Integrator;
 
+/// The highest bounce a claim may name: the heights before it are kept while the claim runs.
+pub(super) const MAX_BOUNCE: usize = 1_000_000;
+
+/// What a lesson's collisions allow claims about.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Contacts {
+    /// The lesson declares collisions.
+    pub declared: bool,
+    /// It has a first wall with gravity toward it.
+    pub bounces: bool,
+}
+
 /// One `[[expect]]`: known methods, a dt > 0, one of `at` and `steps`, a bound that fits the
 /// quantity, and what the quantity needs (an exact solution, a second method, an orbit, one drive
 /// on a harmonic scene).
@@ -16,6 +28,7 @@ pub(super) fn expectation(
     has_exact: bool,
     has_gravitation: bool,
     resonant: bool,
+    contacts: Contacts,
 ) -> Result<Expectation, LessonError> {
     use schema::ExpectValue;
     let e = spanned.get_ref();
@@ -71,6 +84,34 @@ pub(super) fn expectation(
                 .into(),
         ));
     }
+    if quantity == Quantity::BounceHeight && !contacts.bounces {
+        return Err(fail(
+            "bounce_height needs a [[wall]] with gravity toward it (the first wall)".into(),
+        ));
+    }
+    if quantity == Quantity::ImpactLosses && !contacts.declared {
+        return Err(fail(
+            "impact_losses needs collisions ([[wall]] or [[collide]])".into(),
+        ));
+    }
+    let bounce = match (&e.bounce, quantity) {
+        (None, _) => 0,
+        (Some(n), Quantity::BounceHeight) => usize::try_from(*n.get_ref())
+            .ok()
+            .filter(|&n| n <= MAX_BOUNCE)
+            .ok_or_else(|| {
+                src.at(
+                    n,
+                    format!("expectation: bounce must be between 0 and {MAX_BOUNCE}"),
+                )
+            })?,
+        (Some(n), _) => {
+            return Err(src.at(
+                n,
+                "expectation: `bounce` goes with quantity \"bounce_height\" and only with it",
+            ));
+        }
+    };
     let dt = match &e.dt {
         Some(dt) => src.positive(dt, "expectation: dt")?,
         None => sim.dt,
@@ -149,6 +190,7 @@ pub(super) fn expectation(
         dt,
         steps,
         quantity,
+        bounce,
         bound,
         // The claim is named by its quantity, where the reader's eye goes.
         location: src.locate(e.quantity.span().start),
