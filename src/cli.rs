@@ -78,6 +78,7 @@ impl Cli {
             lesson: None,
             ascii: self.ascii,
             theme: self.theme,
+            contact: None,
         }))
     }
 }
@@ -121,6 +122,24 @@ fn find_lesson(name: &str) -> Result<crate::lesson::Lesson, crate::lesson::Lesso
         warn(&note);
     }
     crate::lesson::Lesson::find(name)
+}
+
+/// What `--contact` changes in `lesson`'s scene: an error for a lesson without collisions,
+/// where it would change nothing.
+fn contact_override(
+    lesson: &crate::lesson::Lesson,
+    contact: Option<crate::core::ContactModel>,
+) -> Result<crate::lesson::SceneOverride, Error> {
+    if contact.is_some() && lesson.contacts.is_none() {
+        return Err(Error::Invalid(format!(
+            "--contact: lesson {} declares no collisions ([[wall]], [[collide]], radius)",
+            lesson.id
+        )));
+    }
+    Ok(crate::lesson::SceneOverride {
+        contact,
+        ..Default::default()
+    })
 }
 
 /// One line on stderr, `ruch: ` first. A closed or full stderr has nowhere to say so: the

@@ -11,6 +11,10 @@ use crate::units::round_trip;
 /// The exact CSV header; the column order is a public contract.
 pub const CSV_HEADER: &str = "integrator,step,t,body,x,y,z,vx,vy,vz,kinetic,potential,total";
 
+/// The column a lesson with collisions adds after [`CSV_HEADER`]'s: the kinetic energy its
+/// impacts took out so far (a lesson without collisions has none, and no such column).
+pub const CSV_IMPACTS: &str = "impacts";
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
     Csv,
@@ -33,6 +37,8 @@ struct Row<'a> {
     kinetic: f64,
     potential: f64,
     total: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    impacts: Option<f64>,
 }
 
 /// What a JSON document says about the run before its rows.
@@ -45,6 +51,9 @@ pub struct Header<'a> {
     pub every: u64,
     pub verlet_start: &'a str,
     pub integrators: Vec<Integrator>,
+    /// The contact model of a lesson with collisions (none without: no key then).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact: Option<&'a str>,
 }
 
 #[derive(Debug, Serialize)]
@@ -65,6 +74,7 @@ impl<W: Write> Exporter<W> {
     /// Writes the CSV header, or the opening of the JSON document.
     pub fn begin(mut out: W, format: Format, header: &Header) -> io::Result<Self> {
         match format {
+            Format::Csv if header.contact.is_some() => writeln!(out, "{CSV_HEADER},{CSV_IMPACTS}")?,
             Format::Csv => writeln!(out, "{CSV_HEADER}")?,
             Format::Json => {
                 let head = serde_json::to_string(header)?;
@@ -101,6 +111,7 @@ impl<W: Write> Exporter<W> {
                     kinetic: energy.kinetic + 0.0,
                     potential: energy.potential + 0.0,
                     total: energy.total() + 0.0,
+                    impacts: run.scene.contacts.as_ref().map(|_| energy.impacts + 0.0),
                 })?;
             }
         }
@@ -109,7 +120,7 @@ impl<W: Write> Exporter<W> {
 
     fn row(&mut self, row: &Row) -> io::Result<()> {
         match self.format {
-            Format::Csv => writeln!(
+            Format::Csv => write!(
                 self.out,
                 "{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 row.integrator.name(),
@@ -125,7 +136,11 @@ impl<W: Write> Exporter<W> {
                 round_trip(row.kinetic),
                 round_trip(row.potential),
                 round_trip(row.total)
-            )?,
+            )
+            .and_then(|()| match row.impacts {
+                Some(impacts) => writeln!(self.out, ",{}", round_trip(impacts)),
+                None => writeln!(self.out),
+            })?,
             Format::Json => {
                 if self.rows_written > 0 {
                     self.out.write_all(b",")?;

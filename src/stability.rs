@@ -77,6 +77,15 @@ pub fn searchable(lesson: &Lesson) -> Result<(), String> {
     Ok(())
 }
 
+/// What a stability analysis of `lesson` leaves out, where it has collisions, in a sentence.
+pub fn contacts_left_out(lesson: &Lesson) -> Option<&'static str> {
+    lesson.contacts.as_ref().map(|_| {
+        "left out: the collisions; theory and trials are of the scene without its walls and \
+         spheres. The reflect and event models change velocities at instants, which no linear \
+         step describes: a scene resting on a wall is analysed as if the wall were not there"
+    })
+}
+
 /// What a stability analysis of `lesson` leaves out, where it has forces of time, in a sentence.
 pub fn forces_of_time_left_out(lesson: &Lesson) -> Option<String> {
     let (drives, shakes) = (lesson.drives.len(), lesson.shakes.len());
@@ -117,12 +126,15 @@ impl<'s, const D: usize> Analysis<'s, D> {
     /// The analysis of `scene`'s autonomous part, its forces of time left out (a linear scene's
     /// stability does not depend on them; a nonlinear one's or a shaken anchor's can, which this
     /// does not measure: see [`forces_of_time_left_out`]).
+    ///
+    /// Its collisions are left out too (see [`contacts_left_out`]).
     pub fn of(scene: &'s Scene<D>) -> Self {
-        let scene = if scene.forces.is_autonomous() {
+        let scene = if scene.forces.is_autonomous() && scene.contacts.is_none() {
             Cow::Borrowed(scene)
         } else {
             Cow::Owned(Scene {
                 forces: scene.forces.autonomous(),
+                contacts: None,
                 ..scene.clone()
             })
         };

@@ -18,6 +18,7 @@ use serde::Serialize;
 
 use super::Error;
 use super::values;
+use crate::core::ContactModel;
 use crate::tui::{App, Options, lessons_with};
 use crate::units::short;
 
@@ -41,6 +42,9 @@ pub struct RecordArgs {
     /// Draw with plain ASCII markers.
     #[arg(long)]
     pub ascii: bool,
+    /// The contact model of a lesson with collisions (default: its `[sim] contact`).
+    #[arg(long, value_name = "MODEL", value_parser = values::contact_model())]
+    pub contact: Option<ContactModel>,
 }
 
 /// The longest slice of time the app is advanced by at once, within its own catch-up limit.
@@ -184,6 +188,7 @@ pub(super) fn record(args: &RecordArgs, out: &mut impl Write) -> Result<(), Erro
         current,
         Options {
             ascii: args.ascii,
+            contact: args.contact,
             ..Options::default()
         },
         args.size,

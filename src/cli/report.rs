@@ -9,7 +9,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use super::Error;
 use super::values::{self, MethodChoice};
-use crate::core::VerletStart;
+use crate::core::{ContactModel, VerletStart};
 use crate::lesson::{BUILTIN, SceneOverride, escape_path, irregular};
 use crate::report::{self, format};
 
@@ -53,6 +53,9 @@ pub struct ReportArgs {
     /// summation, for lessons with an exact solution: where roundoff takes over.
     #[arg(long)]
     pub compensated: bool,
+    /// The contact model of a lesson with collisions (default: its `[sim] contact`).
+    #[arg(long, value_name = "MODEL", value_parser = values::contact_model())]
+    pub contact: Option<ContactModel>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -156,9 +159,24 @@ pub(super) fn report<W: Write>(args: &ReportArgs, out: &mut W) -> Result<(), Err
         [one] => one.id.clone(),
         all => format!("{} lessons", all.len()),
     });
+    if args.contact.is_some() && lessons.iter().all(|l| l.contacts.is_none()) {
+        return Err(Error::Invalid(
+            "--contact: no lesson of the report declares collisions ([[wall]], [[collide]], radius)"
+                .into(),
+        ));
+    }
     let changed: Vec<_> = lessons
         .iter()
-        .map(|lesson| (lesson, SceneOverride::default()))
+        .map(|lesson| {
+            let contact = args.contact.filter(|_| lesson.contacts.is_some());
+            (
+                lesson,
+                SceneOverride {
+                    contact,
+                    ..SceneOverride::default()
+                },
+            )
+        })
         .collect();
     let measured = report::sweeps(
         &changed,

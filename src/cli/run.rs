@@ -9,7 +9,7 @@ use super::Error;
 use super::error::divergence;
 use super::interrupt::Interrupt;
 use super::values::{self, MethodChoice};
-use crate::core::{Integrator, VerletStart};
+use crate::core::{ContactModel, Integrator, VerletStart};
 use crate::export::{Exporter, Format, Header};
 use crate::run::Run;
 use crate::units::precise;
@@ -40,6 +40,9 @@ pub struct RunArgs {
     /// Compensated (Kahan) summation of Verlet's velocity and position updates.
     #[arg(long)]
     pub compensated: bool,
+    /// The contact model of a lesson with collisions (default: its `[sim] contact`).
+    #[arg(long, value_name = "MODEL", value_parser = values::contact_model())]
+    pub contact: Option<ContactModel>,
     /// Output format.
     #[arg(long, value_enum, value_parser = values::choice::<FormatArg>(), default_value_t = FormatArg::Csv)]
     pub format: FormatArg,
@@ -62,6 +65,7 @@ impl From<FormatArg> for Format {
 
 pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
     let lesson = super::find_lesson(&args.lesson)?;
+    let changes = super::contact_override(&lesson, args.contact)?;
     let dt = args.dt.unwrap_or(lesson.dt);
     let steps = match (args.steps, args.duration) {
         (Some(steps), _) => steps,
@@ -93,10 +97,14 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
         every: args.every,
         verlet_start: start.name(),
         integrators: integrators.clone(),
+        contact: lesson
+            .contacts
+            .as_ref()
+            .map(|c| args.contact.unwrap_or(c.model).name()),
     };
     let interrupt = Interrupt::listen()?;
     let (diverged, interrupted) = with_dimension!(lesson.dimensions, D => {
-        let mut run = Run::new(lesson.scene::<D>(), &integrators, dt);
+        let mut run = Run::new(lesson.scene_with::<D>(changes), &integrators, dt);
         let mut exporter = Exporter::begin(out, args.format.into(), &header)?;
         let mut flushed = Instant::now();
         let mut interrupted = None;

@@ -6,7 +6,7 @@ use clap::Args;
 
 use super::Error;
 use super::values;
-use crate::core::Integrator;
+use crate::core::{ContactModel, Integrator};
 use crate::lesson::Lesson;
 use crate::palette::Theme;
 use crate::tui::{self, App, Options};
@@ -21,6 +21,9 @@ pub struct TuiArgs {
     /// The terminal's background, dark or light: the colours are chosen to read on it.
     #[arg(long, value_name = "THEME", default_value = "dark", value_parser = values::theme())]
     pub theme: Theme,
+    /// The contact model of a lesson with collisions (default: its `[sim] contact`).
+    #[arg(long, value_name = "MODEL", value_parser = values::contact_model())]
+    pub contact: Option<ContactModel>,
 }
 
 #[derive(Debug, Args)]
@@ -48,6 +51,9 @@ pub struct SnapshotArgs {
     /// Draw with plain ASCII markers.
     #[arg(long)]
     pub ascii: bool,
+    /// The contact model of a lesson with collisions (default: its `[sim] contact`).
+    #[arg(long, value_name = "MODEL", value_parser = values::contact_model())]
+    pub contact: Option<ContactModel>,
 }
 
 /// The most steps before a snapshot: the app records every step, so this bounds its time.
@@ -111,9 +117,13 @@ pub(super) fn tui(args: &TuiArgs) -> Result<(), Error> {
         .filter(|name| crate::lesson::builtin(name).is_none())
         .map(|name| tui::LessonFile::watch(name.into()));
     let (lessons, current) = lessons(args.lesson.as_deref())?;
+    if args.lesson.is_some() {
+        super::contact_override(&lessons[current], args.contact)?;
+    }
     let options = Options {
         ascii: args.ascii,
         theme: args.theme,
+        contact: args.contact,
         ..Options::default()
     };
     let file = file.map(|(file, unwatched)| {
@@ -145,6 +155,7 @@ pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), 
         None => format!("--time {}", crate::units::short(args.time.unwrap_or(0.0))),
     };
     within_work(&lesson, steps, &asked, "a snapshot")?;
+    super::contact_override(&lesson, args.contact)?;
     let (lessons, current) = tui::lessons_with(Some(lesson));
     let mut app = App::new(
         lessons,
@@ -152,6 +163,7 @@ pub(super) fn snapshot(args: &SnapshotArgs, out: &mut impl Write) -> Result<(), 
         Options {
             ascii: args.ascii,
             panes: args.integrator.clone(),
+            contact: args.contact,
             ..Options::default()
         },
         args.size,

@@ -87,6 +87,9 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
             if let Some(left_out) = crate::stability::forces_of_time_left_out(&lesson) {
                 writeln!(out, "{left_out}")?;
             }
+            if let Some(left_out) = crate::stability::contacts_left_out(&lesson) {
+                writeln!(out, "{left_out}")?;
+            }
             writeln!(out)?;
             let bounded = format!("bounded {} steps", criterion.steps);
             let name_width = values::method_column(found.iter().map(|l| l.integrator));

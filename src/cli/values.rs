@@ -8,7 +8,7 @@ use clap::builder::{
     EnumValueParser, PossibleValue, PossibleValuesParser, StringValueParser, TypedValueParser,
 };
 
-use crate::core::{Integrator, VerletStart};
+use crate::core::{ContactModel, Integrator, VerletStart};
 use crate::lesson::{MAX_BODIES, SMALLEST_POSITIVE};
 use crate::scene::MAX_STEPS;
 
@@ -98,6 +98,15 @@ pub(super) fn verlet_start() -> impl TypedValueParser<Value = VerletStart> {
         VerletStart::ALL.map(|start| PossibleValue::new(start.name()).help(start.summary()));
     Named(
         PossibleValuesParser::new(starts).map(|name| VerletStart::from_name(&name).expect(LISTED)),
+    )
+}
+
+/// `--contact`: a contact model by name.
+pub(super) fn contact_model() -> impl TypedValueParser<Value = ContactModel> {
+    let models =
+        ContactModel::ALL.map(|model| PossibleValue::new(model.name()).help(model.summary()));
+    Named(
+        PossibleValuesParser::new(models).map(|name| ContactModel::from_name(&name).expect(LISTED)),
     )
 }
 

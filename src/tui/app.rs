@@ -12,7 +12,7 @@ mod windows;
 
 use ratatui::layout::Rect;
 
-use crate::core::Integrator;
+use crate::core::{ContactModel, Integrator};
 use crate::extent::Extent;
 use crate::lesson::{Lesson, LessonError};
 use crate::palette::Theme;
@@ -40,6 +40,8 @@ pub struct Options {
     pub panes: Vec<Integrator>,
     /// The background the colours are chosen for.
     pub theme: Theme,
+    /// The contact model of the lessons with collisions, instead of each lesson's own.
+    pub contact: Option<ContactModel>,
 }
 
 /// The app's state, part by part.
@@ -58,7 +60,7 @@ pub struct App {
 
 impl App {
     pub fn new(lessons: Vec<Lesson>, current: usize, options: Options, size: (u16, u16)) -> Self {
-        let lessons = Lessons::new(lessons, current);
+        let lessons = Lessons::new(lessons, current, options.contact);
         let lesson = lessons.lesson();
         let clock = Clock::new(lesson);
         let lanes = lessons.lanes(clock.dt(), clock.steps_per_run());

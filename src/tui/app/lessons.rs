@@ -1,7 +1,7 @@
 //! The lesson slot: the lessons the app offers, the one running with what the app has changed in
 //! its scene, the report measured of it, and the last failed read of a lesson file.
 
-use crate::core::Integrator;
+use crate::core::{ContactModel, Integrator};
 use crate::extent::Extent;
 use crate::lesson::{ExactFit, Lesson, LessonError, NoCriticalDamping, SceneOverride};
 use crate::simulation::Simulation;
@@ -16,7 +16,8 @@ pub struct Lessons {
     current: usize,
     /// The extent of each lesson's motion, measured the first time it is shown.
     extents: Vec<Option<Extent>>,
-    /// What the app has changed in the current lesson's scene (critical damping).
+    /// What the app has changed in the current lesson's scene (critical damping), and the
+    /// contact model chosen for every lesson with collisions, which a change of lesson keeps.
     changes: SceneOverride,
     /// ω_max of the current lesson's springs.
     omega: Option<f64>,
@@ -40,12 +41,15 @@ pub enum Reload {
 }
 
 impl Lessons {
-    pub fn new(lessons: Vec<Lesson>, current: usize) -> Self {
+    pub fn new(lessons: Vec<Lesson>, current: usize, contact: Option<ContactModel>) -> Self {
         Self {
             extents: vec![None; lessons.len()],
             lessons,
             current,
-            changes: SceneOverride::default(),
+            changes: SceneOverride {
+                contact,
+                ..SceneOverride::default()
+            },
             omega: None,
             report: None,
             failed_read: None,
@@ -89,10 +93,33 @@ impl Lessons {
         Lanes::new(self.lesson(), self.changes, dt, steps_per_run)
     }
 
+    /// No change to a lesson but the contact model chosen.
+    fn unchanged(&self) -> SceneOverride {
+        SceneOverride {
+            contact: self.changes.contact,
+            ..SceneOverride::default()
+        }
+    }
+
+    /// The contact model of the current lesson's run, where it has collisions.
+    pub fn contact(&self) -> Option<ContactModel> {
+        let lesson = self.lesson().contacts.as_ref()?;
+        Some(self.changes.contact.unwrap_or(lesson.model))
+    }
+
+    /// Switches the current lesson to the next contact model (kept for every lesson with
+    /// collisions); the run must then restart. `None` for a lesson without collisions.
+    pub fn next_contact(&mut self) -> Option<ContactModel> {
+        let next = self.contact()?.next();
+        self.changes.contact = Some(next);
+        self.report = None; // measured with the other model
+        Some(next)
+    }
+
     /// Makes lesson `index` current, as written.
     pub fn select(&mut self, index: usize) {
         self.current = index;
-        self.changes = SceneOverride::default();
+        self.changes = self.unchanged();
     }
 
     /// Takes in a lesson file read again: the lesson read replaces the one of the same origin, or
@@ -122,7 +149,7 @@ impl Lessons {
         }
         let current = index == self.current;
         if current {
-            self.changes = SceneOverride::default();
+            self.changes = self.unchanged();
         }
         Some(Reload::Replaced { current })
     }
@@ -182,7 +209,10 @@ impl Lessons {
             self.lesson().critical_damping()
         };
         self.changes = match critical {
-            Ok(changes) => changes,
+            Ok(changes) => SceneOverride {
+                contact: self.changes.contact,
+                ..changes
+            },
             Err(NoCriticalDamping::NotAnOscillator) => {
                 return Err("c sets critical damping on a single oscillator (damped-oscillator)");
             }

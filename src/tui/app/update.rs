@@ -95,6 +95,7 @@ impl App {
             }
             Action::ScrollWindow(lines) => self.windows.scroll_window(lines, self.size),
             Action::ToggleCriticalDamping => self.toggle_critical_damping(),
+            Action::NextContactModel => self.next_contact_model(),
             Action::ScrollText(lines) => {
                 let last = self.text_scroll_limit();
                 self.windows.scroll_text(lines, last);
@@ -281,6 +282,23 @@ impl App {
                 ));
             }
             Err(why) => self.windows.say(why),
+        }
+    }
+
+    /// Switches a lesson with collisions to the next contact model.
+    fn next_contact_model(&mut self) {
+        match self.lessons.next_contact() {
+            Some(model) => {
+                self.restart();
+                self.windows.say(format!(
+                    "contact model: {} ({}); the run restarted",
+                    model.name(),
+                    model.summary()
+                ));
+            }
+            None => self
+                .windows
+                .say("k switches the contact model of a lesson with collisions (bouncing-ball)"),
         }
     }
 

@@ -97,7 +97,8 @@ fn overflow(app: &App, step: u64) -> Reading {
 }
 
 /// The two rows under a lane's pane: its energy drift and its largest, then what else there is
-/// to say (the mouse's work, bodies off the view, the distance from the exact path, or E).
+/// to say (the mouse's work, the impacts' losses, bodies off the view, the distance from the
+/// exact path, or E).
 pub fn readout(app: &App, lane: usize) -> [ReadoutLine; 2] {
     let energy = &app.histories()[lane].energy;
     let (label, largest) = if energy.is_relative() {
@@ -127,6 +128,12 @@ pub fn readout(app: &App, lane: usize) -> [ReadoutLine; 2] {
         _ if energy.latest().external != 0.0 => plain(vec![Reading::new(
             "work by mouse ",
             energy.latest().external,
+            " J",
+        )]),
+        // The impacts' share of the ledger, so that ΔE/E₀ above is the method's error alone.
+        _ if energy.latest().impacts != 0.0 => plain(vec![Reading::new(
+            "lost in impacts ",
+            energy.latest().impacts,
             " J",
         )]),
         (Some((count, how_far)), _) => ReadoutLine {
