@@ -347,7 +347,16 @@ impl<const D: usize> Motion<D> {
                     let wall = scene.contacts.as_ref()?.walls.first()?;
                     let body = (0..scene.len()).find(|&b| !scene.bodies.is_fixed(b))?;
                     let gravity = -scene.forces.gravity().dot(&wall.normal);
-                    Some((body, Bounces::new(gravity, e.bounce + 1)))
+                    let mut bounces = Bounces::new(gravity, e.bounce + 1);
+                    // The start, which the steps do not push: a ball dropped at rest tops there.
+                    let (gap, vn) = scene.contacts.as_ref()?.wall_gap(
+                        body,
+                        0,
+                        &state.position()[body],
+                        &state.velocity()[body],
+                    );
+                    bounces.push(gap, vn);
+                    Some((body, bounces))
                 })
                 .flatten(),
         }

@@ -27,6 +27,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("jelly-cube", include_str!("../../lessons/jelly-cube.toml")),
     ("kepler", include_str!("../../lessons/kepler.toml")),
     ("resonance", include_str!("../../lessons/resonance.toml")),
+    (
+        "bouncing-ball",
+        include_str!("../../lessons/bouncing-ball.toml"),
+    ),
 ];
 
 /// The built-in lesson with this id.

@@ -47,7 +47,8 @@ fn lessons_lists_the_builtins() {
             "goo-bridge",
             "jelly-cube",
             "kepler",
-            "resonance"
+            "resonance",
+            "bouncing-ball"
         ]
     );
     assert!(out.contains("Harmonic oscillator"));

@@ -227,7 +227,10 @@ fn breaks_where_its_linearised_step_says(id: &str, trials: u64) {
             // Free fall has nothing to rest on; an orbit never rests, and theory says why.
             let theory = ruch::stability::Analysis::of(&scene).theory(VERLET, lesson.dt);
             match id {
-                "free-fall" => assert_eq!(theory, ruch::stability::Theory::NoEquilibrium),
+                // A ball on a floor: linear theory leaves the floor out, and falls freely.
+                "free-fall" | "bouncing-ball" => {
+                    assert_eq!(theory, ruch::stability::Theory::NoEquilibrium)
+                }
                 "kepler" => assert_eq!(theory, ruch::stability::Theory::Gravitation),
                 _ => panic!("{id} has no equilibrium"),
             }
@@ -350,6 +353,7 @@ limit_tests! {
     jelly_cube_limits => "jelly-cube",
     kepler_limits => "kepler",
     resonance_limits => "resonance",
+    bouncing_ball_limits => "bouncing-ball",
 }
 
 /// Undamped, a symplectic method's energy δ below its limit swings up to about 1/δ times its start
