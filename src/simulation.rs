@@ -33,6 +33,8 @@ pub trait Simulation: Send {
     fn exact(&self, body: usize, t: f64) -> Option<([f64; 3], [f64; 3])>;
     /// The bodies each spring joins.
     fn springs(&self) -> &[(usize, usize)];
+    /// Each wall's point and outward unit normal.
+    fn walls(&self) -> &[([f64; 3], [f64; 3])];
     fn highest_frequency(&self) -> Option<f64>;
     fn energy_scale(&self) -> f64;
     /// Ties a body to a point in every lane with [`Tether::holding`], or lets go (`None`).
@@ -44,6 +46,8 @@ pub struct Simulated<const D: usize> {
     run: Run<D>,
     /// The bodies each spring joins: chains unrolled once, not at every frame.
     spring_pairs: Vec<(usize, usize)>,
+    /// Each wall's point and normal, padded once.
+    walls: Vec<([f64; 3], [f64; 3])>,
     /// Each running lane's energy at its current step, evaluated once per step (an O(N) pass) for
     /// the overflow check and kept for the histories and the readouts.
     energies: Vec<EnergySample>,
@@ -59,7 +63,15 @@ impl<const D: usize> Simulated<D> {
             .map(|s| (s.a, s.b))
             .collect();
         let energies = run.lanes.iter().map(|lane| run.energy(lane)).collect();
+        let walls = run
+            .scene
+            .contacts
+            .iter()
+            .flat_map(|c| &c.walls)
+            .map(|w| (padded(&w.point), padded(&w.normal)))
+            .collect();
         Self {
+            walls,
             run,
             spring_pairs,
             energies,
@@ -120,6 +132,9 @@ impl<const D: usize> Simulation for Simulated<D> {
     }
     fn springs(&self) -> &[(usize, usize)] {
         &self.spring_pairs
+    }
+    fn walls(&self) -> &[([f64; 3], [f64; 3])] {
+        &self.walls
     }
     fn highest_frequency(&self) -> Option<f64> {
         self.run.scene.highest_frequency()

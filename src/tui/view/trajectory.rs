@@ -1,5 +1,5 @@
-//! One lane's trajectory canvas: the exact path, the springs, the trails and the bodies (an
-//! arrow on the edge for a body off the view), with its axes named above and below.
+//! One lane's trajectory canvas: the walls, the exact path, the springs, the trails and the
+//! bodies (an arrow on the edge for a body off the view), with its axes named above and below.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -82,6 +82,7 @@ impl Trajectory<'_> {
             .x_bounds(xb)
             .y_bounds(yb)
             .paint(|ctx| {
+                self.walls(ctx, bounds);
                 if camera.is_spatial() {
                     self.springs(ctx, bounds);
                 }
@@ -183,6 +184,60 @@ impl Trajectory<'_> {
         }
     }
 
+    /// Each wall as the view sees it: in space the square of its plane about the point nearest
+    /// the extent's centre, twice the extent wide (a line seen edge-on, as in 2-D); in the x-t
+    /// and phase views, a wall across the first axis as a line at its position.
+    fn walls(&self, ctx: &mut Context, (xb, yb): Bounds) {
+        let app = self.app;
+        let camera = app.camera();
+        let t = app.time();
+        let color = ink(app.theme(), Role::Muted);
+        let mut line = |a, b| {
+            if let Some(((x1, y1), (x2, y2))) = clip(a, b, xb, yb) {
+                ctx.draw(&Segment {
+                    x1,
+                    y1,
+                    x2,
+                    y2,
+                    color,
+                });
+            }
+        };
+        let extent = camera.extent();
+        let centre = extent.center();
+        let size = (0..3)
+            .map(|k| (extent.max[k] - extent.min[k]).powi(2))
+            .sum::<f64>()
+            .sqrt()
+            .max(1.0);
+        for &(p, n) in app.sim().walls() {
+            let across_x = n[1] == 0.0 && n[2] == 0.0;
+            match camera.view() {
+                View::Xt if across_x => line((xb[0], p[0]), (xb[1], p[0])),
+                View::Phase if across_x => line((p[0], yb[0]), (p[0], yb[1])),
+                View::Xt | View::Phase => {}
+                View::Xy => {
+                    let height: f64 = (0..3).map(|k| n[k] * (centre[k] - p[k])).sum();
+                    let foot: [f64; 3] = std::array::from_fn(|k| centre[k] - n[k] * height);
+                    let (u, w) = in_plane(n);
+                    let corner = |a: f64, b: f64| {
+                        let r = std::array::from_fn(|k| foot[k] + size * (a * u[k] + b * w[k]));
+                        camera.project(r, [0.0; 3], t)
+                    };
+                    let corners = [
+                        corner(-1.0, -1.0),
+                        corner(1.0, -1.0),
+                        corner(1.0, 1.0),
+                        corner(-1.0, 1.0),
+                    ];
+                    for (i, &a) in corners.iter().enumerate() {
+                        line(a, corners[(i + 1) % 4]);
+                    }
+                }
+            }
+        }
+    }
+
     fn springs(&self, ctx: &mut Context, (xb, yb): Bounds) {
         let app = self.app;
         let t = app.time();
@@ -276,6 +331,27 @@ impl Trajectory<'_> {
             .fold((0, 0.0_f64), |(n, far), out| (n + 1, far.max(out)));
         (count > 0).then_some((count, farthest))
     }
+}
+
+/// Two unit directions in the plane of unit normal `n`, at right angles: the first across the
+/// axis `n` leans on least, the second n × the first.
+fn in_plane(n: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let least = (0..3)
+        .min_by(|&i, &j| n[i].abs().total_cmp(&n[j].abs()))
+        .unwrap_or(2);
+    let mut axis = [0.0; 3];
+    axis[least] = 1.0;
+    let u = cross(n, axis);
+    let length = u.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let u = u.map(|x| x / length);
+    (u, cross(n, u))
 }
 
 /// The first of `texts` that fits in `width` cells, or nothing.
