@@ -350,3 +350,43 @@ radius = 0.5
         assert!(error.starts_with(expected), "{error}\nexpected {expected}");
     }
 }
+
+/// A ball of e = 0.5 bounces ever lower (Zeno's bounces, infinitely many in 2.5 s) and then rests
+/// on the floor: under every method and model the run goes on, the ball stays out of the floor
+/// to roundoff and comes to rest, and for Verlet the ledger still closes to roundoff.
+#[test]
+fn a_ball_comes_to_rest_on_the_floor() {
+    let lesson = ball(1.0, 0.5, 0.01);
+    for model in ContactModel::ALL {
+        let changes = SceneOverride {
+            contact: Some(model),
+            ..SceneOverride::default()
+        };
+        for method in Integrator::EVERY {
+            let mut run = Run::new(lesson.scene_with::<1>(changes), &[method], lesson.dt);
+            let e0 = run.energy(&run.lanes[0]);
+            run.advance(2000);
+            let lane = &run.lanes[0];
+            assert!(lane.is_running(), "{model:?} {method}");
+            let (r, v) = (lane.state.position()[0].x, lane.state.velocity()[0].x);
+            let end = run.energy(lane);
+            let ledger = (end.conserved() - e0.conserved()).abs() / e0.total();
+            assert!(r >= 0.1 - 1e-9 && r < 0.11, "{model:?} {method}: at {r}");
+            assert_eq!(lane.state.impact_budget_spent(), 0, "{model:?} {method}");
+            // Exact in free flight, the event model's rest is exact too; the first-order methods
+            // lose or gain their own error in every step of resting (Euler-Cromer ½·m·g²·dt²),
+            // and reflect never rests (it jitters at 2·g·dt).
+            let exact_in_flight = matches!(
+                method,
+                Integrator::Verlet(_)
+                    | Integrator::RungeKutta4
+                    | Integrator::Yoshida4
+                    | Integrator::ImplicitMidpoint
+            );
+            if model == ContactModel::Event && exact_in_flight {
+                assert_eq!((r, v), (0.1, 0.0), "{method}");
+                assert!(ledger <= 1e-15, "{method}: {ledger:e}");
+            }
+        }
+    }
+}

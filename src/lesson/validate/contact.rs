@@ -153,8 +153,11 @@ fn wall(
     let w = spanned.get_ref();
     let point = src.state_vector(&w.point, "wall: point", dimensions)?;
     let normal = src.state_vector(&w.normal, "wall: normal", dimensions)?;
+    // Scaled by its largest component first, so that a normal of 1e200 has a length.
+    let largest = normal.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let normal = normal.map(|x| if largest > 0.0 { x / largest } else { x });
     let length = normal.iter().map(|x| x * x).sum::<f64>().sqrt();
-    if length == 0.0 || !length.is_finite() {
+    if length == 0.0 {
         return Err(src.at(
             &w.normal,
             "wall: normal must not be zero (it points out of the wall, to where bodies stay)",
