@@ -181,6 +181,7 @@ pub(super) fn record(args: &RecordArgs, out: &mut impl Write) -> Result<(), Erro
         crate::scene::steps_for(args.time, lesson.dt).map_err(|e| Error::Invalid(e.to_string()))?;
     let asked = format!("--time {}", short(args.time));
     super::screen::within_work(&lesson, steps, &asked, "a recording")?;
+    super::contact_override(&lesson, args.contact)?;
     let (lessons, current) = lessons_with(Some(lesson));
     let (width, height) = args.size;
     let mut app = App::new(

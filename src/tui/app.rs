@@ -256,6 +256,11 @@ impl App {
         self.lessons.critical_damping()
     }
 
+    /// The contact model of the running lesson, where it has collisions.
+    pub fn contact(&self) -> Option<ContactModel> {
+        self.lessons.contact()
+    }
+
     /// Whether any force of the running scene dissipates energy.
     pub fn is_damped(&self) -> bool {
         self.lessons.is_damped()

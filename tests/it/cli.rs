@@ -135,6 +135,58 @@ fn run_prints_the_csv_contract() {
     }
 }
 
+/// A lesson with collisions: the `impacts` column after the others, the model in the JSON
+/// document, `--contact` taking the other model; `--contact` on a lesson without collisions is an
+/// invalid input on every command that takes it.
+#[test]
+fn contact_models_on_the_command_line() {
+    let csv = ruch(&["run", "bouncing-ball", "--steps", "100", "--every", "100"]);
+    assert!(csv.status.success());
+    let out = stdout(&csv);
+    let header = format!("{},{}", ruch::export::CSV_HEADER, ruch::export::CSV_IMPACTS);
+    assert_eq!(out.lines().next(), Some(header.as_str()));
+    // By step 100 (1 s) the ball has hit the floor once: ½·m·(1 − e²)·2·g·h = 1.8639 J taken.
+    let last = out.lines().last().unwrap();
+    let impacts: f64 = last.rsplit(',').next().unwrap().parse().unwrap();
+    assert!((impacts - 0.5 * 0.5 * (1.0 - 0.81) * 2.0 * 9.81 * 2.0).abs() < 1e-12);
+    let json = ruch(&[
+        "run",
+        "bouncing-ball",
+        "--steps",
+        "1",
+        "--contact",
+        "reflect",
+        "--format",
+        "json",
+    ]);
+    let doc: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(doc["contact"], "reflect");
+    assert_eq!(doc["rows"][0]["impacts"], 0.0);
+    for command in [
+        &["run", "oscillator", "--contact", "event"][..],
+        &["snapshot", "oscillator", "--contact", "event"],
+        &[
+            "record",
+            "oscillator",
+            "--time",
+            "0.1",
+            "--contact",
+            "event",
+        ],
+        &["report", "oscillator", "--contact", "event"],
+    ] {
+        let o = ruch(command);
+        assert_eq!(o.status.code(), Some(1), "{command:?}");
+        assert!(
+            stderr(&o).contains("declares"),
+            "{command:?}: {}",
+            stderr(&o)
+        );
+    }
+    let o = ruch(&["run", "bouncing-ball", "--contact", "penalty"]);
+    assert_eq!(o.status.code(), Some(1));
+}
+
 #[test]
 fn run_json_carries_the_same_rows() {
     let csv = ruch(&["run", "free-fall", "--steps", "3", "--integrator", "verlet"]);

@@ -99,6 +99,37 @@ fn builtin_lessons_at_80x24_and_200x60() {
     }
 }
 
+/// `k` switches a lesson with collisions to the next contact model and restarts the run; on a
+/// lesson without collisions it says where it applies.
+#[test]
+fn the_contact_model_with_k() {
+    use ruch::core::ContactModel;
+    let mut app = app("bouncing-ball");
+    assert_eq!(app.contact(), Some(ContactModel::Event));
+    advance(&mut app, 1.0);
+    press(&mut app, "k");
+    assert_eq!(app.contact(), Some(ContactModel::Reflect));
+    assert_eq!(app.time(), 0.0);
+    assert_eq!(
+        app.message(),
+        Some(
+            "contact model: reflect (after the step, a body inside is mirrored out, v_n reversed \
+             ×e); the run restarted"
+        )
+    );
+    press(&mut app, "k");
+    assert_eq!(app.contact(), Some(ContactModel::Event));
+    let mut other = app_for("oscillator", Options::default(), (120, 40));
+    press(&mut other, "k");
+    assert_eq!(other.contact(), None);
+    assert!(
+        other
+            .message()
+            .unwrap()
+            .starts_with("k switches the contact model")
+    );
+}
+
 #[test]
 fn critical_damping_with_c() {
     let mut app = app("damped-oscillator");
