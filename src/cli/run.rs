@@ -137,6 +137,19 @@ pub(super) fn run(args: &RunArgs, out: &mut impl Write) -> Result<(), Error> {
             }
         }
         exporter.finish(&run)?;
+        for lane in &run.lanes {
+            let spent = lane.state.impact_budget_spent();
+            if spent > 0 {
+                let steps = if spent == 1 { "step" } else { "steps" };
+                super::warn(&format!(
+                    "{}: {spent} {steps} met more than {} impacts; past that each was finished \
+                     without looking for more, and what was then inside was put to rest (a \
+                     smaller dt takes fewer impacts a step)",
+                    lane.integrator.name(),
+                    crate::core::contact::IMPACTS_PER_STEP
+                ));
+            }
+        }
         let diverged = run
             .lanes
             .iter()

@@ -185,6 +185,29 @@ fn contact_models_on_the_command_line() {
     }
     let o = ruch(&["run", "bouncing-ball", "--contact", "penalty"]);
     assert_eq!(o.status.code(), Some(1));
+    // A point between two walls 1 mm apart at 100 m/s crosses 1,000 times a step of 10 ms.
+    let narrow = temp_lesson(
+        "narrow.toml",
+        "[lesson]\nid = \"narrow\"\ntitle = \"t\"\nsummary = \"s\"\n[sim]\ndimensions = 1\n\
+         dt = 0.01\n[[body]]\nname = \"a\"\nmass = 1.0\nposition = [0.0005]\n\
+         velocity = [100.0]\n[[wall]]\npoint = [0.0]\nnormal = [1.0]\n[[wall]]\n\
+         point = [0.001]\nnormal = [-1.0]\n",
+    );
+    let o = ruch(&[
+        "run",
+        narrow.to_str().unwrap(),
+        "--steps",
+        "3",
+        "--integrator",
+        "verlet",
+    ]);
+    assert!(o.status.success());
+    assert_eq!(
+        stderr(&o),
+        "ruch: verlet: 1 step met more than 64 impacts; past that each was finished without \
+         looking for more, and what was then inside was put to rest (a smaller dt takes fewer \
+         impacts a step)\n"
+    );
 }
 
 #[test]
