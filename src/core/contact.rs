@@ -42,17 +42,22 @@ pub enum ContactModel {
     /// step finished by the same method: no tunnelling at any speed.
     #[default]
     Event,
+    /// Jakobsen's: after the step, a body found inside is moved out to touching, and its normal
+    /// velocity becomes the one its move over the step implies, (r_{n+1} − r_n)·n/dt, as position
+    /// Verlet's velocity would: restitution 0, whatever e.
+    Projection,
 }
 
 impl ContactModel {
     /// Every model, the default first.
-    pub const ALL: [Self; 2] = [Self::Event, Self::Reflect];
+    pub const ALL: [Self; 3] = [Self::Event, Self::Reflect, Self::Projection];
 
     /// The name used in lesson files, on the command line (`--contact`) and in exported files.
     pub fn name(self) -> &'static str {
         match self {
             Self::Reflect => "reflect",
             Self::Event => "event",
+            Self::Projection => "projection",
         }
     }
 
@@ -66,6 +71,9 @@ impl ContactModel {
         match self {
             Self::Reflect => "after the step, a body inside is mirrored out, v_n reversed ×e",
             Self::Event => "the impact located inside the step, the step finished after it",
+            Self::Projection => {
+                "after the step, a body inside is moved out, v_n from its move (e = 0)"
+            }
         }
     }
 
@@ -179,6 +187,23 @@ impl<const D: usize> Contacts<D> {
             }
             ContactModel::Event => {
                 self.event_step::<DISSIPATION>(integrator, simd, bodies, forces, state, dt)
+            }
+            ContactModel::Projection => {
+                let mut start = std::mem::take(&mut state.step_start);
+                start.0.clone_from(&state.position);
+                let tame = integrator.step::<D, DISSIPATION>(simd, bodies, forces, state, dt);
+                let mut books = Books::of(state);
+                let mut r = std::mem::take(&mut state.position);
+                let mut v = std::mem::take(&mut state.velocity);
+                match self.project(bodies, &start.0, &mut r, &mut v, dt) {
+                    Some(loss) if tame => {
+                        books.impacts += loss;
+                        restart(integrator, bodies, forces, state, (r, v), dt, books);
+                    }
+                    _ => (state.position, state.velocity) = (r, v),
+                }
+                state.step_start = start;
+                tame
             }
         }
     }
@@ -315,6 +340,41 @@ impl<const D: usize> Contacts<D> {
                 ([Some((a, w[a])), Some((b, w[b]))], restitution)
             }
         }
+    }
+
+    /// The projection model after a step from `r0`: every contact found inside moved out to
+    /// touching (the two of a pair in inverse proportion to their masses), and its normal
+    /// velocity of approach replaced by the one the move from `r0` implies; the kinetic energy
+    /// that took out, or `None` when nothing was inside.
+    fn project(
+        &self,
+        bodies: &Bodies<D>,
+        r0: &[Vector<D>],
+        r: &mut [Vector<D>],
+        v: &mut [Vector<D>],
+        dt: f64,
+    ) -> Option<f64> {
+        let mut loss = None;
+        for touch in self.touches(bodies) {
+            let gap = self.gap(touch, r);
+            if gap >= 0.0 {
+                continue;
+            }
+            let n = self.normal(touch, r);
+            self.separate(touch, bodies, n, -gap, r);
+            let moved: Vec<Vector<D>> = r.iter().zip(r0).map(|(r, r0)| (r - r0) / dt).collect();
+            let implied = self.normal_velocity(touch, &n, &moved).min(0.0);
+            let vn = self.normal_velocity(touch, &n, v);
+            let (ends, _) = self.ends(touch, bodies);
+            let w: f64 = ends.iter().flatten().map(|(_, w)| w).sum();
+            let mut taken = 0.0;
+            if vn < implied && w > 0.0 {
+                self.separate(touch, bodies, n, implied - vn, v);
+                taken = 0.5 / w * (vn * vn - implied * implied);
+            }
+            loss = Some(loss.unwrap_or(0.0) + taken);
+        }
+        loss
     }
 
     /// Moves the ends of a contact `by` apart along `n` in `x` (positions, or velocities), shared

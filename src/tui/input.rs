@@ -120,7 +120,7 @@ const PANES: &[Binding] = &[
     bind("l", "lesson picker", &[(Char('l'), Action::OpenPicker)]),
     bind("b", "speed against error: the report of this lesson", &[(Char('b'), Action::OpenReport)]),
     bind("c", "critical damping on / off (a damped oscillator)", &[(Char('c'), Action::ToggleCriticalDamping)]),
-    bind("k", "contact model: event, reflect (a lesson with collisions)", &[(Char('k'), Action::NextContactModel)]),
+    bind("k", "contact model: event, reflect, projection (a lesson with collisions)", &[(Char('k'), Action::NextContactModel)]),
     bind("t", "trails on / off", &[(Char('t'), Action::ToggleTrails)]),
     bind("x", "exact solution on / off", &[(Char('x'), Action::ToggleExact)]),
     bind("i", "lesson text on / off (a window when the terminal is narrow)", &[(Char('i'), Action::ToggleText)]),

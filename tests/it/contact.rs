@@ -390,3 +390,21 @@ fn a_ball_comes_to_rest_on_the_floor() {
         }
     }
 }
+
+/// Projection (Jakobsen's): the ball's velocity after an impact is what its move implies, so it
+/// does not bounce even off a wall of e = 1: under Verlet it rests on the floor from the step
+/// after the impact, and every top after the drop is missing.
+#[test]
+fn projection_gives_restitution_zero() {
+    let lesson = ball(1.0, 1.0, 0.01);
+    let h = heights(&lesson, VERLET, ContactModel::Projection, 300);
+    assert_eq!(h.len(), 1, "{h:?}");
+    let changes = SceneOverride {
+        contact: Some(ContactModel::Projection),
+        ..SceneOverride::default()
+    };
+    let mut run = Run::new(lesson.scene_with::<1>(changes), &[VERLET], lesson.dt);
+    run.advance(100);
+    let state = &run.lanes[0].state;
+    assert_eq!((state.position()[0].x, state.velocity()[0].x), (0.1, 0.0));
+}

@@ -117,7 +117,7 @@ fn the_contact_model_with_k() {
              ×e); the run restarted"
         )
     );
-    press(&mut app, "k");
+    press(&mut app, "kk");
     assert_eq!(app.contact(), Some(ContactModel::Event));
     let mut other = app_for("oscillator", Options::default(), (120, 40));
     press(&mut other, "k");
