@@ -31,6 +31,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "bouncing-ball",
         include_str!("../../lessons/bouncing-ball.toml"),
     ),
+    (
+        "newtons-cradle",
+        include_str!("../../lessons/newtons-cradle.toml"),
+    ),
 ];
 
 /// The built-in lesson with this id.

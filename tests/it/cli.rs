@@ -48,7 +48,8 @@ fn lessons_lists_the_builtins() {
             "jelly-cube",
             "kepler",
             "resonance",
-            "bouncing-ball"
+            "bouncing-ball",
+            "newtons-cradle"
         ]
     );
     assert!(out.contains("Harmonic oscillator"));

@@ -227,8 +227,9 @@ fn breaks_where_its_linearised_step_says(id: &str, trials: u64) {
             // Free fall has nothing to rest on; an orbit never rests, and theory says why.
             let theory = ruch::stability::Analysis::of(&scene).theory(VERLET, lesson.dt);
             match id {
-                // A ball on a floor: linear theory leaves the floor out, and falls freely.
-                "free-fall" | "bouncing-ball" => {
+                // A ball on a floor falls freely to linear theory, which leaves the floor out;
+                // balls that only collide feel no force at all.
+                "free-fall" | "bouncing-ball" | "newtons-cradle" => {
                     assert_eq!(theory, ruch::stability::Theory::NoEquilibrium)
                 }
                 "kepler" => assert_eq!(theory, ruch::stability::Theory::Gravitation),
@@ -354,6 +355,7 @@ limit_tests! {
     kepler_limits => "kepler",
     resonance_limits => "resonance",
     bouncing_ball_limits => "bouncing-ball",
+    newtons_cradle_limits => "newtons-cradle",
 }
 
 /// Undamped, a symplectic method's energy δ below its limit swings up to about 1/δ times its start
