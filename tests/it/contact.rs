@@ -371,7 +371,10 @@ fn a_ball_comes_to_rest_on_the_floor() {
             let (r, v) = (lane.state.position()[0].x, lane.state.velocity()[0].x);
             let end = run.energy(lane);
             let ledger = (end.conserved() - e0.conserved()).abs() / e0.total();
-            assert!(r >= 0.1 - 1e-9 && r < 0.11, "{model:?} {method}: at {r}");
+            assert!(
+                (0.1 - 1e-9..0.11).contains(&r),
+                "{model:?} {method}: at {r}"
+            );
             assert_eq!(lane.state.impact_budget_spent(), 0, "{model:?} {method}");
             // Exact in free flight, the event model's rest is exact too; the first-order methods
             // lose or gain their own error in every step of resting (Euler-Cromer ½·m·g²·dt²),
