@@ -35,6 +35,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "newtons-cradle",
         include_str!("../../lessons/newtons-cradle.toml"),
     ),
+    ("goo-drop", include_str!("../../lessons/goo-drop.toml")),
 ];
 
 /// The built-in lesson with this id.

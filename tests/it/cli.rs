@@ -49,7 +49,8 @@ fn lessons_lists_the_builtins() {
             "kepler",
             "resonance",
             "bouncing-ball",
-            "newtons-cradle"
+            "newtons-cradle",
+            "goo-drop"
         ]
     );
     assert!(out.contains("Harmonic oscillator"));

@@ -61,7 +61,7 @@ pub fn exact_error_after(lesson: &Lesson, integrator: Integrator, dt: f64, secon
 }
 
 /// A few seconds into each built-in lesson: long enough for the methods to differ.
-pub const A_FEW_SECONDS: [(&str, f64); 13] = [
+pub const A_FEW_SECONDS: [(&str, f64); 14] = [
     ("free-fall", 1.2),
     ("oscillator", 5.0),
     ("spring-chain", 2.0),
@@ -75,6 +75,7 @@ pub const A_FEW_SECONDS: [(&str, f64); 13] = [
     ("resonance", 10.0),
     ("bouncing-ball", 3.0),
     ("newtons-cradle", 1.0),
+    ("goo-drop", 1.0),
 ];
 
 /// The observed order of the position error at t = 5 on the oscillator of [`oscillator`] (m = 1,

@@ -229,7 +229,8 @@ fn breaks_where_its_linearised_step_says(id: &str, trials: u64) {
             match id {
                 // A ball on a floor falls freely to linear theory, which leaves the floor out;
                 // balls that only collide feel no force at all.
-                "free-fall" | "bouncing-ball" | "newtons-cradle" => {
+                // A falling goo square likewise.
+                "free-fall" | "bouncing-ball" | "newtons-cradle" | "goo-drop" => {
                     assert_eq!(theory, ruch::stability::Theory::NoEquilibrium)
                 }
                 "kepler" => assert_eq!(theory, ruch::stability::Theory::Gravitation),
@@ -356,6 +357,7 @@ limit_tests! {
     resonance_limits => "resonance",
     bouncing_ball_limits => "bouncing-ball",
     newtons_cradle_limits => "newtons-cradle",
+    goo_drop_limits => "goo-drop",
 }
 
 /// Undamped, a symplectic method's energy δ below its limit swings up to about 1/δ times its start
