@@ -74,8 +74,10 @@ pub struct ContactsDef {
     pub walls: Vec<WallDef>,
     /// Each body's radius, 0 for a point.
     pub radius: Vec<f64>,
-    /// Each pair of bodies `[[collide]]` lists together, with its restitution.
-    pub pairs: Vec<(usize, usize, f64)>,
+    /// Each body's `[[collide]]` (its index), `None` for a body in none.
+    pub group: Vec<Option<usize>>,
+    /// Each `[[collide]]`'s restitution.
+    pub restitution: Vec<f64>,
 }
 
 /// A `[[wall]]`: a point of its boundary, its outward unit normal, its restitution e ∈ [0, 1].
@@ -183,10 +185,9 @@ impl Lesson {
             .iter()
             .map(|g| g.bodies.len() * (g.bodies.len() - 1) / 2)
             .sum();
-        let contacts = self
-            .contacts
-            .as_ref()
-            .map_or(0, |c| c.walls.len() * self.bodies.len() + c.pairs.len());
+        let contacts = self.contacts.as_ref().map_or(0, |c| {
+            c.walls.len() * self.bodies.len() + c.group.iter().flatten().count()
+        });
         self.bodies.len()
             + self.springs.len()
             + self.drives.len()

@@ -89,15 +89,27 @@ impl ContactModel {
 /// [`Contacts::rest`]). A ball of e < 1 bouncing ever lower (Zeno's bounces) reaches it.
 pub const IMPACTS_PER_STEP: u32 = 64;
 
-/// The walls, the bodies' radii and the pairs that collide, and the model that handles them: what
-/// a scene that declares collisions carries beside its forces.
+/// The walls, the bodies' radii and the groups of bodies that collide, and the model that
+/// handles them: what a scene that declares collisions carries beside its forces.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Contacts<const D: usize> {
     pub model: ContactModel,
     pub walls: Vec<Wall<D>>,
     /// Each body's radius, 0 for a point.
     pub radius: Vec<f64>,
-    pub pairs: Vec<Pair>,
+    /// Each body's group: the bodies of one group collide with each other, pair by pair; `None`
+    /// for a body that meets the walls only.
+    pub group: Vec<Option<usize>>,
+    /// Each group's restitution.
+    pub restitution: Vec<f64>,
+}
+
+/// The broad phase's arrays, kept by each state so that a step allocates nothing: each colliding
+/// body's interval along the first axis, and the pairs found whose boxes overlap.
+#[derive(Clone, Debug, Default)]
+pub struct BroadPhase {
+    intervals: Vec<(f64, f64, usize)>,
+    pairs: Vec<Pair>,
 }
 
 /// A contact's two ends, a (none against a wall) and b, with their inverse masses.
@@ -107,7 +119,7 @@ type Ends = [Option<(usize, f64)>; 2];
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Touch {
     Wall { wall: usize, body: usize },
-    Pair(usize),
+    Pair(Pair),
 }
 
 /// Where on a step's chord (the straight line from each body's start to its end) a contact
@@ -174,15 +186,18 @@ impl<const D: usize> Contacts<D> {
                     return false;
                 }
                 let mut books = Books::of(state);
+                let mut broad = std::mem::take(&mut state.broad);
                 let mut r = std::mem::take(&mut state.position);
                 let mut v = std::mem::take(&mut state.velocity);
-                match self.reflect(bodies, &mut r, &mut v) {
+                let pairs = broad.find(self, bodies, &r, &r);
+                match self.reflect(bodies, pairs, &mut r, &mut v) {
                     None => (state.position, state.velocity) = (r, v),
                     Some(loss) => {
                         books.impacts += loss;
                         restart(integrator, bodies, forces, state, (r, v), dt, books);
                     }
                 }
+                state.broad = broad;
                 true
             }
             ContactModel::Event => {
@@ -193,9 +208,11 @@ impl<const D: usize> Contacts<D> {
                 start.0.clone_from(&state.position);
                 let tame = integrator.step::<D, DISSIPATION>(simd, bodies, forces, state, dt);
                 let mut books = Books::of(state);
+                let mut broad = std::mem::take(&mut state.broad);
                 let mut r = std::mem::take(&mut state.position);
                 let mut v = std::mem::take(&mut state.velocity);
-                match self.project(bodies, &start.0, &mut r, &mut v, dt) {
+                let pairs = broad.find(self, bodies, &r, &r);
+                match self.project(bodies, pairs, &start.0, &mut r, &mut v, dt) {
                     Some(loss) if tame => {
                         books.impacts += loss;
                         restart(integrator, bodies, forces, state, (r, v), dt, books);
@@ -203,6 +220,7 @@ impl<const D: usize> Contacts<D> {
                     _ => (state.position, state.velocity) = (r, v),
                 }
                 state.step_start = start;
+                state.broad = broad;
                 tame
             }
         }
@@ -223,13 +241,16 @@ impl<const D: usize> Contacts<D> {
         start.0.clone_from(&state.position);
         start.1.clone_from(&state.velocity);
         let mut books = Books::of(state);
+        let mut broad = std::mem::take(&mut state.broad);
         let tame = integrator.step::<D, DISSIPATION>(simd, bodies, forces, state, dt);
+        let pairs = broad.find(self, bodies, &start.0, &state.position);
         if !tame
             || self
-                .first_on_chord(bodies, &start.0, &start.1, &state.position)
+                .first_on_chord(bodies, pairs, &start.0, &start.1, &state.position)
                 .is_none()
         {
             state.step_start = start;
+            state.broad = broad;
             return tame;
         }
         books.step += 1;
@@ -241,7 +262,8 @@ impl<const D: usize> Contacts<D> {
         let mut end = None;
         for _ in 0..IMPACTS_PER_STEP {
             let trial = sub(&r, &v, remaining);
-            let Some(first) = self.first_on_chord(bodies, &r, &v, &trial.position) else {
+            let pairs = broad.find(self, bodies, &r, &trial.position);
+            let Some(first) = self.first_on_chord(bodies, pairs, &r, &v, &trial.position) else {
                 end = Some(trial);
                 break;
             };
@@ -254,7 +276,7 @@ impl<const D: usize> Contacts<D> {
                 Some(at) => (at.position, at.velocity),
                 None => (r.clone(), v.clone()),
             };
-            let Some(loss) = self.impulses(first.touch, bodies, &r_at, &mut v_at) else {
+            let Some(loss) = self.impulses(first.touch, bodies, pairs, &r_at, &mut v_at) else {
                 // Touching without approaching (a body resting on a wall): no impulse; the rest
                 // of the step is finished and what then lies inside is put to rest.
                 end = Some(sub(&r_at, &v_at, remaining - h));
@@ -276,9 +298,11 @@ impl<const D: usize> Contacts<D> {
             .chain(&end.velocity)
             .all(|x| x.iter().all(|&c| super::integrator::is_tame(c)));
         let (mut r, mut v) = (end.position, end.velocity);
-        books.impacts += self.rest(bodies, forces, &mut r, &mut v);
+        let pairs = broad.find(self, bodies, &r, &r);
+        books.impacts += self.rest(bodies, forces, pairs, &mut r, &mut v);
         restart(integrator, bodies, forces, state, (r, v), dt, books);
         state.step_start = start;
+        state.broad = broad;
         tame
     }
 
@@ -299,8 +323,7 @@ impl<const D: usize> Contacts<D> {
                 let w = &self.walls[wall];
                 w.normal.dot(&(r[body] - w.point)) - self.radius[body]
             }
-            Touch::Pair(p) => {
-                let Pair { a, b, .. } = self.pairs[p];
+            Touch::Pair(Pair { a, b, .. }) => {
                 (r[b] - r[a]).norm() - (self.radius[a] + self.radius[b])
             }
         }
@@ -310,10 +333,7 @@ impl<const D: usize> Contacts<D> {
     fn normal(&self, touch: Touch, r: &[Vector<D>]) -> Vector<D> {
         match touch {
             Touch::Wall { wall, .. } => self.walls[wall].normal,
-            Touch::Pair(p) => {
-                let Pair { a, b, .. } = self.pairs[p];
-                (r[b] - r[a]).normalize()
-            }
+            Touch::Pair(Pair { a, b, .. }) => (r[b] - r[a]).normalize(),
         }
     }
 
@@ -321,10 +341,7 @@ impl<const D: usize> Contacts<D> {
     fn normal_velocity(&self, touch: Touch, n: &Vector<D>, v: &[Vector<D>]) -> f64 {
         match touch {
             Touch::Wall { body, .. } => n.dot(&v[body]),
-            Touch::Pair(p) => {
-                let Pair { a, b, .. } = self.pairs[p];
-                n.dot(&(v[b] - v[a]))
-            }
+            Touch::Pair(Pair { a, b, .. }) => n.dot(&(v[b] - v[a])),
         }
     }
 
@@ -335,8 +352,7 @@ impl<const D: usize> Contacts<D> {
             Touch::Wall { wall, body } => {
                 ([None, Some((body, w[body]))], self.walls[wall].restitution)
             }
-            Touch::Pair(p) => {
-                let Pair { a, b, restitution } = self.pairs[p];
+            Touch::Pair(Pair { a, b, restitution }) => {
                 ([Some((a, w[a])), Some((b, w[b]))], restitution)
             }
         }
@@ -349,13 +365,14 @@ impl<const D: usize> Contacts<D> {
     fn project(
         &self,
         bodies: &Bodies<D>,
+        pairs: &[Pair],
         r0: &[Vector<D>],
         r: &mut [Vector<D>],
         v: &mut [Vector<D>],
         dt: f64,
     ) -> Option<f64> {
         let mut loss = None;
-        for touch in self.touches(bodies) {
+        for touch in self.touches(bodies, pairs) {
             let gap = self.gap(touch, r);
             if gap >= 0.0 {
                 continue;
@@ -401,14 +418,19 @@ impl<const D: usize> Contacts<D> {
         }
     }
 
-    /// Every contact a scene checks: each movable body against each wall, then the pairs.
-    fn touches<'a>(&'a self, bodies: &'a Bodies<D>) -> impl Iterator<Item = Touch> + 'a {
+    /// Every contact a scene checks: each movable body against each wall, then the pairs the
+    /// broad phase found (see [`BroadPhase::find`]).
+    fn touches<'a>(
+        &'a self,
+        bodies: &'a Bodies<D>,
+        pairs: &'a [Pair],
+    ) -> impl Iterator<Item = Touch> + 'a {
         let walls = (0..self.walls.len()).flat_map(move |wall| {
             (0..bodies.len())
                 .filter(move |&body| !bodies.is_fixed(body))
                 .map(move |body| Touch::Wall { wall, body })
         });
-        walls.chain((0..self.pairs.len()).map(Touch::Pair))
+        walls.chain(pairs.iter().map(|&pair| Touch::Pair(pair)))
     }
 
     /// The contact that begins first on the chord from `r0` to `r1` (the earliest fraction s of
@@ -419,12 +441,13 @@ impl<const D: usize> Contacts<D> {
     fn first_on_chord(
         &self,
         bodies: &Bodies<D>,
+        pairs: &[Pair],
         r0: &[Vector<D>],
         v0: &[Vector<D>],
         r1: &[Vector<D>],
     ) -> Option<OnChord> {
         let mut first: Option<OnChord> = None;
-        for touch in self.touches(bodies) {
+        for touch in self.touches(bodies, pairs) {
             let Some(on) = self.on_chord(touch, r0, v0, r1) else {
                 continue;
             };
@@ -464,8 +487,7 @@ impl<const D: usize> Contacts<D> {
                     None
                 }
             }
-            Touch::Pair(p) => {
-                let Pair { a, b, .. } = self.pairs[p];
+            Touch::Pair(Pair { a, b, .. }) => {
                 let reach = self.radius[a] + self.radius[b];
                 let d0 = r0[b] - r0[a];
                 let delta = (r1[b] - r1[a]) - d0;
@@ -561,11 +583,12 @@ impl<const D: usize> Contacts<D> {
         &self,
         first: Touch,
         bodies: &Bodies<D>,
+        pairs: &[Pair],
         r: &[Vector<D>],
         v: &mut [Vector<D>],
     ) -> Option<f64> {
         let mut loss = self.impulse(first, bodies, r, v)?;
-        for touch in self.touches(bodies).filter(|&t| t != first) {
+        for touch in self.touches(bodies, pairs).filter(|&t| t != first) {
             if self.gap(touch, r) <= touching(touch, r, self) {
                 loss += self.impulse(touch, bodies, r, v).unwrap_or(0.0);
             }
@@ -598,9 +621,15 @@ impl<const D: usize> Contacts<D> {
     /// out (the two of a pair moved apart in inverse proportion to their masses) and its normal
     /// velocity reversed ×e; the kinetic energy the reversals took out, or `None` when nothing
     /// was inside.
-    fn reflect(&self, bodies: &Bodies<D>, r: &mut [Vector<D>], v: &mut [Vector<D>]) -> Option<f64> {
+    fn reflect(
+        &self,
+        bodies: &Bodies<D>,
+        pairs: &[Pair],
+        r: &mut [Vector<D>],
+        v: &mut [Vector<D>],
+    ) -> Option<f64> {
         let mut loss = None;
-        for touch in self.touches(bodies) {
+        for touch in self.touches(bodies, pairs) {
             let gap = self.gap(touch, r);
             if gap >= 0.0 {
                 continue;
@@ -621,11 +650,12 @@ impl<const D: usize> Contacts<D> {
         &self,
         bodies: &Bodies<D>,
         forces: &Forces<D>,
+        pairs: &[Pair],
         r: &mut [Vector<D>],
         v: &mut [Vector<D>],
     ) -> f64 {
         let inside: Vec<Touch> = self
-            .touches(bodies)
+            .touches(bodies, pairs)
             .filter(|&t| self.gap(t, r) < 0.0)
             .collect();
         if inside.is_empty() {
@@ -649,13 +679,61 @@ impl<const D: usize> Contacts<D> {
     }
 }
 
+impl BroadPhase {
+    /// The pairs of one group whose boxes overlap, each box a body's from `from` to `to` widened
+    /// by its radius (so that a contact anywhere on a step's chord is among them), in the order
+    /// of their bodies: sort-and-sweep along the first axis, O(N·log N) and the pairs found,
+    /// with no loop over every pair.
+    fn find<const D: usize>(
+        &mut self,
+        contacts: &Contacts<D>,
+        bodies: &Bodies<D>,
+        from: &[Vector<D>],
+        to: &[Vector<D>],
+    ) -> &[Pair] {
+        let Self { intervals, pairs } = self;
+        intervals.clear();
+        pairs.clear();
+        let reach = |b: usize, k: usize| {
+            let r = contacts.radius[b];
+            (from[b][k].min(to[b][k]) - r, from[b][k].max(to[b][k]) + r)
+        };
+        for (b, group) in contacts.group.iter().enumerate() {
+            if group.is_some() {
+                let (lo, hi) = reach(b, 0);
+                intervals.push((lo, hi, b));
+            }
+        }
+        intervals.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+        for (i, &(_, hi, a)) in intervals.iter().enumerate() {
+            for &(lo, _, b) in &intervals[i + 1..] {
+                if lo > hi {
+                    break;
+                }
+                let group = contacts.group[a];
+                let apart = (1..D).any(|k| {
+                    let ((lo_a, hi_a), (lo_b, hi_b)) = (reach(a, k), reach(b, k));
+                    lo_b > hi_a || lo_a > hi_b
+                });
+                if group != contacts.group[b] || apart || bodies.is_fixed(a) && bodies.is_fixed(b) {
+                    continue;
+                }
+                let restitution = group.map_or(1.0, |g| contacts.restitution[g]);
+                let (a, b) = (a.min(b), a.max(b));
+                pairs.push(Pair { a, b, restitution });
+            }
+        }
+        pairs.sort_unstable_by_key(|p| (p.a, p.b));
+        pairs
+    }
+}
+
 /// The gap within which a contact counts as touching at an impact: roundoff of the positions
 /// involved.
 fn touching<const D: usize>(touch: Touch, r: &[Vector<D>], contacts: &Contacts<D>) -> f64 {
     let scale = match touch {
         Touch::Wall { body, .. } => r[body].norm() + contacts.radius[body],
-        Touch::Pair(p) => {
-            let Pair { a, b, .. } = contacts.pairs[p];
+        Touch::Pair(Pair { a, b, .. }) => {
             r[a].norm() + r[b].norm() + contacts.radius[a] + contacts.radius[b]
         }
     };
@@ -721,4 +799,51 @@ fn restart<const D: usize>(
     fresh.work = books.work;
     fresh.budget_spent = books.budget_spent;
     *state = fresh;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::random::Lcg;
+
+    /// The broad phase finds exactly the pairs of one group whose swept boxes overlap, as the
+    /// loop over every pair does, on 300 bodies scattered in 3-D in two groups and none.
+    #[test]
+    fn the_broad_phase_finds_what_the_pair_loop_finds() {
+        let mut random = Lcg::new(7);
+        let n = 300;
+        let mut point = || Vector::<3>::from_fn(|_, _| random.centred() * 4.0);
+        let from: Vec<Vector<3>> = (0..n).map(|_| point()).collect();
+        let to: Vec<Vector<3>> = from.iter().map(|r| r + point() * 0.1).collect();
+        let contacts = Contacts {
+            model: ContactModel::Event,
+            walls: Vec::new(),
+            radius: (0..n).map(|i| 0.05 + 0.01 * (i % 7) as f64).collect(),
+            group: (0..n).map(|i| [Some(0), Some(1), None][i % 3]).collect(),
+            restitution: vec![1.0, 0.5],
+        };
+        let bodies = Bodies::<3>::new((0..n).map(|i| (i % 11 != 0).then_some(1.0)));
+        let mut broad = BroadPhase::default();
+        let found = broad.find(&contacts, &bodies, &from, &to).to_vec();
+        let boxed = |b: usize, k: usize| {
+            let r = contacts.radius[b];
+            (from[b][k].min(to[b][k]) - r, from[b][k].max(to[b][k]) + r)
+        };
+        let mut expected = Vec::new();
+        for a in 0..n {
+            for b in a + 1..n {
+                let overlap = (0..3).all(|k| {
+                    let ((la, ha), (lb, hb)) = (boxed(a, k), boxed(b, k));
+                    la <= hb && lb <= ha
+                });
+                let same = contacts.group[a].is_some() && contacts.group[a] == contacts.group[b];
+                if overlap && same && !(bodies.is_fixed(a) && bodies.is_fixed(b)) {
+                    let restitution = contacts.restitution[contacts.group[a].unwrap()];
+                    expected.push(Pair { a, b, restitution });
+                }
+            }
+        }
+        assert!(expected.len() > 20, "{}", expected.len());
+        assert_eq!(found, expected);
+    }
 }

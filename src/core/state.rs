@@ -3,6 +3,7 @@
 use std::ops::Range;
 
 use super::Vector;
+use super::contact::BroadPhase;
 use super::integrator::{Slices, evaluate, power_of};
 use super::integrator::{Stages, Workspace};
 use super::{Carried, Forces, Power, Simd};
@@ -124,6 +125,8 @@ pub struct State<const D: usize> {
     /// The event model's copy of r_n and v_n, kept while a step is taken to start it again
     /// from; empty without contacts.
     pub(super) step_start: (Vec<Vector<D>>, Vec<Vector<D>>),
+    /// The broad phase's arrays, reused from step to step; empty without colliding groups.
+    pub(super) broad: BroadPhase,
 }
 
 impl<const D: usize> State<D> {
@@ -148,6 +151,7 @@ impl<const D: usize> State<D> {
             impacts: 0.0,
             budget_spent: 0,
             step_start: (Vec::new(), Vec::new()),
+            broad: BroadPhase::default(),
         }
     }
 }
@@ -251,6 +255,7 @@ impl<const D: usize> State<D> {
             budget_spent: _,
             // The event model's scratch, written afresh at the start of every step.
             step_start: _,
+            broad: _,
         } = self;
         let same = |x: &Vector<D>, y: &Vector<D>| {
             x.iter()

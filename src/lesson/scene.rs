@@ -4,7 +4,7 @@
 use super::{ExactFit, Lesson};
 use crate::core::{
     Bodies, ContactModel, Contacts, Drive, Exact, ForceTerm, Forces, Forcing, Gravitation,
-    Oscillator, Pair, Shake, Spring, SpringLaw, Vector, Wall,
+    Oscillator, Shake, Spring, SpringLaw, Vector, Wall,
 };
 use crate::scene::Scene;
 
@@ -174,11 +174,8 @@ impl Lesson {
                 })
                 .collect(),
             radius: c.radius.clone(),
-            pairs: c
-                .pairs
-                .iter()
-                .map(|&(a, b, restitution)| Pair { a, b, restitution })
-                .collect(),
+            group: c.group.clone(),
+            restitution: c.restitution.clone(),
         });
         Scene {
             names: self.bodies.iter().map(|b| b.name.clone()).collect(),

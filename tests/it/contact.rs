@@ -342,6 +342,10 @@ radius = 0.5
              [[collide]]\nbodies = [\"a\", \"c\"]\n",
             "test.toml:23:16: collide: body \"c\" needs a radius to collide as a sphere",
         ),
+        (
+            "[[collide]]\nbodies = [\"a\", \"b\"]\n[[collide]]\nbodies = [\"b\", \"a\"]\n",
+            "test.toml:21:11: collide: body \"b\" is in another [[collide]] already",
+        ),
     ];
     for (extra, expected) in cases {
         let error = Lesson::parse(&base(extra), "test.toml")
@@ -410,4 +414,60 @@ fn projection_gives_restitution_zero() {
     run.advance(100);
     let state = &run.lanes[0].state;
     assert_eq!((state.position()[0].x, state.velocity()[0].x), (0.1, 0.0));
+}
+
+/// A box of 100 elastic balls (a 2-D gas): through 400 steps under the event model and Verlet,
+/// no ball leaves the box or overlaps another beyond roundoff, no step runs out of impacts, and
+/// the energy is E₀ to roundoff (e = 1, free flight exact).
+#[test]
+fn a_box_of_balls_keeps_its_energy_and_its_walls() {
+    let mut text = String::from(
+        "[lesson]\nid = \"gas\"\ntitle = \"t\"\nsummary = \"s\"\n[sim]\ndimensions = 2\n\
+         dt = 0.002\n",
+    );
+    let mut names = Vec::new();
+    for i in 0..100 {
+        let (x, y) = (0.1 + 0.2 * (i % 10) as f64, 0.1 + 0.2 * (i / 10) as f64);
+        let (vx, vy) = ((1.3 * i as f64).sin(), (2.1 * i as f64).cos());
+        text += &format!(
+            "[[body]]\nname = \"b{i}\"\nmass = {:?}\nposition = [{x:?}, {y:?}]\n\
+             velocity = [{vx:?}, {vy:?}]\nradius = 0.05\n",
+            1.0 + (i % 3) as f64
+        );
+        names.push(format!("\"b{i}\""));
+    }
+    for (point, normal) in [
+        ("[0.0, 0.0]", "[1.0, 0.0]"),
+        ("[0.0, 0.0]", "[0.0, 1.0]"),
+        ("[2.0, 2.0]", "[-1.0, 0.0]"),
+        ("[2.0, 2.0]", "[0.0, -1.0]"),
+    ] {
+        text += &format!("[[wall]]\npoint = {point}\nnormal = {normal}\n");
+    }
+    text += &format!("[[collide]]\nbodies = [{}]\n", names.join(", "));
+    let lesson = lesson(&text);
+    let mut run = Run::new(lesson.scene::<2>(), &[VERLET], lesson.dt);
+    let e0 = run.energy(&run.lanes[0]).total();
+    for _ in 0..400 {
+        run.step();
+        let r = run.lanes[0].state.position();
+        for (a, p) in r.iter().enumerate() {
+            assert!(
+                p.iter().all(|&x| (0.05 - 1e-9..=1.95 + 1e-9).contains(&x)),
+                "{a}: {p}"
+            );
+            for (b, q) in r.iter().enumerate().skip(a + 1) {
+                assert!((p - q).norm() >= 0.1 - 1e-9, "{a} and {b} overlap");
+            }
+        }
+    }
+    let lane = &run.lanes[0];
+    assert_eq!(lane.state.impact_budget_spent(), 0);
+    let end = run.energy(lane);
+    assert!(end.impacts.abs() < 1e-12, "{}", end.impacts);
+    assert!(
+        (end.total() - e0).abs() <= 1e-12 * e0,
+        "{} against {e0}",
+        end.total()
+    );
 }

@@ -5,13 +5,13 @@ use toml::Spanned;
 use super::{BodyDef, Index, LessonError, Source, lookup, schema};
 use crate::lesson::{ContactsDef, WallDef};
 
-/// The most bodies one `[[collide]]` may list: its pairs are checked one by one in every step
-/// (there is no broad phase yet), and 1,000 bodies are already 499,500 pairs.
-pub const MAX_COLLIDING: usize = 1000;
+/// The most bodies one `[[collide]]` may list: a step finds its colliding pairs by a broad phase,
+/// but validation checks every pair once for an overlap at the start (5·10⁷ at the limit).
+pub const MAX_COLLIDING: usize = 10_000;
 
 /// The collisions of the lesson, `None` where it declares none: every wall's normal is not zero
 /// (it is made of length 1) and its restitution in [0, 1]; every radius is > 0; every body
-/// `[[collide]]` lists has a radius; no movable body starts inside a wall nor two colliding bodies
+/// `[[collide]]` lists has a radius and is in no other `[[collide]]`; no movable body starts inside a wall nor two colliding bodies
 /// overlapping. Forces of time and exact solutions are refused beside collisions: an impact
 /// restarts the step at its own clock, and no closed form here knows of impacts.
 pub(super) fn contacts(
@@ -70,8 +70,9 @@ pub(super) fn contacts(
         }
         walls.push(wall);
     }
-    let mut pairs = Vec::new();
-    for spanned in &file.collide {
+    let mut group = vec![None; bodies.len()];
+    let mut restitutions = Vec::with_capacity(file.collide.len());
+    for (table, spanned) in file.collide.iter().enumerate() {
         let c = spanned.get_ref();
         let names = c.bodies.get_ref();
         if names.len() < 2 {
@@ -88,7 +89,7 @@ pub(super) fn contacts(
                 &c.bodies,
                 format!(
                     "collide lists {} bodies; at most {MAX_COLLIDING} may collide with each \
-                     other (every pair is checked in every step)",
+                     other (every pair is checked for an overlap at the start)",
                     names.len()
                 ),
             ));
@@ -99,6 +100,16 @@ pub(super) fn contacts(
             let body = lookup(src, index, name)?;
             if listed.contains(&body) {
                 return Err(src.at(name, format!("collide names {:?} twice", name.get_ref())));
+            }
+            if group[body].is_some() {
+                return Err(src.at(
+                    name,
+                    format!(
+                        "collide: body {:?} is in another [[collide]] already (a body collides \
+                         with one group)",
+                        name.get_ref()
+                    ),
+                ));
             }
             if radius[body] == 0.0 {
                 return Err(src.at(
@@ -125,12 +136,13 @@ pub(super) fn contacts(
                         ),
                     ));
                 }
-                if bodies[other].mass.is_some() || bodies[body].mass.is_some() {
-                    pairs.push((other, body, restitution));
-                }
             }
             listed.push(body);
         }
+        for &body in &listed {
+            group[body] = Some(table);
+        }
+        restitutions.push(restitution);
     }
     Ok(Some(ContactsDef {
         model: sim
@@ -140,7 +152,8 @@ pub(super) fn contacts(
             .unwrap_or_default(),
         walls,
         radius,
-        pairs,
+        group,
+        restitution: restitutions,
     }))
 }
 
