@@ -106,6 +106,7 @@ impl Rope {
                 ForceTerm::Gravity(Vector::<2>::new(0.0, -9.81)),
                 ForceTerm::Springs(springs),
             ]),
+            contacts: None,
             exact: None,
         }
     }

@@ -16,7 +16,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::core::Integrator;
+use crate::core::{ContactModel, Integrator};
 
 pub use builtin::{BUILTIN, builtin};
 pub use expectation::{Bound, Expectation, Quantity};
@@ -61,8 +61,34 @@ pub struct Lesson {
     pub shakes: Vec<PeriodicDef>,
     /// `[[gravitation]]`: groups of bodies that attract each other.
     pub gravitation: Vec<GravitationDef>,
+    /// `[[wall]]`, the bodies' radii and `[[collide]]`; `None` where the lesson declares no
+    /// collisions.
+    pub contacts: Option<ContactsDef>,
     /// The claims the lesson's text makes, checked by `ruch check` (see [`crate::expect`]).
     pub expectations: Vec<Expectation>,
+}
+
+/// The collisions a lesson declares: walls (every movable body meets them, as a point unless it
+/// has a radius), the bodies' radii and the pairs that collide as spheres.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactsDef {
+    /// `[sim] contact`.
+    pub model: ContactModel,
+    pub walls: Vec<WallDef>,
+    /// Each body's radius, 0 for a point.
+    pub radius: Vec<f64>,
+    /// Each body's `[[collide]]` (its index), `None` for a body in none.
+    pub group: Vec<Option<usize>>,
+    /// Each `[[collide]]`'s restitution.
+    pub restitution: Vec<f64>,
+}
+
+/// A `[[wall]]`: a point of its boundary, its outward unit normal, its restitution e ∈ [0, 1].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallDef {
+    pub point: [f64; 3],
+    pub normal: [f64; 3],
+    pub restitution: f64,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -153,7 +179,8 @@ pub struct LessonError {
 
 impl Lesson {
     /// The force terms one force evaluation computes: a term a body (its weight and drag), a
-    /// spring, a drive, a shaken anchor and a pair of attracting bodies. What the budgets of
+    /// spring, a drive, a shaken anchor and a pair of attracting bodies, and the contacts a step
+    /// checks (a body against a wall, a colliding pair). What the budgets of
     /// `ruch check` and the stability trials count.
     pub fn force_terms(&self) -> usize {
         let pairs: usize = self
@@ -161,7 +188,15 @@ impl Lesson {
             .iter()
             .map(|g| g.bodies.len() * (g.bodies.len() - 1) / 2)
             .sum();
-        self.bodies.len() + self.springs.len() + self.drives.len() + self.shakes.len() + pairs
+        let contacts = self.contacts.as_ref().map_or(0, |c| {
+            c.walls.len() * self.bodies.len() + c.group.iter().flatten().count()
+        });
+        self.bodies.len()
+            + self.springs.len()
+            + self.drives.len()
+            + self.shakes.len()
+            + pairs
+            + contacts
     }
 }
 

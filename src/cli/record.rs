@@ -18,6 +18,7 @@ use serde::Serialize;
 
 use super::Error;
 use super::values;
+use crate::core::ContactModel;
 use crate::tui::{App, Options, lessons_with};
 use crate::units::short;
 
@@ -41,6 +42,9 @@ pub struct RecordArgs {
     /// Draw with plain ASCII markers.
     #[arg(long)]
     pub ascii: bool,
+    /// The contact model of a lesson with collisions (default: its `[sim] contact`).
+    #[arg(long, value_name = "MODEL", value_parser = values::contact_model())]
+    pub contact: Option<ContactModel>,
 }
 
 /// The longest slice of time the app is advanced by at once, within its own catch-up limit.
@@ -177,6 +181,7 @@ pub(super) fn record(args: &RecordArgs, out: &mut impl Write) -> Result<(), Erro
         crate::scene::steps_for(args.time, lesson.dt).map_err(|e| Error::Invalid(e.to_string()))?;
     let asked = format!("--time {}", short(args.time));
     super::screen::within_work(&lesson, steps, &asked, "a recording", &[])?;
+    super::contact_override(&lesson, args.contact)?;
     let (lessons, current) = lessons_with(Some(lesson));
     let (width, height) = args.size;
     let mut app = App::new(
@@ -184,6 +189,7 @@ pub(super) fn record(args: &RecordArgs, out: &mut impl Write) -> Result<(), Erro
         current,
         Options {
             ascii: args.ascii,
+            contact: args.contact,
             ..Options::default()
         },
         args.size,

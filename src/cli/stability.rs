@@ -89,6 +89,9 @@ pub(super) fn stability(args: &StabilityArgs, out: &mut impl Write) -> Result<()
             if let Some(left_out) = crate::stability::forces_of_time_left_out(&lesson) {
                 writeln!(out, "{left_out}")?;
             }
+            if let Some(left_out) = crate::stability::contacts_left_out(&lesson) {
+                writeln!(out, "{left_out}")?;
+            }
             if let Some(line) = values::substeps_line(found.iter().map(|l| l.integrator)) {
                 writeln!(out, "{line}")?;
             }

@@ -28,6 +28,15 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("kepler", include_str!("../../lessons/kepler.toml")),
     ("resonance", include_str!("../../lessons/resonance.toml")),
     ("stiff-rope", include_str!("../../lessons/stiff-rope.toml")),
+    (
+        "bouncing-ball",
+        include_str!("../../lessons/bouncing-ball.toml"),
+    ),
+    (
+        "newtons-cradle",
+        include_str!("../../lessons/newtons-cradle.toml"),
+    ),
+    ("goo-drop", include_str!("../../lessons/goo-drop.toml")),
 ];
 
 /// The built-in lesson with this id.

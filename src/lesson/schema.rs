@@ -22,6 +22,10 @@ pub(super) struct LessonFile {
     #[serde(default)]
     pub gravitation: Vec<Spanned<Gravitation>>,
     #[serde(default)]
+    pub wall: Vec<Spanned<Wall>>,
+    #[serde(default)]
+    pub collide: Vec<Spanned<Collide>>,
+    #[serde(default)]
     pub expect: Vec<Spanned<Expect>>,
 }
 
@@ -45,6 +49,7 @@ pub(super) struct Sim {
     pub view: Option<Spanned<super::View>>,
     pub exact: Option<Spanned<super::ExactKind>>,
     pub panes: Option<Spanned<Vec<Spanned<String>>>>,
+    pub contact: Option<Spanned<crate::core::ContactModel>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -56,6 +61,7 @@ pub(super) struct Body {
     pub velocity: Option<Spanned<Vec<f64>>>,
     #[serde(default)]
     pub fixed: bool,
+    pub radius: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -76,6 +82,7 @@ pub(super) struct Chain {
     pub mass: Spanned<f64>,
     pub stiffness: Spanned<f64>,
     pub damping: Option<Spanned<f64>>,
+    pub radius: Option<Spanned<f64>>,
 }
 
 /// `[[drive]]` (a force A·cos(Ω·t + φ) on a movable body) and `[[shake]]` (a fixed body moved by
@@ -98,6 +105,23 @@ pub(super) struct Gravitation {
     pub softening: Option<Spanned<f64>>,
 }
 
+/// `[[wall]]`: the boundary of a half-space, bodies kept on the side its normal points to.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct Wall {
+    pub point: Spanned<Vec<f64>>,
+    pub normal: Spanned<Vec<f64>>,
+    pub restitution: Option<Spanned<f64>>,
+}
+
+/// `[[collide]]`: bodies with a radius that collide with each other, pair by pair.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct Collide {
+    pub bodies: Spanned<Vec<Spanned<String>>>,
+    pub restitution: Option<Spanned<f64>>,
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct Expect {
@@ -107,6 +131,7 @@ pub(super) struct Expect {
     pub at: Option<Spanned<f64>>,
     pub steps: Option<Spanned<i64>>,
     pub quantity: Spanned<super::Quantity>,
+    pub bounce: Option<Spanned<i64>>,
     pub value: Option<Spanned<ExpectValue>>,
     pub tolerance: Option<Spanned<f64>>,
     pub below: Option<Spanned<f64>>,

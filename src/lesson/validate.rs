@@ -16,6 +16,7 @@ use super::{
 use crate::core::Integrator;
 use crate::units;
 
+mod contact;
 mod energy;
 mod exact;
 mod expect;
@@ -60,6 +61,17 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
     let drives = periodic(&src, &file.drive, Table::Drive, &index, &bodies, d)?;
     let shakes = periodic(&src, &file.shake, Table::Shake, &index, &bodies, d)?;
     let gravitation = gravitation(&src, &file, &index, &bodies)?;
+    let radii = contact::radii(&src, &file)?;
+    let contacts = contact::contacts(&src, &file, &radii, &index, &bodies, d)?;
+    let bounces = contacts.as_ref().is_some_and(|c| {
+        c.walls
+            .first()
+            .is_some_and(|w| (0..3).map(|k| w.normal[k] * sim.gravity[k]).sum::<f64>() < 0.0)
+    });
+    let allows = expect::Contacts {
+        declared: contacts.is_some(),
+        bounces,
+    };
     let exact = exact(
         &src,
         file.sim.get_ref().exact.as_ref(),
@@ -84,6 +96,7 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
                 exact.is_some(),
                 !gravitation.is_empty(),
                 resonant,
+                allows,
             )
         })
         .collect::<Result<_, _>>()?;
@@ -107,6 +120,7 @@ pub(super) fn lesson(text: &str, origin: &str) -> Result<Lesson, LessonError> {
         drives,
         shakes,
         gravitation,
+        contacts,
         expectations,
     })
 }

@@ -48,7 +48,10 @@ fn lessons_lists_the_builtins() {
             "jelly-cube",
             "kepler",
             "resonance",
-            "stiff-rope"
+            "stiff-rope",
+            "bouncing-ball",
+            "newtons-cradle",
+            "goo-drop"
         ]
     );
     assert!(out.contains("Harmonic oscillator"));
@@ -133,6 +136,81 @@ fn run_prints_the_csv_contract() {
                 .all(|x| x.parse::<f64>().is_ok_and(f64::is_finite))
         );
     }
+}
+
+/// A lesson with collisions: the `impacts` column after the others, the model in the JSON
+/// document, `--contact` taking the other model; `--contact` on a lesson without collisions is an
+/// invalid input on every command that takes it.
+#[test]
+fn contact_models_on_the_command_line() {
+    let csv = ruch(&["run", "bouncing-ball", "--steps", "100", "--every", "100"]);
+    assert!(csv.status.success());
+    let out = stdout(&csv);
+    let header = format!("{},{}", ruch::export::CSV_HEADER, ruch::export::CSV_IMPACTS);
+    assert_eq!(out.lines().next(), Some(header.as_str()));
+    // By step 100 (1 s) the ball has hit the floor once: ½·m·(1 − e²)·2·g·h = 1.8639 J taken.
+    let last = out.lines().last().unwrap();
+    let impacts: f64 = last.rsplit(',').next().unwrap().parse().unwrap();
+    assert!((impacts - 0.5 * 0.5 * (1.0 - 0.81) * 2.0 * 9.81 * 2.0).abs() < 1e-12);
+    let json = ruch(&[
+        "run",
+        "bouncing-ball",
+        "--steps",
+        "1",
+        "--contact",
+        "reflect",
+        "--format",
+        "json",
+    ]);
+    let doc: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert_eq!(doc["contact"], "reflect");
+    assert_eq!(doc["rows"][0]["impacts"], 0.0);
+    for command in [
+        &["run", "oscillator", "--contact", "event"][..],
+        &["snapshot", "oscillator", "--contact", "event"],
+        &[
+            "record",
+            "oscillator",
+            "--time",
+            "0.1",
+            "--contact",
+            "event",
+        ],
+        &["report", "oscillator", "--contact", "event"],
+    ] {
+        let o = ruch(command);
+        assert_eq!(o.status.code(), Some(1), "{command:?}");
+        assert!(
+            stderr(&o).contains("declares"),
+            "{command:?}: {}",
+            stderr(&o)
+        );
+    }
+    let o = ruch(&["run", "bouncing-ball", "--contact", "penalty"]);
+    assert_eq!(o.status.code(), Some(1));
+    // A point between two walls 1 mm apart at 100 m/s crosses 1,000 times a step of 10 ms.
+    let narrow = temp_lesson(
+        "narrow.toml",
+        "[lesson]\nid = \"narrow\"\ntitle = \"t\"\nsummary = \"s\"\n[sim]\ndimensions = 1\n\
+         dt = 0.01\n[[body]]\nname = \"a\"\nmass = 1.0\nposition = [0.0005]\n\
+         velocity = [100.0]\n[[wall]]\npoint = [0.0]\nnormal = [1.0]\n[[wall]]\n\
+         point = [0.001]\nnormal = [-1.0]\n",
+    );
+    let o = ruch(&[
+        "run",
+        narrow.to_str().unwrap(),
+        "--steps",
+        "3",
+        "--integrator",
+        "verlet",
+    ]);
+    assert!(o.status.success());
+    assert_eq!(
+        stderr(&o),
+        "ruch: verlet: 1 step met more than 64 impacts; past that each was finished without \
+         looking for more, and what was then inside was put to rest (a smaller dt takes fewer \
+         impacts a step)\n"
+    );
 }
 
 #[test]

@@ -227,7 +227,12 @@ fn breaks_where_its_linearised_step_says(id: &str, trials: u64) {
             // Free fall has nothing to rest on; an orbit never rests, and theory says why.
             let theory = ruch::stability::Analysis::of(&scene).theory(VERLET, lesson.dt);
             match id {
-                "free-fall" => assert_eq!(theory, ruch::stability::Theory::NoEquilibrium),
+                // A ball on a floor falls freely to linear theory, which leaves the floor out;
+                // balls that only collide feel no force at all.
+                // A falling goo square likewise.
+                "free-fall" | "bouncing-ball" | "newtons-cradle" | "goo-drop" => {
+                    assert_eq!(theory, ruch::stability::Theory::NoEquilibrium)
+                }
                 "kepler" => assert_eq!(theory, ruch::stability::Theory::Gravitation),
                 _ => panic!("{id} has no equilibrium"),
             }
@@ -351,6 +356,9 @@ limit_tests! {
     kepler_limits => "kepler",
     resonance_limits => "resonance",
     stiff_rope_limits => "stiff-rope",
+    bouncing_ball_limits => "bouncing-ball",
+    newtons_cradle_limits => "newtons-cradle",
+    goo_drop_limits => "goo-drop",
 }
 
 /// Undamped, a symplectic method's energy δ below its limit swings up to about 1/δ times its start
