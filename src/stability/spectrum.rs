@@ -15,9 +15,19 @@ fn iterations(rows: usize) -> usize {
     30 * rows.max(10)
 }
 
+/// Whether every entry is finite: a damper of 10³⁰⁸ N·s/m overflows its differenced force, and
+/// a decomposition of infinities is no answer (nalgebra's SVD panics sorting NaN singular values).
+fn is_finite(matrix: &DMatrix<f64>) -> bool {
+    matrix.iter().all(|x| x.is_finite())
+}
+
 /// The eigenvalues of a square matrix, by the real Schur form; `None` if the QR iteration does
-/// not converge (nalgebra's plain `complex_eigenvalues` would loop for ever).
+/// not converge (nalgebra's plain `complex_eigenvalues` would loop for ever) or the matrix is not
+/// finite.
 pub fn eigenvalues(matrix: DMatrix<f64>) -> Option<Vec<nalgebra::Complex<f64>>> {
+    if !is_finite(&matrix) {
+        return None;
+    }
     let n = matrix.nrows();
     nalgebra::linalg::Schur::try_new(matrix, f64::EPSILON, iterations(n))
         .map(|schur| schur.complex_eigenvalues().iter().copied().collect())
@@ -30,11 +40,14 @@ pub(super) fn largest_singular_value(matrix: &DMatrix<f64>) -> f64 {
 }
 
 /// The singular value decomposition, with the right singular vectors if `vectors`; `None` if the
-/// iteration does not converge (as for [`eigenvalues`]).
+/// iteration does not converge or the matrix is not finite (as for [`eigenvalues`]).
 fn svd(
     matrix: &DMatrix<f64>,
     vectors: bool,
 ) -> Option<nalgebra::linalg::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>> {
+    if !is_finite(matrix) {
+        return None;
+    }
     let iterations = iterations(matrix.nrows().max(matrix.ncols()));
     nalgebra::linalg::SVD::try_new(matrix.clone(), false, vectors, f64::EPSILON, iterations)
 }
