@@ -52,7 +52,8 @@ pub enum Theory {
     /// Too many degrees of freedom for a dense eigenproblem.
     TooLarge { degrees_of_freedom: usize },
     /// The eigenvalues of the step at `dt` could not be found (the QR iteration did not
-    /// converge); the search stops there.
+    /// converge, or the linearised step is not finite: a force too large to difference); the
+    /// search stops there.
     Unconverged { dt: f64 },
 }
 
@@ -97,7 +98,10 @@ impl Theory {
                  {MAX_DEGREES_OF_FREEDOM}"
             ),
             Self::Unconverged { dt } => {
-                format!("the eigenvalues of the linearised step at dt = {dt:e} s did not converge")
+                format!(
+                    "the eigenvalues of the linearised step at dt = {dt:e} s did not converge, or \
+                     the step overflowed"
+                )
             }
         }
     }

@@ -137,3 +137,20 @@ fn an_eigenproblem_that_does_not_converge_says_so_at_once() {
         o.stdout
     );
 }
+
+/// A damper of 10³⁰⁸ N·s/m overflows the linearised step: theory says it could not find its
+/// eigenvalues, and nothing panics (nalgebra's SVD did, sorting NaN singular values).
+#[test]
+fn a_linearised_step_that_overflows_is_no_panic() {
+    let o = ruch(&[
+        "stability",
+        "tests/fuzz-corpus/damping-overflows-the-linearisation.toml",
+    ]);
+    assert!(o.status.success(), "{}", o.stderr);
+    assert!(
+        o.stdout
+            .contains("did not converge, or the step overflowed"),
+        "{}",
+        o.stdout
+    );
+}
